@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.20)
+project(lcpr VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LCPR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LCPR_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(LCPR_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
+option(LCPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LCPR_USE_PCH "Precompile <torch/torch.h> for the torch translation units" ON)
+set(LCPR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared folder with parity fixtures and real sensor data (tests only)")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Warnings apply to our own targets only (third-party headers are included as SYSTEM).
+set(LCPR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+
+if(LCPR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)          # must precede faiss (TOOLCHAIN.md)
+find_package(faiss REQUIRED)
+find_package(Torch REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+
+# Torch's exported flags carry -D_GLIBCXX_USE_CXX11_ABI=1 and its include dirs; mark them SYSTEM
+# so its headers do not drown our warnings.
+foreach(t torch torch_cpu c10)
+  if(TARGET ${t})
+    get_target_property(_inc ${t} INTERFACE_INCLUDE_DIRECTORIES)
+    if(_inc)
+      set_target_properties(${t} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+    endif()
+  endif()
+endforeach()
+
+include(cmake/LcprLayer.cmake)
+
+add_subdirectory(src)
+
+if(LCPR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(LCPR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(LCPR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,20 @@
+# Layers, bottom up (one static library each; every .cpp of src/<layer>/ belongs to it).
+#   core        geometry, image resampling, metrics, split protocol: plain structs, no files, no torch
+#   data        nuScenes tables, sensor files (.pcd.bin, JPEG), splits files, Frame loading
+#   model       the LCPR network in LibTorch (tensors in, descriptors out; no files)
+#   checkpoint  PyTorch checkpoint files (our unpickler and zip/legacy reader; writer)
+#   retrieval   place database and FAISS indexes
+#   synth       the synthetic nuScenes-format world
+#   eval        evaluation protocol, robustness experiments, reports
+#   train       the triplet training protocol, distributed training
+#   cli         the lcpr executable
+lcpr_add_layer(NAME core DEPS Threads::Threads)
+lcpr_add_layer(NAME data DEPS lcpr_core nlohmann_json::nlohmann_json PkgConfig::TURBOJPEG)
+lcpr_add_layer(NAME model DEPS lcpr_core TORCH)
+lcpr_add_layer(NAME checkpoint DEPS lcpr_model lcpr_data TORCH)
+lcpr_add_layer(NAME retrieval DEPS lcpr_core lcpr_data faiss nlohmann_json::nlohmann_json)
+lcpr_add_layer(NAME synth DEPS lcpr_core lcpr_data nlohmann_json::nlohmann_json)
+lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_retrieval TORCH)
+lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint lcpr_retrieval lcpr_eval TORCH)
+
+add_subdirectory(cli)

@@ -1,0 +1,12 @@
+#pragma once
+// Each subcommand lives in its own file and registers itself on the app here. A command's
+// callback throws lcpr::Error for bad input; main() turns that into one line and exit code 1.
+namespace CLI {
+class App;
+}
+
+namespace lcpr::cli {
+
+void addVersionCommand(CLI::App& app);
+
+}  // namespace lcpr::cli

@@ -1,0 +1,117 @@
+#include "support/TestEnv.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace lcpr::test {
+namespace {
+
+fs::path fromEnv(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return fs::path(v && *v ? v : fallback);
+}
+
+}  // namespace
+
+fs::path sharedDir() {
+  fs::path p = fromEnv("LCPR_SHARED_DIR", LCPR_DEFAULT_SHARED_DIR);
+  if (!fs::is_directory(p / "parity"))
+    throw std::runtime_error("shared fixture folder not found at " + p.string() +
+                             " (expected ../shared beside the repository, or set LCPR_SHARED_DIR)");
+  return fs::canonical(p);
+}
+
+fs::path binaryDir() { return fromEnv("LCPR_BINARY_DIR", LCPR_DEFAULT_BINARY_DIR); }
+fs::path sourceDir() { return fromEnv("LCPR_SOURCE_DIR", LCPR_DEFAULT_SOURCE_DIR); }
+fs::path lcprBinary() { return binaryDir() / "lcpr"; }
+
+std::vector<char> readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + path.string());
+  return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeBytes(const fs::path& path, const void* data, std::size_t size) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+void writeText(const fs::path& path, const std::string& text) { writeBytes(path, text.data(), text.size()); }
+
+std::string readText(const fs::path& path) {
+  auto b = readBytes(path);
+  return std::string(b.begin(), b.end());
+}
+
+TempDir::TempDir() {
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::path p = fs::temp_directory_path() / ("lcpr-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    if (fs::create_directory(p)) {
+      path_ = p;
+      return;
+    }
+  }
+  throw std::runtime_error("cannot create a temporary folder");
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  if (!std::getenv("LCPR_KEEP_TEMP")) fs::remove_all(path_, ec);
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+CommandResult run(const std::string& command_line) {
+  CommandResult r;
+  std::string cmd = command_line + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) throw std::runtime_error("popen failed for: " + command_line);
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  int status = ::pclose(pipe);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  return r;
+}
+
+CommandResult runLcpr(const std::string& args) { return run(shellQuote(lcprBinary().string()) + " " + args); }
+
+CommandResult runPython(const std::string& script, const std::vector<std::string>& args) {
+  const fs::path python = "/usr/bin/python3";
+  if (!fs::exists(python)) {
+    ADD_FAILURE() << "/usr/bin/python3 is missing: run scripts/setup.sh (it installs python3-torch)";
+    return {};
+  }
+  TempDir dir;
+  const fs::path file = dir / "script.py";
+  writeText(file, script);
+  std::string cmd = python.string() + " " + shellQuote(file.string());
+  for (const auto& a : args) cmd += " " + shellQuote(a);
+  CommandResult r = run(cmd);
+  if (r.output.find("No module named 'torch'") != std::string::npos)
+    ADD_FAILURE() << "/usr/bin/python3 has no torch: run scripts/setup.sh (python3-torch)";
+  return r;
+}
+
+}  // namespace lcpr::test
