@@ -1,2 +1,9 @@
 # Benchmark programs (Google Benchmark for kernels, runners for end-to-end stages); results and
 # commands in BENCHMARKS.md. Each bench/<name>.cpp becomes the executable bench_<name>.
+
+# nuScenes tables (BENCHMARKS.md "nuScenes tables"): a generator of trainval-size tables and the loader run.
+add_executable(bench_nuscenes_tables_gen nuscenes_tables_gen.cpp)
+target_compile_options(bench_nuscenes_tables_gen PRIVATE ${LCPR_WARNINGS})
+add_executable(bench_nuscenes_load nuscenes_load.cpp)
+target_compile_options(bench_nuscenes_load PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(bench_nuscenes_load PRIVATE lcpr_data)

@@ -1,0 +1,246 @@
+#include "data/SplitsFile.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <unordered_set>
+
+#include "core/Error.hpp"
+#include "core/SplitProtocol.hpp"
+#include "data/FileBytes.hpp"
+
+namespace lcpr {
+namespace {
+
+using Json = nlohmann::json;
+constexpr const char* kFormat = "lcpr-splits";
+
+nlohmann::ordered_json settingsJson(const SplitSettings& s) {
+  return {{"database_spacing_m", s.database_spacing_m}, {"positive_radius_m", s.positive_radius_m},
+          {"train_days", s.train_days},                 {"validation_fraction", s.validation_fraction},
+          {"validation_seed", s.validation_seed},       {"location_trains", s.location_trains},
+          {"reference_float32", s.reference_float32},   {"validation_rule", "floor(n * validation_fraction) smallest "
+                                                                            "splitMix64(fnv1a64(token) ^ splitMix64(seed))"}};
+}
+
+nlohmann::ordered_json countsJson(const SplitCounts& c) {
+  return {{"samples", c.samples},       {"database", c.database},           {"train", c.train},
+          {"val", c.validation},        {"test", c.test},                   {"dropped", c.dropped},
+          {"dropped_train", c.dropped_train}, {"dropped_val", c.dropped_validation}, {"dropped_test", c.dropped_test}};
+}
+
+// Typed access to a JSON object's fields with errors naming the file and the place.
+class Reader {
+public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
+    throw Error::at(file_, (where.empty() ? "" : where + ": ") + problem);
+  }
+  const Json& field(const Json& obj, const char* key, const std::string& where) const {
+    if (!obj.is_object()) fail(where, "must be an object");
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(where, std::string("field '") + key + "' is missing");
+    return *it;
+  }
+  std::string string(const Json& obj, const char* key, const std::string& where = "") const {
+    const Json& v = field(obj, key, where);
+    if (!v.is_string()) fail(where, std::string("field '") + key + "' must be a string");
+    return v.get<std::string>();
+  }
+  double number(const Json& obj, const char* key, const std::string& where = "") const {
+    const Json& v = field(obj, key, where);
+    if (!v.is_number()) fail(where, std::string("field '") + key + "' must be a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(where, std::string("field '") + key + "' is not finite");
+    return d;
+  }
+  std::int64_t integer(const Json& obj, const char* key, const std::string& where = "") const {
+    const Json& v = field(obj, key, where);
+    if (!v.is_number_integer()) fail(where, std::string("field '") + key + "' must be an integer");
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
+      fail(where, std::string("field '") + key + "' is out of range");
+    return v.get<std::int64_t>();
+  }
+  std::size_t count(const Json& obj, const char* key, const std::string& where) const {
+    const std::int64_t v = integer(obj, key, where);
+    if (v < 0) fail(where, std::string("field '") + key + "' must not be negative");
+    return static_cast<std::size_t>(v);
+  }
+  bool boolean(const Json& obj, const char* key, const std::string& where = "") const {
+    const Json& v = field(obj, key, where);
+    if (!v.is_boolean()) fail(where, std::string("field '") + key + "' must be true or false");
+    return v.get<bool>();
+  }
+  SplitRole role(const Json& obj, const char* key, const std::string& where) const {
+    const std::string name = string(obj, key, where);
+    const auto r = splitRoleFromName(name);
+    if (!r) fail(where, std::string("field '") + key + "' is '" + name + "', not database, train, val, test or dropped");
+    return *r;
+  }
+
+private:
+  std::string file_;
+};
+
+SplitSettings readSettings(const Reader& r, const Json& s) {
+  const std::string w = "settings";
+  SplitSettings out;
+  out.database_spacing_m = r.number(s, "database_spacing_m", w);
+  out.positive_radius_m = r.number(s, "positive_radius_m", w);
+  out.train_days = r.number(s, "train_days", w);
+  out.validation_fraction = r.number(s, "validation_fraction", w);
+  out.validation_seed = static_cast<std::uint64_t>(r.integer(s, "validation_seed", w));
+  out.location_trains = r.boolean(s, "location_trains", w);
+  out.reference_float32 = r.boolean(s, "reference_float32", w);
+  return out;
+}
+
+SplitCounts readCounts(const Reader& r, const Json& c) {
+  const std::string w = "counts";
+  SplitCounts out;
+  out.samples = r.count(c, "samples", w);
+  out.database = r.count(c, "database", w);
+  out.train = r.count(c, "train", w);
+  out.validation = r.count(c, "val", w);
+  out.test = r.count(c, "test", w);
+  out.dropped = r.count(c, "dropped", w);
+  out.dropped_train = r.count(c, "dropped_train", w);
+  out.dropped_validation = r.count(c, "dropped_val", w);
+  out.dropped_test = r.count(c, "dropped_test", w);
+  return out;
+}
+
+SplitsFile::Entry readEntry(const Reader& r, const Json& e, std::size_t i) {
+  const std::string w = "samples[" + std::to_string(i) + "]";
+  SplitsFile::Entry out;
+  out.token = r.string(e, "token", w);
+  out.x = r.number(e, "x", w);
+  out.y = r.number(e, "y", w);
+  out.timestamp = r.integer(e, "timestamp", w);
+  out.role = r.role(e, "role", w);
+  if (out.role == SplitRole::Dropped) {
+    out.dropped_from = r.role(e, "dropped_from", w);
+    if (out.dropped_from == SplitRole::Database || out.dropped_from == SplitRole::Dropped)
+      r.fail(w, "field 'dropped_from' must be train, val or test");
+  }
+  return out;
+}
+
+SplitCounts countEntries(const std::vector<SplitsFile::Entry>& entries) {
+  SplitCounts c;
+  c.samples = entries.size();
+  for (const auto& e : entries) {
+    switch (e.role) {
+      case SplitRole::Database: ++c.database; break;
+      case SplitRole::Train: ++c.train; break;
+      case SplitRole::Validation: ++c.validation; break;
+      case SplitRole::Test: ++c.test; break;
+      case SplitRole::Dropped:
+        ++c.dropped;
+        if (e.dropped_from == SplitRole::Train) ++c.dropped_train;
+        if (e.dropped_from == SplitRole::Validation) ++c.dropped_validation;
+        if (e.dropped_from == SplitRole::Test) ++c.dropped_test;
+        break;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& location, const SplitSettings& settings) {
+  SplitsFile out;
+  out.location = location;
+  out.dataroot = dataset.dataroot.string();
+  out.versions = dataset.versions;
+  out.settings = settings;
+  std::vector<SplitSample> input;
+  for (const SampleRecord& s : dataset.samples)
+    if (s.location == location) input.push_back({s.token, s.x, s.y, s.timestamp});
+  if (input.empty()) {
+    std::string known;
+    for (const std::string& l : dataset.locations()) known += (known.empty() ? "" : ", ") + l;
+    throw Error::at(dataset.dataroot.string(), "no samples at location '" + location + "' (locations: " +
+                                                   (known.empty() ? "none" : known) + ")");
+  }
+  const SplitResult r = SplitProtocol::run(input, settings);
+  out.counts = r.counts;
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    Entry e{input[i].token, input[i].x, input[i].y, input[i].timestamp, r.roles[i], r.query_role[i]};
+    if (e.role != SplitRole::Dropped) e.dropped_from = SplitRole::Test;
+    out.samples.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<std::size_t> SplitsFile::indicesOf(SplitRole role) const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (samples[i].role == role) out.push_back(i);
+  return out;
+}
+
+void SplitsFile::write(const std::filesystem::path& path) const {
+  // One field per line and one sample per line: readable, and diffable between runs.
+  using Ordered = nlohmann::ordered_json;
+  const std::vector<std::pair<const char*, Ordered>> head = {
+      {"format", kFormat},         {"format_version", kFormatVersion}, {"location", location},
+      {"dataroot", dataroot},      {"versions", versions},            {"settings", settingsJson(settings)},
+      {"counts", countsJson(counts)}};
+  std::string text = "{\n";
+  for (const auto& [key, value] : head) text += "  \"" + std::string(key) + "\": " + value.dump() + ",\n";
+  text += "  \"samples\": [\n";
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Entry& e = samples[i];
+    Ordered j = {{"token", e.token}, {"x", e.x}, {"y", e.y}, {"timestamp", e.timestamp}, {"role", splitRoleName(e.role)}};
+    if (e.role == SplitRole::Dropped) j["dropped_from"] = splitRoleName(e.dropped_from);
+    text += "    " + j.dump() + (i + 1 < samples.size() ? ",\n" : "\n");
+  }
+  text += "  ]\n}\n";
+  writeFileAtomic(path, text);
+}
+
+SplitsFile SplitsFile::read(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::vector<std::uint8_t> bytes = readFileBytes(path);
+  Json doc;
+  try {
+    doc = Json::parse(bytes.begin(), bytes.end());
+  } catch (const Json::parse_error& e) {
+    std::string why = e.what();
+    const auto at = why.find(": ");
+    if (at != std::string::npos) why = why.substr(at + 2);
+    throw Error::at(file, "malformed JSON at byte " + std::to_string(e.byte) + ": " + why);
+  }
+  const Reader r(file);
+  if (!doc.is_object() || !doc.contains("format") || doc["format"] != kFormat)
+    r.fail("", "not an lcpr splits file (no \"format\": \"lcpr-splits\"); write one with `lcpr prepare`");
+  const std::int64_t version = r.integer(doc, "format_version");
+  if (version != kFormatVersion)
+    r.fail("", "format_version " + std::to_string(version) + " is not supported (this lcpr reads " +
+                   std::to_string(kFormatVersion) + ")");
+  SplitsFile out;
+  out.location = r.string(doc, "location");
+  out.dataroot = r.string(doc, "dataroot");
+  const Json& versions = r.field(doc, "versions", "");
+  if (!versions.is_array()) r.fail("", "field 'versions' must be an array of strings");
+  for (const Json& v : versions) {
+    if (!v.is_string()) r.fail("", "field 'versions' must be an array of strings");
+    out.versions.push_back(v.get<std::string>());
+  }
+  out.settings = readSettings(r, r.field(doc, "settings", ""));
+  out.counts = readCounts(r, r.field(doc, "counts", ""));
+  const Json& entries = r.field(doc, "samples", "");
+  if (!entries.is_array()) r.fail("", "field 'samples' must be an array");
+  std::unordered_set<std::string> seen;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    out.samples.push_back(readEntry(r, entries[i], i));
+    if (!seen.insert(out.samples.back().token).second)
+      r.fail("samples[" + std::to_string(i) + "]", "token " + out.samples.back().token + " appears twice");
+  }
+  if (countEntries(out.samples) != out.counts)
+    r.fail("counts", "disagree with the roles of the samples (the file was edited or is truncated)");
+  return out;
+}
+
+}  // namespace lcpr
