@@ -79,16 +79,6 @@ private:
   const char* end_ = nullptr;
 };
 
-// nlohmann's "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
-// without the bracketed id.
-std::string parseProblem(const nlohmann::detail::exception& ex) {
-  std::string what = ex.what();
-  const auto close = what.find("] ");
-  if (close != std::string::npos) what = what.substr(close + 2);
-  if (what.rfind("parse error ", 0) == 0) what = what.substr(12);
-  return what;
-}
-
 class TableSax {
 public:
   TableSax(std::string name, const JsonTableReader::RowCallback& on_row)
@@ -150,7 +140,7 @@ public:
     return true;
   }
   bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) {
-    throw Error::at(name_, "malformed JSON at byte " + std::to_string(position) + ": " + parseProblem(ex));
+    throw Error::at(name_, JsonTableReader::malformedJson(position, ex.what()));
   }
 
 private:
@@ -238,6 +228,21 @@ private:
 };
 
 }  // namespace
+
+std::string JsonTableReader::malformedJson(std::size_t position, const std::string& what) {
+  // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ...".
+  std::string where, why = what;
+  const auto close = why.find("] ");
+  if (close != std::string::npos) why = why.substr(close + 2);
+  if (why.rfind("parse error ", 0) == 0) why = why.substr(12);
+  if (why.rfind("at line ", 0) == 0) {
+    const auto colon = why.find(": ");
+    where = " (" + why.substr(3, colon - 3) + ")";
+    why = colon == std::string::npos ? "" : why.substr(colon + 2);
+  }
+  const std::size_t offset = position > 0 ? position - 1 : 0;
+  return "malformed JSON at byte offset " + std::to_string(offset) + where + ": " + why;
+}
 
 std::size_t JsonTableReader::forEachRow(const std::filesystem::path& path, const RowCallback& on_row,
                                         const std::string& display_name) {

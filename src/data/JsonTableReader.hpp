@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #include "data/JsonRow.hpp"
 
@@ -19,6 +20,10 @@ struct JsonTableReader {
   /// (e.g. "v1.0-trainval/sample_data.json"); empty: the path. Returns the number of rows.
   static std::size_t forEachRow(const std::filesystem::path& path, const RowCallback& on_row,
                                 const std::string& display_name = "");
+
+  /// "malformed JSON at byte offset N (line L, column C): <reason>" from nlohmann's position
+  /// (bytes read, the offending byte included) and its exception text.
+  static std::string malformedJson(std::size_t position, const std::string& what);
 };
 
 }  // namespace lcpr

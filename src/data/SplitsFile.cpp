@@ -7,6 +7,7 @@
 #include "core/Error.hpp"
 #include "core/SplitProtocol.hpp"
 #include "data/FileBytes.hpp"
+#include "data/JsonTableReader.hpp"
 
 namespace lcpr {
 namespace {
@@ -207,10 +208,7 @@ SplitsFile SplitsFile::read(const std::filesystem::path& path) {
   try {
     doc = Json::parse(bytes.begin(), bytes.end());
   } catch (const Json::parse_error& e) {
-    std::string why = e.what();
-    const auto at = why.find(": ");
-    if (at != std::string::npos) why = why.substr(at + 2);
-    throw Error::at(file, "malformed JSON at byte " + std::to_string(e.byte) + ": " + why);
+    throw Error::at(file, JsonTableReader::malformedJson(e.byte, e.what()));
   }
   const Reader r(file);
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != kFormat)
