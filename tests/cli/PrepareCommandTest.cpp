@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/NuScenesFixture.hpp"
+#include "support/TestEnv.hpp"
+
+namespace lcpr::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::int64_t kT0 = 1533000000000000;
+constexpr std::int64_t kDayUs = 86400000000LL;
+
+// As in tests/data/SplitsFileTest.cpp: boston-seaport 20 / 4 / 6 / 2 / 8 (v1.0-trainval, with the
+// real singapore-onenorth keyframe); v1.0-test adds one boston-seaport scene 50 m away.
+class PrepareCommand : public ::testing::Test {
+protected:
+  PrepareCommand() : fixture(dir / "nuscenes") {
+    std::vector<FixturePose> a, b, c;
+    for (int i = 0; i < 10; ++i) {
+      a.push_back({0.5 * i, 0.0, 0.0, kT0 + 500000LL * i});
+      b.push_back({0.5 * i, 0.3, 0.0, kT0 + 200 * kDayUs + 500000LL * i});
+    }
+    for (int i = 0; i < 3; ++i) c.push_back({50.0 + 2.0 * i, 0.0, 0.0, kT0 + 300 * kDayUs + 500000LL * i});
+    trainval = fixture.tables({{"scene-1", "boston-seaport", a}, {"scene-2", "boston-seaport", b}}, true);
+    test = fixture.tables({{"scene-3", "boston-seaport", c}}, false);
+    write();
+  }
+  void write() {
+    fixture.write("v1.0-trainval", trainval);
+    fixture.write("v1.0-test", test);
+  }
+  std::string out() const { return (dir / "splits.json").string(); }
+  CommandResult prepare(const std::string& location, const std::string& extra = "") {
+    return runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) + " --location " + location +
+                   " --out " + shellQuote(out()) + " " + extra);
+  }
+  // One line "lcpr: error: <file>: ...", exit code 1, nothing written.
+  void expectOneLineError(const CommandResult& r, const std::vector<std::string>& pieces) {
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    for (const auto& p : pieces) EXPECT_NE(r.output.find(p), std::string::npos) << "'" << p << "' not in: " << r.output;
+    EXPECT_FALSE(fs::exists(out()));
+  }
+  std::string table(const std::string& version, const std::string& name) const {
+    return (fixture.dataroot() / version / (name + ".json")).string();
+  }
+
+  TempDir dir;
+  NuScenesFixture fixture;
+  FixtureTables trainval, test;
+};
+
+TEST_F(PrepareCommand, WritesSplitsAndPrintsThePublishedTableForm) {
+  const CommandResult r = prepare("boston-seaport");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // scene-3 (v1.0-test): 3 samples 2 m apart, all database.
+  EXPECT_NE(r.output.find("read v1.0-trainval + v1.0-test"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("boston-seaport (trains): samples / database / train / val / test = 23 / 7 / 6 / 2 / 8; dropped 0"),
+            std::string::npos)
+      << r.output;
+  const auto doc = nlohmann::json::parse(readText(out()));
+  EXPECT_EQ(doc["format"], "lcpr-splits");
+  EXPECT_EQ(doc["location"], "boston-seaport");
+  EXPECT_EQ(doc["versions"], nlohmann::json({"v1.0-trainval", "v1.0-test"}));
+  EXPECT_EQ(doc["counts"]["val"], 2);
+  EXPECT_EQ(doc["settings"]["validation_seed"], 1);
+  ASSERT_EQ(doc["samples"].size(), 23u);
+  EXPECT_EQ(doc["samples"][0]["token"], NuScenesFixture::sampleToken("scene-1", 0));
+  EXPECT_EQ(doc["samples"][0]["role"], "database");
+  EXPECT_EQ(doc["samples"][22]["x"], 54.0);
+  EXPECT_EQ(doc["samples"][22]["timestamp"], kT0 + 300 * kDayUs + 1000000LL);
+  // The same run again writes the same file.
+  const std::string first = readText(out());
+  ASSERT_EQ(prepare("boston-seaport").exit_code, 0);
+  EXPECT_EQ(readText(out()), first);
+}
+
+TEST_F(PrepareCommand, TestOnlyLocationsAndOverrides) {
+  CommandResult r = prepare("singapore-onenorth");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("singapore-onenorth (test-only): samples / database / train / val / test = 1 / 1 / - / - / 0"),
+            std::string::npos)
+      << r.output;
+  r = prepare("boston-seaport", "--test-only");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("(test-only): samples / database / train / val / test = 23 / 7 / - / - / 16"), std::string::npos)
+      << r.output;
+  r = prepare("singapore-onenorth", "--trains");
+  EXPECT_NE(r.output.find("singapore-onenorth (trains)"), std::string::npos) << r.output;
+  r = prepare("boston-seaport", "--trains --test-only");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  r = prepare("boston-seaport", "--version v1.0-test");
+  EXPECT_NE(r.output.find("= 3 / 3 / 0 / 0 / 0"), std::string::npos) << r.output;
+  r = prepare("boston-seaport", "--version v1.0-test,v1.0-trainval --val-seed 5 --train-days 1000");
+  EXPECT_NE(r.output.find("read v1.0-test + v1.0-trainval"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("= 23 / 7 / 16 / 0 / 0"), std::string::npos) << r.output;
+}
+
+TEST_F(PrepareCommand, UnknownLocationListsTheKnownOnes) {
+  expectOneLineError(prepare("boston"), {fixture.dataroot().string(), "no samples at location 'boston'",
+                                         "singapore-onenorth, boston-seaport"});
+  expectOneLineError(runLcpr("prepare --dataroot /nonexistent/nuscenes --location x --out " + shellQuote(out())),
+                     {"/nonexistent/nuscenes", "not a folder"});
+}
+
+TEST_F(PrepareCommand, MissingTable) {
+  fs::remove(table("v1.0-test", "sample_data"));
+  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample_data"), "table file is missing"});
+}
+
+TEST_F(PrepareCommand, MalformedJson) {
+  // A closing bracket of an array in the middle of the file becomes a brace.
+  std::string text = readText(table("v1.0-trainval", "ego_pose"));
+  text[text.find("\n],", text.size() / 2) + 1] = '}';
+  writeText(table("v1.0-trainval", "ego_pose"), text);
+  expectOneLineError(prepare("boston-seaport"), {table("v1.0-trainval", "ego_pose"), "malformed JSON at byte offset"});
+}
+
+TEST_F(PrepareCommand, DanglingToken) {
+  test["sample_data"][5]["calibrated_sensor_token"] = std::string(32, '9');
+  write();
+  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample_data"), "row 5",
+                                                 "calibrated_sensor_token '" + std::string(32, '9') + "' is not in"});
+}
+
+TEST_F(PrepareCommand, BrokenChainAndMissingCamera) {
+  test.row("sample", NuScenesFixture::sampleToken("scene-3", 0))["next"] = std::string(32, '7');
+  write();
+  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample"), "next '" + std::string(32, '7') + "'"});
+  test = fixture.tables({{"scene-3", "boston-seaport", {{50, 0, 0, kT0}}}}, false);
+  test.tables["scene"][0]["nbr_samples"] = 1;
+  auto& rows = test["sample_data"];
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i]["token"] == NuScenesFixture::sampleDataToken("scene-3", 0, "CAM_FRONT")) rows.erase(i);
+  write();
+  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample_data"), "has no CAM_FRONT key frame"});
+}
+
+}  // namespace
+}  // namespace lcpr::test
