@@ -7,3 +7,8 @@ target_compile_options(bench_nuscenes_tables_gen PRIVATE ${LCPR_WARNINGS})
 add_executable(bench_nuscenes_load nuscenes_load.cpp)
 target_compile_options(bench_nuscenes_load PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_nuscenes_load PRIVATE lcpr_data)
+
+# Split protocol on a boston-seaport-sized location (BENCHMARKS.md "Split protocol").
+add_executable(bench_split_protocol split_protocol.cpp)
+target_compile_options(bench_split_protocol PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(bench_split_protocol PRIVATE lcpr_core benchmark::benchmark)

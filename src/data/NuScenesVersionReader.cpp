@@ -38,6 +38,17 @@ void insertUnique(Map& map, const std::string& token, typename Map::mapped_type 
   if (!map.emplace(token, std::move(value)).second) row.fail("token appears twice in the table");
 }
 
+void checkFile(const SampleRecord& rec, const SensorRecord& s) {
+  std::error_code ec;
+  if (!fs::is_regular_file(s.path, ec))
+    throw Error::at(s.path, "sensor file of sample " + rec.token + " (" + s.channel + ") is missing");
+}
+
+void checkFiles(const SampleRecord& rec) {
+  checkFile(rec, rec.lidar);
+  for (const SensorRecord& cam : rec.cameras) checkFile(rec, cam);
+}
+
 }  // namespace
 
 NuScenesVersionReader::NuScenesVersionReader(const NuScenesOptions& options, std::string version)
@@ -52,6 +63,8 @@ std::string NuScenesVersionReader::rowWhere(const char* name, std::size_t row, c
 }
 
 void NuScenesVersionReader::readInto(NuScenesDataset& out) {
+  out_ = &out;
+  base_ = out.samples.size();
   std::error_code ec;
   if (!fs::is_directory(folder_, ec)) throw Error::at(folder_.string(), "table folder is missing");
   readSensors();
@@ -142,7 +155,9 @@ void NuScenesVersionReader::walkScenes() {
       kept_.push_back(s);
     }
   }
-  frames_.resize(kept_.size());
+  // Records are filled in place, table by table: no second copy of the key frames.
+  out_->samples.resize(base_ + kept_.size());
+  has_pose_.assign(kept_.size(), 0);
 }
 
 // scene.first_sample_token along `next` (reference tools/gen_info.py get_location_sample_tokens).
@@ -196,27 +211,25 @@ void NuScenesVersionReader::readSampleData() {
     if (!row.boolean("is_key_frame") || cs->second.slot < 0) return;
     const std::int32_t kept = samples_[sample->second].kept;
     if (kept < 0) return;
-    KeyFrame& f = frames_[static_cast<std::size_t>(kept)][static_cast<std::size_t>(cs->second.slot)];
-    if (f.present)
+    SensorRecord& f = sensor(static_cast<std::size_t>(kept), static_cast<std::size_t>(cs->second.slot));
+    if (!f.sample_data_token.empty())
       row.fail("sample " + sample_token + " already has a " + cs->second.channel + " key frame (sample_data " +
-               f.token + ")");
-    f.present = true;
-    f.token = row.string("token");
-    f.filename = row.string("filename");
+               f.sample_data_token + ")");
+    f.channel = cs->second.channel;
+    f.sample_data_token = row.string("token");
+    f.path = (options_.dataroot / row.string("filename")).string();
     f.timestamp = row.integer("timestamp");
-    f.ego_pose_token = row.string("ego_pose_token");
     f.width = row.has("width") ? static_cast<int>(row.integer("width")) : 0;
     f.height = row.has("height") ? static_cast<int>(row.integer("height")) : 0;
-    f.calibration = &cs->second.sensor;
-    auto [head, fresh] = ego_refs_head_.try_emplace(f.ego_pose_token, -1);
-    (void)fresh;
+    f.calibration = cs->second.sensor;
+    auto head = ego_refs_head_.try_emplace(row.string("ego_pose_token"), -1).first;
     ego_refs_.push_back({static_cast<std::uint32_t>(kept), static_cast<std::uint32_t>(cs->second.slot), head->second});
     head->second = static_cast<std::int64_t>(ego_refs_.size() - 1);
   }, display("sample_data"));
 
   for (std::size_t k = 0; k < kept_.size(); ++k) {
     for (std::size_t slot = 0; slot < kSlots; ++slot) {
-      if (frames_[k][slot].present) continue;
+      if (!sensor(k, slot).sample_data_token.empty()) continue;
       const SampleRow& s = samples_[kept_[k]];
       throw Error(display("sample_data") + ": sample " + s.token + " (" + scenes_[static_cast<std::size_t>(s.scene)].name +
                   ") has no " + slotChannel(slot) + " key frame");
@@ -230,67 +243,53 @@ void NuScenesVersionReader::readEgoPoses() {
     if (head == ego_refs_head_.end()) return;
     const Pose pose = readPose(row);
     for (std::int64_t r = head->second; r >= 0; r = ego_refs_[static_cast<std::size_t>(r)].next) {
-      KeyFrame& f = frames_[ego_refs_[static_cast<std::size_t>(r)].kept][ego_refs_[static_cast<std::size_t>(r)].slot];
-      if (f.has_pose) row.fail("token appears twice in the table");
-      f.ego_pose = pose;
-      f.has_pose = true;
+      const EgoRef& ref = ego_refs_[static_cast<std::size_t>(r)];
+      const auto bit = static_cast<std::uint8_t>(1u << ref.slot);
+      if (has_pose_[ref.kept] & bit) row.fail("token appears twice in the table");
+      has_pose_[ref.kept] |= bit;
+      sensor(ref.kept, ref.slot).ego_pose = pose;
     }
   }, display("ego_pose"));
 
-  for (std::size_t k = 0; k < kept_.size(); ++k) {
-    for (std::size_t slot = 0; slot < kSlots; ++slot) {
-      const KeyFrame& f = frames_[k][slot];
-      if (f.has_pose) continue;
-      throw Error(display("sample_data") + ": sample_data " + f.token + " (sample " + samples_[kept_[k]].token + ", " +
-                  slotChannel(slot) + "): ego_pose_token '" + f.ego_pose_token + "' is not in " + display("ego_pose"));
+  // Every key frame kept has exactly one ego_pose_token; report the first that found no row.
+  for (const auto& [token, head] : ego_refs_head_) {
+    for (std::int64_t r = head; r >= 0; r = ego_refs_[static_cast<std::size_t>(r)].next) {
+      const EgoRef& ref = ego_refs_[static_cast<std::size_t>(r)];
+      if (has_pose_[ref.kept] & (1u << ref.slot)) continue;
+      throw Error(display("sample_data") + ": sample_data " + sensor(ref.kept, ref.slot).sample_data_token +
+                  " (sample " + samples_[kept_[ref.kept]].token + ", " + slotChannel(ref.slot) + "): ego_pose_token '" +
+                  token + "' is not in " + display("ego_pose"));
     }
   }
 }
 
-SensorRecord NuScenesVersionReader::sensorRecord(std::size_t kept, std::size_t slot) const {
-  const KeyFrame& f = frames_[kept][slot];
-  SensorRecord r;
-  r.channel = slotChannel(slot);
-  r.sample_data_token = f.token;
-  r.path = options_.dataroot / f.filename;
-  r.timestamp = f.timestamp;
-  r.ego_pose = f.ego_pose;
-  r.calibration = *f.calibration;
-  r.width = f.width;
-  r.height = f.height;
-  if (options_.require_files) {
-    std::error_code ec;
-    if (!fs::is_regular_file(r.path, ec))
-      throw Error::at(r.path.string(), "sensor file of sample " + samples_[kept_[kept]].token + " (" + r.channel +
-                                           ") is missing");
-  }
-  return r;
+SensorRecord& NuScenesVersionReader::sensor(std::size_t kept, std::size_t slot) {
+  SampleRecord& rec = out_->samples[base_ + kept];
+  return slot == 0 ? rec.lidar : rec.cameras[slot - 1];
 }
 
-void NuScenesVersionReader::assemble(NuScenesDataset& out) const {
+void NuScenesVersionReader::assemble(NuScenesDataset& out) {
+  std::unordered_map<std::string, std::int64_t>().swap(ego_refs_head_);
+  std::vector<EgoRef>().swap(ego_refs_);
   for (const SceneRow& scene : scenes_) {
     if (!scene.wanted) continue;
-    SceneRecord sr{scene.token, scene.name, scene.log_token, scene.logfile, scene.location, version_,
-                   out.samples.size(), scene.chain.size()};
+    out.scenes.push_back({scene.token, scene.name, scene.log_token, scene.logfile, scene.location, version_,
+                          base_ + static_cast<std::size_t>(samples_[scene.chain.front()].kept), scene.chain.size()});
     for (std::uint32_t s : scene.chain) {
       const SampleRow& row = samples_[s];
-      const auto k = static_cast<std::size_t>(row.kept);
-      SampleRecord rec;
+      SampleRecord& rec = out.samples[base_ + static_cast<std::size_t>(row.kept)];
       rec.token = row.token;
       rec.scene_token = scene.token;
       rec.scene_name = scene.name;
       rec.location = scene.location;
       rec.version = version_;
       rec.timestamp = row.timestamp;
-      rec.lidar = sensorRecord(k, 0);
-      for (std::size_t c = 0; c < kNumCameras; ++c) rec.cameras[c] = sensorRecord(k, 1 + c);
       rec.ego_pose = rec.lidar.ego_pose;
       rec.x = rec.ego_pose.translation[0];
       rec.y = rec.ego_pose.translation[1];
       rec.yaw = rec.ego_pose.yaw();
-      out.samples.push_back(std::move(rec));
+      if (options_.require_files) checkFiles(rec);
     }
-    out.scenes.push_back(std::move(sr));
   }
 }
 

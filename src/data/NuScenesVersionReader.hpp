@@ -10,6 +10,7 @@
 #include "data/CalibratedSensor.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "data/NuScenesOptions.hpp"
+#include "data/SampleRecord.hpp"
 
 namespace lcpr {
 
@@ -43,15 +44,6 @@ private:
     std::int32_t scene = -1;  ///< the scene whose chain reached it
     std::int32_t kept = -1;   ///< index among the kept samples of this version
   };
-  struct KeyFrame {
-    bool present = false;
-    bool has_pose = false;
-    std::string token, filename, ego_pose_token;
-    std::int64_t timestamp = 0;
-    int width = 0, height = 0;
-    const CalibratedSensor* calibration = nullptr;
-    Pose ego_pose;
-  };
   struct CalibRow {
     CalibratedSensor sensor;
     int slot = -1;  ///< sensor slot of its channel, -1 for channels not used (radars)
@@ -76,8 +68,8 @@ private:
   void walkScene(std::size_t scene_index);
   void readSampleData();
   void readEgoPoses();
-  void assemble(NuScenesDataset& out) const;
-  SensorRecord sensorRecord(std::size_t kept, std::size_t slot) const;
+  void assemble(NuScenesDataset& out);
+  SensorRecord& sensor(std::size_t kept, std::size_t slot);
 
   const NuScenesOptions& options_;
   std::string version_;
@@ -90,8 +82,10 @@ private:
   std::unordered_map<std::string, std::uint32_t> scene_index_;
   std::vector<SampleRow> samples_;
   std::unordered_map<std::string, std::uint32_t> sample_index_;
-  std::vector<std::uint32_t> kept_;                ///< sample row of each kept sample, in walk order
-  std::vector<std::array<KeyFrame, kSlots>> frames_;  ///< per kept sample
+  std::vector<std::uint32_t> kept_;     ///< sample row of each kept sample, in walk order
+  NuScenesDataset* out_ = nullptr;      ///< the kept samples are out_->samples[base_ + kept]
+  std::size_t base_ = 0;
+  std::vector<std::uint8_t> has_pose_;  ///< per kept sample: bit `slot` set once its ego pose is read
   std::unordered_map<std::string, std::int64_t> ego_refs_head_;
   std::vector<EgoRef> ego_refs_;
 };

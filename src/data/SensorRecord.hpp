@@ -1,6 +1,5 @@
 #pragma once
 #include <cstdint>
-#include <filesystem>
 #include <string>
 
 #include "core/Pose.hpp"
@@ -12,7 +11,9 @@ namespace lcpr {
 struct SensorRecord {
   std::string channel;            ///< "LIDAR_TOP" or one of kCameraChannels
   std::string sample_data_token;  ///< sample_data token
-  std::filesystem::path path;     ///< dataroot / sample_data.filename (the .pcd.bin or .jpg)
+  /// dataroot / sample_data.filename: the .pcd.bin or .jpg. A string, not a std::filesystem::path,
+  /// which would keep a heap list of its components (7 paths x 34k samples for v1.0-trainval).
+  std::string path;
   std::int64_t timestamp = 0;     ///< this sensor's capture time, microseconds since the epoch
   Pose ego_pose;                  ///< ego pose at `timestamp`, global frame (its ego_pose row)
   CalibratedSensor calibration;   ///< sensor -> ego transform, camera intrinsics

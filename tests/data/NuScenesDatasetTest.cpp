@@ -87,10 +87,10 @@ TEST(NuScenesRealKeyframe, LoadsTheOneSampleDataroot) {
     const SensorRecord& cam = s.cameras[c];
     EXPECT_EQ(cam.channel, kCameraChannels[c]);
     EXPECT_TRUE(fs::is_regular_file(cam.path)) << cam.path;
-    EXPECT_NE(cam.path.filename().string().find("__" + cam.channel + "__"), std::string::npos) << cam.path;
-    EXPECT_NE(cam.path.string().find("/samples/" + cam.channel + "/"), std::string::npos) << cam.path;
+    EXPECT_NE(fs::path(cam.path).filename().string().find("__" + cam.channel + "__"), std::string::npos) << cam.path;
+    EXPECT_NE(cam.path.find("/samples/" + cam.channel + "/"), std::string::npos) << cam.path;
     // The file name carries the capture time.
-    EXPECT_NE(cam.path.filename().string().find(std::to_string(cam.timestamp)), std::string::npos) << cam.path;
+    EXPECT_NE(fs::path(cam.path).filename().string().find(std::to_string(cam.timestamp)), std::string::npos) << cam.path;
     EXPECT_TRUE(cam.calibration.has_intrinsic);
     EXPECT_EQ(cam.width, 1600);
     EXPECT_EQ(cam.height, 900);
@@ -139,13 +139,13 @@ TEST_F(NuScenesDatasetTest, TwoVersionsLoadSceneBySceneAlongNext) {
         EXPECT_DOUBLE_EQ(s.y, p.y);
         EXPECT_NEAR(s.yaw, p.yaw, 1e-12);
         EXPECT_EQ(s.lidar.sample_data_token, NuScenesFixture::sampleDataToken(sc.name, i, "LIDAR_TOP"));
-        EXPECT_EQ(s.lidar.path, dir.path() / NuScenesFixture::keyFrameFile(sc.name, i, "LIDAR_TOP"));
+        EXPECT_EQ(s.lidar.path, (dir.path() / NuScenesFixture::keyFrameFile(sc.name, i, "LIDAR_TOP")).string());
         for (std::size_t c = 0; c < kNumCameras; ++c) {
           const std::string ch(kCameraChannels[c]);
           const SensorRecord& cam = s.cameras[c];
           EXPECT_EQ(cam.channel, ch);
           EXPECT_EQ(cam.sample_data_token, NuScenesFixture::sampleDataToken(sc.name, i, ch));
-          EXPECT_EQ(cam.path, dir.path() / NuScenesFixture::keyFrameFile(sc.name, i, ch));
+          EXPECT_EQ(cam.path, (dir.path() / NuScenesFixture::keyFrameFile(sc.name, i, ch)).string());
           EXPECT_EQ(cam.timestamp, p.timestamp + NuScenesFixture::channelOffset(1 + c));
           EXPECT_NEAR(cam.ego_pose.translation[0], p.x + 0.001 * (1 + c), 1e-9);
           EXPECT_TRUE(cam.calibration.has_intrinsic);
@@ -256,7 +256,9 @@ TEST_F(NuScenesDatasetTest, NonFiniteNumber) {
   test::writeText(dir.path() / "v1.0-test/ego_pose.json", text);
   NuScenesOptions o;
   o.dataroot = dir.path();
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose")});
+  // JSON has no infinity; nlohmann rejects the overflowing literal.
+  test::expectError([&] { NuScenesDataset::load(o); },
+                    {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset", "number overflow parsing '1e999'"});
 }
 
 TEST_F(NuScenesDatasetTest, CameraWithoutIntrinsics) {
