@@ -16,9 +16,12 @@ int main(int argc, char** argv) {
   lcpr::NuScenesOptions options;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--dataroot") options.dataroot = argv[i + 1];
-    else if (a == "--version") options.versions.push_back(argv[i + 1]);
-    else if (a == "--location") options.locations.push_back(argv[i + 1]);
+    if (a == "--dataroot")
+      options.dataroot = argv[i + 1];
+    else if (a == "--version")
+      options.versions.push_back(argv[i + 1]);
+    else if (a == "--location")
+      options.locations.push_back(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: bench_nuscenes_load --dataroot DIR [--version V ...] [--location L]\n");
       return 2;
@@ -32,10 +35,12 @@ int main(int argc, char** argv) {
     getrusage(RUSAGE_SELF, &ru);
     std::uintmax_t bytes = 0;
     for (const auto& v : d.versions)
-      for (const char* t : {"sample_data.json", "ego_pose.json"}) bytes += std::filesystem::file_size(options.dataroot / v / t);
-    std::printf("loaded %zu scenes, %zu samples in %.2f s; sample_data.json + ego_pose.json = %.0f MB (%.0f MB/s); "
-                "peak RSS %.0f MB\n",
-                d.scenes.size(), d.samples.size(), s, bytes / 1e6, bytes / 1e6 / s, ru.ru_maxrss / 1024.0);
+      for (const char* t : {"sample_data.json", "ego_pose.json"})
+        bytes += std::filesystem::file_size(options.dataroot / v / t);
+    std::printf(
+        "loaded %zu scenes, %zu samples in %.2f s; sample_data.json + ego_pose.json = %.0f MB (%.0f MB/s); "
+        "peak RSS %.0f MB\n",
+        d.scenes.size(), d.samples.size(), s, bytes / 1e6, bytes / 1e6 / s, ru.ru_maxrss / 1024.0);
   } catch (const lcpr::Error& e) {
     std::fprintf(stderr, "bench_nuscenes_load: %s\n", e.what());
     return 1;

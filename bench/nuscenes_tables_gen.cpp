@@ -44,7 +44,7 @@ const std::array<const char*, 4> kLocations = {"boston-seaport", "singapore-onen
                                                "singapore-hollandvillage"};
 
 class Writer {
-public:
+ public:
   explicit Writer(const fs::path& path) : f_(std::fopen(path.c_str(), "wb")), path_(path) {
     if (!f_) throw std::runtime_error("cannot write " + path.string());
     buf_ = "[\n";
@@ -52,10 +52,24 @@ public:
   ~Writer() {
     if (f_) std::fclose(f_);
   }
-  void beginRow() { buf_ += rows_++ ? ",\n{\n" : "{\n"; first_ = true; }
-  void str(const char* k, const std::string& v) { key(k); buf_ += '"'; buf_ += v; buf_ += '"'; }
-  void integer(const char* k, std::int64_t v) { key(k); buf_ += std::to_string(v); }
-  void boolean(const char* k, bool v) { key(k); buf_ += v ? "true" : "false"; }
+  void beginRow() {
+    buf_ += rows_++ ? ",\n{\n" : "{\n";
+    first_ = true;
+  }
+  void str(const char* k, const std::string& v) {
+    key(k);
+    buf_ += '"';
+    buf_ += v;
+    buf_ += '"';
+  }
+  void integer(const char* k, std::int64_t v) {
+    key(k);
+    buf_ += std::to_string(v);
+  }
+  void boolean(const char* k, bool v) {
+    key(k);
+    buf_ += v ? "true" : "false";
+  }
   void numbers(const char* k, const double* v, int n) {
     key(k);
     buf_ += "[\n";
@@ -67,7 +81,10 @@ public:
     }
     buf_ += "]";
   }
-  void raw(const char* k, const char* v) { key(k); buf_ += v; }
+  void raw(const char* k, const char* v) {
+    key(k);
+    buf_ += v;
+  }
   void endRow() {
     buf_ += "\n}";
     if (buf_.size() > (1 << 20)) flush();
@@ -80,7 +97,7 @@ public:
     f_ = nullptr;
   }
 
-private:
+ private:
   void key(const char* k) {
     if (!first_) buf_ += ",\n";
     first_ = false;
@@ -89,7 +106,8 @@ private:
     buf_ += "\": ";
   }
   void flush() {
-    if (std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size()) throw std::runtime_error("write failed: " + path_.string());
+    if (std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size())
+      throw std::runtime_error("write failed: " + path_.string());
     buf_.clear();
   }
   std::FILE* f_;
@@ -100,7 +118,7 @@ private:
 };
 
 class Tokens {
-public:
+ public:
   explicit Tokens(std::uint64_t seed) : rng_(seed) {}
   std::string next() {
     static const char* hex = "0123456789abcdef";
@@ -114,7 +132,7 @@ public:
   }
   std::mt19937_64& rng() { return rng_; }
 
-private:
+ private:
   std::mt19937_64 rng_;
 };
 
@@ -129,13 +147,19 @@ Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--out") o.out = argv[i + 1];
-    else if (a == "--scenes") o.scenes = std::atoi(argv[i + 1]);
-    else if (a == "--version") o.version = argv[i + 1];
-    else if (a == "--seed") o.seed = std::strtoull(argv[i + 1], nullptr, 10);
-    else throw std::runtime_error("unknown option " + a);
+    if (a == "--out")
+      o.out = argv[i + 1];
+    else if (a == "--scenes")
+      o.scenes = std::atoi(argv[i + 1]);
+    else if (a == "--version")
+      o.version = argv[i + 1];
+    else if (a == "--seed")
+      o.seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else
+      throw std::runtime_error("unknown option " + a);
   }
-  if (o.out.empty() || o.scenes <= 0) throw std::runtime_error("usage: --out DIR [--scenes N] [--version V] [--seed S]");
+  if (o.out.empty() || o.scenes <= 0)
+    throw std::runtime_error("usage: --out DIR [--scenes N] [--version V] [--seed S]");
   return o;
 }
 
@@ -147,9 +171,15 @@ struct Generator {
   std::array<std::string, 12> sensor_tokens;
 
   explicit Generator(const Options& o)
-      : opt(o), dir(o.out / o.version), sensor(dir / "sensor.json"), calib(dir / "calibrated_sensor.json"),
-        log(dir / "log.json"), scene(dir / "scene.json"), sample(dir / "sample.json"),
-        sample_data(dir / "sample_data.json"), ego(dir / "ego_pose.json") {}
+      : opt(o),
+        dir(o.out / o.version),
+        sensor(dir / "sensor.json"),
+        calib(dir / "calibrated_sensor.json"),
+        log(dir / "log.json"),
+        scene(dir / "scene.json"),
+        sample(dir / "sample.json"),
+        sample_data(dir / "sample_data.json"),
+        ego(dir / "ego_pose.json") {}
 
   void run() {
     for (std::size_t s = 0; s < kSensors.size(); ++s) {
@@ -166,7 +196,8 @@ struct Generator {
       const std::string log_token = tok.next();
       const char* location = l % 9 < 5 ? kLocations[0] : kLocations[1 + l % 3];  // ~55 % boston-seaport
       char logfile[64];
-      std::snprintf(logfile, sizeof logfile, "n%03d-2018-%02d-%02d-11-22-45+0800", 8 + l % 8, 5 + l % 5, 1 + l % 28);
+      std::snprintf(logfile, sizeof logfile, "n%03d-2018-%02d-%02d-11-22-45+0800", 8 + l % 8, 5 + l % 5,
+                    1 + l % 28);
       log.beginRow();
       log.str("token", log_token);
       log.str("logfile", logfile);
@@ -195,7 +226,9 @@ struct Generator {
       calib.numbers("translation", tr, 3);
       calib.numbers("rotation", q, 4);
       if (std::string(kSensors[s].modality) == "camera") {
-        calib.raw("camera_intrinsic", "[\n[\n1266.417203046554,\n0.0,\n816.2670197447984\n],\n[\n0.0,\n1266.417203046554,\n491.50706579294757\n],\n[\n0.0,\n0.0,\n1.0\n]\n]");
+        calib.raw("camera_intrinsic",
+                  "[\n[\n1266.417203046554,\n0.0,\n816.2670197447984\n],\n[\n0.0,\n1266.417203046554,\n491."
+                  "50706579294757\n],\n[\n0.0,\n0.0,\n1.0\n]\n]");
       } else {
         calib.raw("camera_intrinsic", "[]");
       }
@@ -217,7 +250,8 @@ struct Generator {
     scene.str("description", "Generated scene, night, rain, parked cars, peds crossing");
     scene.endRow();
 
-    double x = 300 + std::fmod(index * 37.0, 2000.0), y = 600 + std::fmod(index * 53.0, 1200.0), yaw = index * 0.7;
+    double x = 300 + std::fmod(index * 37.0, 2000.0), y = 600 + std::fmod(index * 53.0, 1200.0),
+           yaw = index * 0.7;
     const std::int64_t t0 = t;
     for (int i = 0; i < n_samples; ++i) {
       sample.beginRow();
@@ -231,7 +265,8 @@ struct Generator {
     // Each sensor's sample_data chain over the scene: key frames at the sample times, sweeps between.
     for (std::size_t s = 0; s < kSensors.size(); ++s) {
       const double period = 1e6 / kSensors[s].hz;
-      std::vector<std::pair<std::int64_t, int>> frames;  // timestamp, sample index if key frame else -(nearest+1)
+      std::vector<std::pair<std::int64_t, int>>
+          frames;  // timestamp, sample index if key frame else -(nearest+1)
       for (int i = 0; i < n_samples; ++i) {
         const std::int64_t tk = t0 + i * 500000 + static_cast<std::int64_t>(s) * 7000;
         frames.push_back({tk, i});
@@ -260,11 +295,13 @@ struct Generator {
   }
 
   void writeSampleData(const std::vector<std::string>& tokens, std::size_t f, const std::string& sample_token,
-                       const std::string& cs, std::int64_t ts, bool key, const Sensor& sensor, const char* logfile) {
+                       const std::string& cs, std::int64_t ts, bool key, const Sensor& sensor,
+                       const char* logfile) {
     const bool cam = std::string(sensor.modality) == "camera";
     char file[200];
-    std::snprintf(file, sizeof file, "%s/%s/%s__%s__%" PRId64 ".%s", key ? "samples" : "sweeps", sensor.channel, logfile,
-                  sensor.channel, ts, cam ? "jpg" : (std::string(sensor.modality) == "lidar" ? "pcd.bin" : "pcd"));
+    std::snprintf(file, sizeof file, "%s/%s/%s__%s__%" PRId64 ".%s", key ? "samples" : "sweeps",
+                  sensor.channel, logfile, sensor.channel, ts,
+                  cam ? "jpg" : (std::string(sensor.modality) == "lidar" ? "pcd.bin" : "pcd"));
     sample_data.beginRow();
     sample_data.str("token", tokens[f]);
     sample_data.str("sample_token", sample_token);

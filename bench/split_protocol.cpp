@@ -29,13 +29,15 @@ std::vector<lcpr::SplitSample> city(std::size_t n) {
       x = 100.0 * static_cast<double>(rng() % 25);
       y = 100.0 * static_cast<double>(rng() % 16);
     }
-    if (std::fmod(x, 100.0) < 1e-9 && std::fmod(y, 100.0) < 1e-9 && rng() % 3 == 0) dir = static_cast<int>(rng() % 4);
+    if (std::fmod(x, 100.0) < 1e-9 && std::fmod(y, 100.0) < 1e-9 && rng() % 3 == 0)
+      dir = static_cast<int>(rng() % 4);
     x = std::fmin(2400.0, std::fmax(0.0, x + 4.0 * dx[dir]));
     y = std::fmin(1500.0, std::fmax(0.0, y + 4.0 * dy[dir]));
     char tok[33];
     std::snprintf(tok, sizeof tok, "%032zx", i * 2654435761u);
     s.push_back({tok, x + noise(rng), y + noise(rng),
-                 kT0 + static_cast<std::int64_t>(i / 40) * 40000000000LL + static_cast<std::int64_t>(i % 40) * 500000});
+                 kT0 + static_cast<std::int64_t>(i / 40) * 40000000000LL +
+                     static_cast<std::int64_t>(i % 40) * 500000});
   }
   return s;
 }

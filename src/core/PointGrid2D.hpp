@@ -9,7 +9,7 @@ namespace lcpr {
 /// A uniform hash grid over 2-D points (metres) for radius queries in O(1) per query on average,
 /// instead of the O(n) nearest-neighbour fit per sample the reference protocol performs.
 class PointGrid2D {
-public:
+ public:
   /// `cell_size` > 0, in metres; queries up to about this radius touch 3 x 3 cells.
   explicit PointGrid2D(double cell_size);
 
@@ -23,7 +23,7 @@ public:
 
   std::size_t size() const { return count_; }
 
-private:
+ private:
   struct Entry {
     double x, y;
     std::uint32_t id;

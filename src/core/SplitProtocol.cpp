@@ -36,7 +36,9 @@ void checkSamples(const std::vector<SplitSample>& samples) {
 }
 
 // The reference keeps positions in numpy float32 arrays.
-double positionAsUsed(double v, bool f32) { return f32 ? static_cast<double>(static_cast<float>(v)) : v; }
+double positionAsUsed(double v, bool f32) {
+  return f32 ? static_cast<double>(static_cast<float>(v)) : v;
+}
 
 // Day of each sample since the earliest one. Reference: timestamps in a float32 array, the
 // difference and the division by 86400e6 in float32 (86400e6 is exact in float32).
@@ -75,17 +77,26 @@ void assignQueries(const std::vector<SplitSample>& samples, const std::vector<do
   tokens.reserve(later.size());
   for (std::size_t i : later) tokens.push_back(samples[i].token);
   for (std::size_t i : later) roles[i] = SplitRole::Test;
-  for (std::size_t k : SplitProtocol::selectValidation(tokens, settings.validation_fraction, settings.validation_seed))
+  for (std::size_t k :
+       SplitProtocol::selectValidation(tokens, settings.validation_fraction, settings.validation_seed))
     roles[later[k]] = SplitRole::Validation;
 }
 
 void collect(SplitResult& r) {
   for (std::size_t i = 0; i < r.roles.size(); ++i) {
     switch (r.roles[i]) {
-      case SplitRole::Database: r.database.push_back(i); break;
-      case SplitRole::Train: r.train.push_back(i); break;
-      case SplitRole::Validation: r.validation.push_back(i); break;
-      case SplitRole::Test: r.test.push_back(i); break;
+      case SplitRole::Database:
+        r.database.push_back(i);
+        break;
+      case SplitRole::Train:
+        r.train.push_back(i);
+        break;
+      case SplitRole::Validation:
+        r.validation.push_back(i);
+        break;
+      case SplitRole::Test:
+        r.test.push_back(i);
+        break;
       case SplitRole::Dropped:
         r.dropped.push_back(i);
         if (r.query_role[i] == SplitRole::Train) ++r.counts.dropped_train;
@@ -104,8 +115,8 @@ void collect(SplitResult& r) {
 
 }  // namespace
 
-std::vector<std::size_t> SplitProtocol::selectDatabase(const std::vector<double>& x, const std::vector<double>& y,
-                                                       double spacing_m) {
+std::vector<std::size_t> SplitProtocol::selectDatabase(const std::vector<double>& x,
+                                                       const std::vector<double>& y, double spacing_m) {
   PointGrid2D grid(spacing_m);
   std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -117,8 +128,8 @@ std::vector<std::size_t> SplitProtocol::selectDatabase(const std::vector<double>
   return kept;
 }
 
-std::vector<std::size_t> SplitProtocol::selectValidation(const std::vector<std::string>& tokens, double fraction,
-                                                         std::uint64_t seed) {
+std::vector<std::size_t> SplitProtocol::selectValidation(const std::vector<std::string>& tokens,
+                                                         double fraction, std::uint64_t seed) {
   const auto n_val = static_cast<std::size_t>(std::floor(static_cast<double>(tokens.size()) * fraction));
   std::vector<std::size_t> order(tokens.size());
   std::vector<std::uint64_t> keys(tokens.size());

@@ -9,13 +9,20 @@ namespace {
 
 const char* kindName(JsonRow::Kind k) {
   switch (k) {
-    case JsonRow::Kind::Null: return "null";
-    case JsonRow::Kind::Bool: return "a boolean";
-    case JsonRow::Kind::Integer: return "an integer";
-    case JsonRow::Kind::Float: return "a number";
-    case JsonRow::Kind::String: return "a string";
-    case JsonRow::Kind::Array: return "an array";
-    case JsonRow::Kind::Object: return "an object";
+    case JsonRow::Kind::Null:
+      return "null";
+    case JsonRow::Kind::Bool:
+      return "a boolean";
+    case JsonRow::Kind::Integer:
+      return "an integer";
+    case JsonRow::Kind::Float:
+      return "a number";
+    case JsonRow::Kind::String:
+      return "a string";
+    case JsonRow::Kind::Array:
+      return "an array";
+    case JsonRow::Kind::Object:
+      return "an object";
   }
   return "?";
 }
@@ -29,7 +36,9 @@ std::string JsonRow::where() const {
   return w;
 }
 
-void JsonRow::fail(const std::string& problem) const { throw Error(where() + ": " + problem); }
+void JsonRow::fail(const std::string& problem) const {
+  throw Error(where() + ": " + problem);
+}
 
 JsonRow::Field& JsonRow::addField(const std::string& key) {
   if (count_ == fields_.size()) fields_.emplace_back();
@@ -59,11 +68,17 @@ const JsonRow::Field& JsonRow::require(std::string_view key, Kind kind, const ch
   return *f;
 }
 
-const std::string& JsonRow::string(std::string_view key) const { return require(key, Kind::String, "a string").text; }
+const std::string& JsonRow::string(std::string_view key) const {
+  return require(key, Kind::String, "a string").text;
+}
 
-std::int64_t JsonRow::integer(std::string_view key) const { return require(key, Kind::Integer, "an integer").integer; }
+std::int64_t JsonRow::integer(std::string_view key) const {
+  return require(key, Kind::Integer, "an integer").integer;
+}
 
-bool JsonRow::boolean(std::string_view key) const { return require(key, Kind::Bool, "a boolean").boolean; }
+bool JsonRow::boolean(std::string_view key) const {
+  return require(key, Kind::Bool, "a boolean").boolean;
+}
 
 const JsonRow::Field& JsonRow::flatNumbers(std::string_view key, std::size_t n) const {
   const Field& f = require(key, Kind::Array, "an array");

@@ -12,20 +12,20 @@ namespace lcpr {
 /// (translation, rotation, camera_intrinsic). The typed getters throw lcpr::Error naming the
 /// file, the row, its token and the field.
 class JsonRow {
-public:
+ public:
   enum class Kind { Null, Bool, Integer, Float, String, Array, Object };
 
   struct Field {
     std::string key;
     Kind kind = Kind::Null;
     bool boolean = false;
-    std::int64_t integer = 0;   ///< Kind::Integer (values above 2^63 - 1 are Kind::Float)
-    double number = 0.0;        ///< Kind::Float, and Kind::Integer converted
-    std::string text;           ///< Kind::String
+    std::int64_t integer = 0;     ///< Kind::Integer (values above 2^63 - 1 are Kind::Float)
+    double number = 0.0;          ///< Kind::Float, and Kind::Integer converted
+    std::string text;             ///< Kind::String
     std::vector<double> numbers;  ///< Kind::Array: every number, flattened in order
-    int outer = 0;              ///< Kind::Array: number of elements
-    int inner = -1;             ///< Kind::Array of arrays: their common length; -2 if ragged; -1 if flat
-    bool numeric = true;        ///< Kind::Array: every leaf is a number, depth <= 2
+    int outer = 0;                ///< Kind::Array: number of elements
+    int inner = -1;               ///< Kind::Array of arrays: their common length; -2 if ragged; -1 if flat
+    bool numeric = true;          ///< Kind::Array: every leaf is a number, depth <= 2
   };
 
   JsonRow(std::string source, std::size_t index) : source_(std::move(source)), index_(index) {}
@@ -62,7 +62,7 @@ public:
     index_ = index;
   }
 
-private:
+ private:
   const Field* find(std::string_view key) const;
   const Field& require(std::string_view key, Kind kind, const char* what) const;
   const Field& flatNumbers(std::string_view key, std::size_t n) const;

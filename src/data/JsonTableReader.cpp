@@ -20,12 +20,13 @@ using Json = nlohmann::json;
 // per byte and its istream adapter a virtual call per byte; an iterator over our own buffer
 // keeps the parser's inner loop to a compare and an increment.
 class ChunkedFile {
-public:
+ public:
   ChunkedFile(const std::filesystem::path& path, std::string name) : name_(std::move(name)), buf_(1 << 20) {
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) {
       const int e = errno;
-      throw Error::at(name_, e == ENOENT ? "table file is missing" : std::string("cannot open: ") + std::strerror(e));
+      throw Error::at(
+          name_, e == ENOENT ? "table file is missing" : std::string("cannot open: ") + std::strerror(e));
     }
   }
   ~ChunkedFile() { ::close(fd_); }
@@ -42,7 +43,7 @@ public:
   }
   const char* data() const { return buf_.data(); }
 
-private:
+ private:
   std::string name_;
   std::vector<char> buf_;
   int fd_ = -1;
@@ -50,7 +51,7 @@ private:
 
 // An input iterator over ChunkedFile; the default-constructed one is the end.
 class ChunkIterator {
-public:
+ public:
   using iterator_category = std::input_iterator_tag;
   using value_type = char;
   using difference_type = std::ptrdiff_t;
@@ -68,7 +69,7 @@ public:
   bool operator==(const ChunkIterator& o) const { return p_ == o.p_; }
   bool operator!=(const ChunkIterator& o) const { return p_ != o.p_; }
 
-private:
+ private:
   void refill() {
     const std::size_t n = file_->fill();
     p_ = n ? file_->data() : nullptr;
@@ -80,7 +81,7 @@ private:
 };
 
 class TableSax {
-public:
+ public:
   TableSax(std::string name, const JsonTableReader::RowCallback& on_row)
       : name_(std::move(name)), on_row_(on_row), row_(name_, 0) {}
 
@@ -143,7 +144,7 @@ public:
     throw Error::at(name_, JsonTableReader::malformedJson(position, ex.what()));
   }
 
-private:
+ private:
   bool integer(std::int64_t v) {
     if (inArray()) return leafNumber(static_cast<double>(v));
     if (JsonRow::Field* f = scalarField(JsonRow::Kind::Integer)) {
@@ -251,6 +252,15 @@ std::size_t JsonTableReader::forEachRow(const std::filesystem::path& path, const
   TableSax sax(name, on_row);
   Json::sax_parse(ChunkIterator(&file), ChunkIterator(), &sax, Json::input_format_t::json, true, false);
   if (!sax.finished()) throw Error::at(name, "the table must be a JSON array of rows");
+  return sax.rows();
+}
+
+std::size_t JsonTableReader::forEachRow(const std::uint8_t* data, std::size_t size, const RowCallback& on_row,
+                                        const std::string& display_name) {
+  TableSax sax(display_name, on_row);
+  const char* begin = reinterpret_cast<const char*>(data);
+  Json::sax_parse(begin, begin + size, &sax, Json::input_format_t::json, true, false);
+  if (!sax.finished()) throw Error::at(display_name, "the table must be a JSON array of rows");
   return sax.rows();
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -20,6 +21,10 @@ struct JsonTableReader {
   /// (e.g. "v1.0-trainval/sample_data.json"); empty: the path. Returns the number of rows.
   static std::size_t forEachRow(const std::filesystem::path& path, const RowCallback& on_row,
                                 const std::string& display_name = "");
+
+  /// The same over bytes in memory; `display_name` names them in errors.
+  static std::size_t forEachRow(const std::uint8_t* data, std::size_t size, const RowCallback& on_row,
+                                const std::string& display_name);
 
   /// "malformed JSON at byte offset N (line L, column C): <reason>" from nlohmann's position
   /// (bytes read, the offending byte included) and its exception text.

@@ -27,11 +27,13 @@ void checkUniqueSamples(const NuScenesDataset& d) {
 
 std::vector<std::string> NuScenesDataset::detectVersions(const fs::path& dataroot) {
   std::error_code ec;
-  if (!fs::is_directory(dataroot, ec)) throw Error::at(dataroot.string(), "nuScenes dataroot is not a folder");
+  if (!fs::is_directory(dataroot, ec))
+    throw Error::at(dataroot.string(), "nuScenes dataroot is not a folder");
   std::vector<std::string> found;
   for (const auto& entry : fs::directory_iterator(dataroot, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("v1.0-", 0) == 0 && fs::is_regular_file(entry.path() / "sample.json", ec)) found.push_back(name);
+    if (name.rfind("v1.0-", 0) == 0 && fs::is_regular_file(entry.path() / "sample.json", ec))
+      found.push_back(name);
   }
   std::sort(found.begin(), found.end());
   std::vector<std::string> main;
@@ -39,7 +41,8 @@ std::vector<std::string> NuScenesDataset::detectVersions(const fs::path& dataroo
     if (std::find(found.begin(), found.end(), v) != found.end()) main.emplace_back(v);
   if (!main.empty()) return main;
   if (found.empty())
-    throw Error::at(dataroot.string(), "no nuScenes table folder (v1.0-*/ with a sample.json) in the dataroot");
+    throw Error::at(dataroot.string(),
+                    "no nuScenes table folder (v1.0-*/ with a sample.json) in the dataroot");
   return found;
 }
 
@@ -53,6 +56,13 @@ NuScenesDataset NuScenesDataset::load(const NuScenesOptions& options) {
   }
   checkUniqueSamples(d);
   return d;
+}
+
+std::unordered_map<std::string, std::size_t> NuScenesDataset::indexByToken() const {
+  std::unordered_map<std::string, std::size_t> index;
+  index.reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) index.emplace(samples[i].token, i);
+  return index;
 }
 
 std::vector<std::string> NuScenesDataset::locations() const {

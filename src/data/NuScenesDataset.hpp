@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "data/NuScenesOptions.hpp"
@@ -42,6 +43,9 @@ struct NuScenesDataset {
 
   /// The distinct locations of the kept scenes, in order of first appearance.
   std::vector<std::string> locations() const;
+
+  /// sample token -> index in `samples` (e.g. to join a SplitsFile's entries with their records).
+  std::unordered_map<std::string, std::size_t> indexByToken() const;
 };
 
 }  // namespace lcpr

@@ -54,12 +54,21 @@ void checkFiles(const SampleRecord& rec) {
 NuScenesVersionReader::NuScenesVersionReader(const NuScenesOptions& options, std::string version)
     : options_(options), version_(std::move(version)), folder_(options.dataroot / version_) {}
 
-fs::path NuScenesVersionReader::table(const char* name) const { return folder_ / (std::string(name) + ".json"); }
+fs::path NuScenesVersionReader::table(const char* name) const {
+  return folder_ / (std::string(name) + ".json");
+}
 
-std::string NuScenesVersionReader::display(const char* name) const { return table(name).string(); }
+std::string NuScenesVersionReader::display(const char* name) const {
+  return table(name).string();
+}
 
-std::string NuScenesVersionReader::rowWhere(const char* name, std::size_t row, const std::string& token) const {
+std::string NuScenesVersionReader::rowWhere(const char* name, std::size_t row,
+                                            const std::string& token) const {
   return display(name) + ": row " + std::to_string(row) + " (token " + token + ")";
+}
+
+void NuScenesVersionReader::forEach(const char* name, const JsonTableReader::RowCallback& on_row) const {
+  JsonTableReader::forEachRow(table(name), on_row);
 }
 
 void NuScenesVersionReader::readInto(NuScenesDataset& out) {
@@ -79,13 +88,13 @@ void NuScenesVersionReader::readInto(NuScenesDataset& out) {
 }
 
 void NuScenesVersionReader::readSensors() {
-  JsonTableReader::forEachRow(table("sensor"), [&](const JsonRow& row) {
+  forEach("sensor", [&](const JsonRow& row) {
     insertUnique(sensors_, row.string("token"), {row.string("channel"), row.string("modality")}, row);
-  }, display("sensor"));
+  });
 }
 
 void NuScenesVersionReader::readCalibratedSensors() {
-  JsonTableReader::forEachRow(table("calibrated_sensor"), [&](const JsonRow& row) {
+  forEach("calibrated_sensor", [&](const JsonRow& row) {
     CalibRow c;
     c.sensor.token = row.string("token");
     c.sensor.sensor_token = row.string("sensor_token");
@@ -101,17 +110,17 @@ void NuScenesVersionReader::readCalibratedSensors() {
     std::copy(k.begin(), k.end(), c.sensor.intrinsic.begin());
     const std::string token = c.sensor.token;
     insertUnique(calibs_, token, std::move(c), row);
-  }, display("calibrated_sensor"));
+  });
 }
 
 void NuScenesVersionReader::readLogs() {
-  JsonTableReader::forEachRow(table("log"), [&](const JsonRow& row) {
+  forEach("log", [&](const JsonRow& row) {
     insertUnique(logs_, row.string("token"), {row.string("logfile"), row.string("location")}, row);
-  }, display("log"));
+  });
 }
 
 void NuScenesVersionReader::readScenes() {
-  JsonTableReader::forEachRow(table("scene"), [&](const JsonRow& row) {
+  forEach("scene", [&](const JsonRow& row) {
     SceneRow s;
     s.token = row.string("token");
     s.name = row.string("name");
@@ -128,11 +137,11 @@ void NuScenesVersionReader::readScenes() {
     s.wanted = want.empty() || std::find(want.begin(), want.end(), s.location) != want.end();
     insertUnique(scene_index_, s.token, static_cast<std::uint32_t>(scenes_.size()), row);
     scenes_.push_back(std::move(s));
-  }, display("scene"));
+  });
 }
 
 void NuScenesVersionReader::readSamples() {
-  JsonTableReader::forEachRow(table("sample"), [&](const JsonRow& row) {
+  forEach("sample", [&](const JsonRow& row) {
     SampleRow s;
     s.token = row.string("token");
     s.timestamp = row.integer("timestamp");
@@ -143,7 +152,7 @@ void NuScenesVersionReader::readSamples() {
       row.fail("scene_token '" + s.scene_token + "' is not in " + display("scene"));
     insertUnique(sample_index_, s.token, static_cast<std::uint32_t>(samples_.size()), row);
     samples_.push_back(std::move(s));
-  }, display("sample"));
+  });
 }
 
 void NuScenesVersionReader::walkScenes() {
@@ -173,8 +182,8 @@ void NuScenesVersionReader::walkScene(std::size_t scene_index) {
     SampleRow& s = samples_[it->second];
     const std::string swhere = rowWhere("sample", s.row, s.token);
     if (s.scene == static_cast<std::int32_t>(scene_index))
-      throw Error(where + ": the next chain of " + scene.name + " loops back to sample " + s.token + " after " +
-                  std::to_string(count) + " samples");
+      throw Error(where + ": the next chain of " + scene.name + " loops back to sample " + s.token +
+                  " after " + std::to_string(count) + " samples");
     if (s.scene >= 0)
       throw Error(swhere + ": on the next chains of both " + scenes_[static_cast<std::size_t>(s.scene)].name +
                   " and " + scene.name);
@@ -188,8 +197,8 @@ void NuScenesVersionReader::walkScene(std::size_t scene_index) {
     if (s.next.empty()) break;
     it = sample_index_.find(s.next);
     if (it == sample_index_.end())
-      throw Error(swhere + ": next '" + s.next + "' is not in " + display("sample") + " (the chain of " + scene.name +
-                  " breaks)");
+      throw Error(swhere + ": next '" + s.next + "' is not in " + display("sample") + " (the chain of " +
+                  scene.name + " breaks)");
   }
   if (samples_[last].token != scene.last)
     throw Error(where + ": the next chain of " + scene.name + " ends at sample " + samples_[last].token +
@@ -200,10 +209,11 @@ void NuScenesVersionReader::walkScene(std::size_t scene_index) {
 }
 
 void NuScenesVersionReader::readSampleData() {
-  JsonTableReader::forEachRow(table("sample_data"), [&](const JsonRow& row) {
+  forEach("sample_data", [&](const JsonRow& row) {
     const std::string& sample_token = row.string("sample_token");
     const auto sample = sample_index_.find(sample_token);
-    if (sample == sample_index_.end()) row.fail("sample_token '" + sample_token + "' is not in " + display("sample"));
+    if (sample == sample_index_.end())
+      row.fail("sample_token '" + sample_token + "' is not in " + display("sample"));
     const std::string& cs_token = row.string("calibrated_sensor_token");
     const auto cs = calibs_.find(cs_token);
     if (cs == calibs_.end())
@@ -213,8 +223,8 @@ void NuScenesVersionReader::readSampleData() {
     if (kept < 0) return;
     SensorRecord& f = sensor(static_cast<std::size_t>(kept), static_cast<std::size_t>(cs->second.slot));
     if (!f.sample_data_token.empty())
-      row.fail("sample " + sample_token + " already has a " + cs->second.channel + " key frame (sample_data " +
-               f.sample_data_token + ")");
+      row.fail("sample " + sample_token + " already has a " + cs->second.channel +
+               " key frame (sample_data " + f.sample_data_token + ")");
     f.channel = cs->second.channel;
     f.sample_data_token = row.string("token");
     f.path = (options_.dataroot / row.string("filename")).string();
@@ -223,22 +233,24 @@ void NuScenesVersionReader::readSampleData() {
     f.height = row.has("height") ? static_cast<int>(row.integer("height")) : 0;
     f.calibration = cs->second.sensor;
     auto head = ego_refs_head_.try_emplace(row.string("ego_pose_token"), -1).first;
-    ego_refs_.push_back({static_cast<std::uint32_t>(kept), static_cast<std::uint32_t>(cs->second.slot), head->second});
+    ego_refs_.push_back(
+        {static_cast<std::uint32_t>(kept), static_cast<std::uint32_t>(cs->second.slot), head->second});
     head->second = static_cast<std::int64_t>(ego_refs_.size() - 1);
-  }, display("sample_data"));
+  });
 
   for (std::size_t k = 0; k < kept_.size(); ++k) {
     for (std::size_t slot = 0; slot < kSlots; ++slot) {
       if (!sensor(k, slot).sample_data_token.empty()) continue;
       const SampleRow& s = samples_[kept_[k]];
-      throw Error(display("sample_data") + ": sample " + s.token + " (" + scenes_[static_cast<std::size_t>(s.scene)].name +
-                  ") has no " + slotChannel(slot) + " key frame");
+      throw Error(display("sample_data") + ": sample " + s.token + " (" +
+                  scenes_[static_cast<std::size_t>(s.scene)].name + ") has no " + slotChannel(slot) +
+                  " key frame");
     }
   }
 }
 
 void NuScenesVersionReader::readEgoPoses() {
-  JsonTableReader::forEachRow(table("ego_pose"), [&](const JsonRow& row) {
+  forEach("ego_pose", [&](const JsonRow& row) {
     const auto head = ego_refs_head_.find(row.string("token"));
     if (head == ego_refs_head_.end()) return;
     const Pose pose = readPose(row);
@@ -249,7 +261,7 @@ void NuScenesVersionReader::readEgoPoses() {
       has_pose_[ref.kept] |= bit;
       sensor(ref.kept, ref.slot).ego_pose = pose;
     }
-  }, display("ego_pose"));
+  });
 
   // Every key frame kept has exactly one ego_pose_token; report the first that found no row.
   for (const auto& [token, head] : ego_refs_head_) {
@@ -257,8 +269,8 @@ void NuScenesVersionReader::readEgoPoses() {
       const EgoRef& ref = ego_refs_[static_cast<std::size_t>(r)];
       if (has_pose_[ref.kept] & (1u << ref.slot)) continue;
       throw Error(display("sample_data") + ": sample_data " + sensor(ref.kept, ref.slot).sample_data_token +
-                  " (sample " + samples_[kept_[ref.kept]].token + ", " + slotChannel(ref.slot) + "): ego_pose_token '" +
-                  token + "' is not in " + display("ego_pose"));
+                  " (sample " + samples_[kept_[ref.kept]].token + ", " + slotChannel(ref.slot) +
+                  "): ego_pose_token '" + token + "' is not in " + display("ego_pose"));
     }
   }
 }
@@ -274,7 +286,8 @@ void NuScenesVersionReader::assemble(NuScenesDataset& out) {
   for (const SceneRow& scene : scenes_) {
     if (!scene.wanted) continue;
     out.scenes.push_back({scene.token, scene.name, scene.log_token, scene.logfile, scene.location, version_,
-                          base_ + static_cast<std::size_t>(samples_[scene.chain.front()].kept), scene.chain.size()});
+                          base_ + static_cast<std::size_t>(samples_[scene.chain.front()].kept),
+                          scene.chain.size()});
     for (std::uint32_t s : scene.chain) {
       const SampleRow& row = samples_[s];
       SampleRecord& rec = out.samples[base_ + static_cast<std::size_t>(row.kept)];

@@ -8,6 +8,7 @@
 
 #include "core/CameraOrder.hpp"
 #include "data/CalibratedSensor.hpp"
+#include "data/JsonTableReader.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "data/NuScenesOptions.hpp"
 #include "data/SampleRecord.hpp"
@@ -19,7 +20,7 @@ namespace lcpr {
 /// sample), the `next` chains, then sample_data streamed keeping only the wanted key frames, then
 /// ego_pose streamed keeping only the poses those key frames reference.
 class NuScenesVersionReader {
-public:
+ public:
   /// Sensor slots of a sample: 0 = LIDAR_TOP, 1 + i = kCameraChannels[i].
   static constexpr std::size_t kSlots = 1 + kNumCameras;
 
@@ -28,7 +29,7 @@ public:
   /// Reads the version and appends its kept scenes and samples to `out`.
   void readInto(NuScenesDataset& out);
 
-private:
+ private:
   struct SceneRow {
     std::string token, name, log_token, first, last;
     std::int64_t nbr_samples = 0;
@@ -59,6 +60,7 @@ private:
   std::string display(const char* name) const;
   std::string rowWhere(const char* table, std::size_t row, const std::string& token) const;
 
+  void forEach(const char* name, const JsonTableReader::RowCallback& on_row) const;
   void readSensors();
   void readCalibratedSensors();
   void readLogs();
@@ -75,15 +77,16 @@ private:
   std::string version_;
   std::filesystem::path folder_;
 
-  std::unordered_map<std::string, std::pair<std::string, std::string>> sensors_;  ///< token -> channel, modality
+  std::unordered_map<std::string, std::pair<std::string, std::string>>
+      sensors_;  ///< token -> channel, modality
   std::unordered_map<std::string, CalibRow> calibs_;
   std::unordered_map<std::string, std::pair<std::string, std::string>> logs_;  ///< token -> logfile, location
   std::vector<SceneRow> scenes_;
   std::unordered_map<std::string, std::uint32_t> scene_index_;
   std::vector<SampleRow> samples_;
   std::unordered_map<std::string, std::uint32_t> sample_index_;
-  std::vector<std::uint32_t> kept_;     ///< sample row of each kept sample, in walk order
-  NuScenesDataset* out_ = nullptr;      ///< the kept samples are out_->samples[base_ + kept]
+  std::vector<std::uint32_t> kept_;  ///< sample row of each kept sample, in walk order
+  NuScenesDataset* out_ = nullptr;   ///< the kept samples are out_->samples[base_ + kept]
   std::size_t base_ = 0;
   std::vector<std::uint8_t> has_pose_;  ///< per kept sample: bit `slot` set once its ego pose is read
   std::unordered_map<std::string, std::int64_t> ego_refs_head_;

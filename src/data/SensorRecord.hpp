@@ -14,11 +14,11 @@ struct SensorRecord {
   /// dataroot / sample_data.filename: the .pcd.bin or .jpg. A string, not a std::filesystem::path,
   /// which would keep a heap list of its components (7 paths x 34k samples for v1.0-trainval).
   std::string path;
-  std::int64_t timestamp = 0;     ///< this sensor's capture time, microseconds since the epoch
-  Pose ego_pose;                  ///< ego pose at `timestamp`, global frame (its ego_pose row)
-  CalibratedSensor calibration;   ///< sensor -> ego transform, camera intrinsics
-  int width = 0;                  ///< image width in pixels (0 for the lidar)
-  int height = 0;                 ///< image height in pixels (0 for the lidar)
+  std::int64_t timestamp = 0;    ///< this sensor's capture time, microseconds since the epoch
+  Pose ego_pose;                 ///< ego pose at `timestamp`, global frame (its ego_pose row)
+  CalibratedSensor calibration;  ///< sensor -> ego transform, camera intrinsics
+  int width = 0;                 ///< image width in pixels (0 for the lidar)
+  int height = 0;                ///< image height in pixels (0 for the lidar)
 };
 
 }  // namespace lcpr

@@ -16,22 +16,33 @@ using Json = nlohmann::json;
 constexpr const char* kFormat = "lcpr-splits";
 
 nlohmann::ordered_json settingsJson(const SplitSettings& s) {
-  return {{"database_spacing_m", s.database_spacing_m}, {"positive_radius_m", s.positive_radius_m},
-          {"train_days", s.train_days},                 {"validation_fraction", s.validation_fraction},
-          {"validation_seed", s.validation_seed},       {"location_trains", s.location_trains},
-          {"reference_float32", s.reference_float32},   {"validation_rule", "floor(n * validation_fraction) smallest "
-                                                                            "splitMix64(fnv1a64(token) ^ splitMix64(seed))"}};
+  return {{"database_spacing_m", s.database_spacing_m},
+          {"positive_radius_m", s.positive_radius_m},
+          {"train_days", s.train_days},
+          {"validation_fraction", s.validation_fraction},
+          {"validation_seed", s.validation_seed},
+          {"location_trains", s.location_trains},
+          {"reference_float32", s.reference_float32},
+          {"validation_rule",
+           "floor(n * validation_fraction) smallest "
+           "splitMix64(fnv1a64(token) ^ splitMix64(seed))"}};
 }
 
 nlohmann::ordered_json countsJson(const SplitCounts& c) {
-  return {{"samples", c.samples},       {"database", c.database},           {"train", c.train},
-          {"val", c.validation},        {"test", c.test},                   {"dropped", c.dropped},
-          {"dropped_train", c.dropped_train}, {"dropped_val", c.dropped_validation}, {"dropped_test", c.dropped_test}};
+  return {{"samples", c.samples},
+          {"database", c.database},
+          {"train", c.train},
+          {"val", c.validation},
+          {"test", c.test},
+          {"dropped", c.dropped},
+          {"dropped_train", c.dropped_train},
+          {"dropped_val", c.dropped_validation},
+          {"dropped_test", c.dropped_test}};
 }
 
 // Typed access to a JSON object's fields with errors naming the file and the place.
 class Reader {
-public:
+ public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
   [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
@@ -75,11 +86,13 @@ public:
   SplitRole role(const Json& obj, const char* key, const std::string& where) const {
     const std::string name = string(obj, key, where);
     const auto r = splitRoleFromName(name);
-    if (!r) fail(where, std::string("field '") + key + "' is '" + name + "', not database, train, val, test or dropped");
+    if (!r)
+      fail(where,
+           std::string("field '") + key + "' is '" + name + "', not database, train, val, test or dropped");
     return *r;
   }
 
-private:
+ private:
   std::string file_;
 };
 
@@ -132,10 +145,18 @@ SplitCounts countEntries(const std::vector<SplitsFile::Entry>& entries) {
   c.samples = entries.size();
   for (const auto& e : entries) {
     switch (e.role) {
-      case SplitRole::Database: ++c.database; break;
-      case SplitRole::Train: ++c.train; break;
-      case SplitRole::Validation: ++c.validation; break;
-      case SplitRole::Test: ++c.test; break;
+      case SplitRole::Database:
+        ++c.database;
+        break;
+      case SplitRole::Train:
+        ++c.train;
+        break;
+      case SplitRole::Validation:
+        ++c.validation;
+        break;
+      case SplitRole::Test:
+        ++c.test;
+        break;
       case SplitRole::Dropped:
         ++c.dropped;
         if (e.dropped_from == SplitRole::Train) ++c.dropped_train;
@@ -149,7 +170,8 @@ SplitCounts countEntries(const std::vector<SplitsFile::Entry>& entries) {
 
 }  // namespace
 
-SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& location, const SplitSettings& settings) {
+SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& location,
+                            const SplitSettings& settings) {
   SplitsFile out;
   out.location = location;
   out.dataroot = dataset.dataroot.string();
@@ -161,8 +183,8 @@ SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& l
   if (input.empty()) {
     std::string known;
     for (const std::string& l : dataset.locations()) known += (known.empty() ? "" : ", ") + l;
-    throw Error::at(dataset.dataroot.string(), "no samples at location '" + location + "' (locations: " +
-                                                   (known.empty() ? "none" : known) + ")");
+    throw Error::at(dataset.dataroot.string(), "no samples at location '" + location +
+                                                   "' (locations: " + (known.empty() ? "none" : known) + ")");
   }
   const SplitResult r = SplitProtocol::run(input, settings);
   out.counts = r.counts;
@@ -185,15 +207,20 @@ void SplitsFile::write(const std::filesystem::path& path) const {
   // One field per line and one sample per line: readable, and diffable between runs.
   using Ordered = nlohmann::ordered_json;
   const std::vector<std::pair<const char*, Ordered>> head = {
-      {"format", kFormat},         {"format_version", kFormatVersion}, {"location", location},
-      {"dataroot", dataroot},      {"versions", versions},            {"settings", settingsJson(settings)},
+      {"format", kFormat},           {"format_version", kFormatVersion},
+      {"location", location},        {"dataroot", dataroot},
+      {"versions", versions},        {"settings", settingsJson(settings)},
       {"counts", countsJson(counts)}};
   std::string text = "{\n";
   for (const auto& [key, value] : head) text += "  \"" + std::string(key) + "\": " + value.dump() + ",\n";
   text += "  \"samples\": [\n";
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Entry& e = samples[i];
-    Ordered j = {{"token", e.token}, {"x", e.x}, {"y", e.y}, {"timestamp", e.timestamp}, {"role", splitRoleName(e.role)}};
+    Ordered j = {{"token", e.token},
+                 {"x", e.x},
+                 {"y", e.y},
+                 {"timestamp", e.timestamp},
+                 {"role", splitRoleName(e.role)}};
     if (e.role == SplitRole::Dropped) j["dropped_from"] = splitRoleName(e.dropped_from);
     text += "    " + j.dump() + (i + 1 < samples.size() ? ",\n" : "\n");
   }

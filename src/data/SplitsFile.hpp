@@ -39,7 +39,8 @@ struct SplitsFile {
 
   /// Runs SplitProtocol on the samples of `location` in `dataset` (in its order). Throws
   /// lcpr::Error naming the dataroot and the locations present if there is none at `location`.
-  static SplitsFile make(const NuScenesDataset& dataset, const std::string& location, const SplitSettings& settings);
+  static SplitsFile make(const NuScenesDataset& dataset, const std::string& location,
+                         const SplitSettings& settings);
 
   /// Indices into `samples` of the entries with `role`, in order.
   std::vector<std::size_t> indicesOf(SplitRole role) const;

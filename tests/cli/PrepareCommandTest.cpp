@@ -16,7 +16,7 @@ constexpr std::int64_t kDayUs = 86400000000LL;
 // As in tests/data/SplitsFileTest.cpp: boston-seaport 20 / 4 / 6 / 2 / 8 (v1.0-trainval, with the
 // real singapore-onenorth keyframe); v1.0-test adds one boston-seaport scene 50 m away.
 class PrepareCommand : public ::testing::Test {
-protected:
+ protected:
   PrepareCommand() : fixture(dir / "nuscenes") {
     std::vector<FixturePose> a, b, c;
     for (int i = 0; i < 10; ++i) {
@@ -34,15 +34,16 @@ protected:
   }
   std::string out() const { return (dir / "splits.json").string(); }
   CommandResult prepare(const std::string& location, const std::string& extra = "") {
-    return runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) + " --location " + location +
-                   " --out " + shellQuote(out()) + " " + extra);
+    return runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) + " --location " +
+                   location + " --out " + shellQuote(out()) + " " + extra);
   }
   // One line "lcpr: error: <file>: ...", exit code 1, nothing written.
   void expectOneLineError(const CommandResult& r, const std::vector<std::string>& pieces) {
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-    for (const auto& p : pieces) EXPECT_NE(r.output.find(p), std::string::npos) << "'" << p << "' not in: " << r.output;
+    for (const auto& p : pieces)
+      EXPECT_NE(r.output.find(p), std::string::npos) << "'" << p << "' not in: " << r.output;
     EXPECT_FALSE(fs::exists(out()));
   }
   std::string table(const std::string& version, const std::string& name) const {
@@ -59,8 +60,10 @@ TEST_F(PrepareCommand, WritesSplitsAndPrintsThePublishedTableForm) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // scene-3 (v1.0-test): 3 samples 2 m apart, all database.
   EXPECT_NE(r.output.find("read v1.0-trainval + v1.0-test"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("boston-seaport (trains): samples / database / train / val / test = 23 / 7 / 6 / 2 / 8; dropped 0"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find(
+          "boston-seaport (trains): samples / database / train / val / test = 23 / 7 / 6 / 2 / 8; dropped 0"),
+      std::string::npos)
       << r.output;
   const auto doc = nlohmann::json::parse(readText(out()));
   EXPECT_EQ(doc["format"], "lcpr-splits");
@@ -82,12 +85,15 @@ TEST_F(PrepareCommand, WritesSplitsAndPrintsThePublishedTableForm) {
 TEST_F(PrepareCommand, TestOnlyLocationsAndOverrides) {
   CommandResult r = prepare("singapore-onenorth");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("singapore-onenorth (test-only): samples / database / train / val / test = 1 / 1 / - / - / 0"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find(
+          "singapore-onenorth (test-only): samples / database / train / val / test = 1 / 1 / - / - / 0"),
+      std::string::npos)
       << r.output;
   r = prepare("boston-seaport", "--test-only");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("(test-only): samples / database / train / val / test = 23 / 7 / - / - / 16"), std::string::npos)
+  EXPECT_NE(r.output.find("(test-only): samples / database / train / val / test = 23 / 7 / - / - / 16"),
+            std::string::npos)
       << r.output;
   r = prepare("singapore-onenorth", "--trains");
   EXPECT_NE(r.output.find("singapore-onenorth (trains)"), std::string::npos) << r.output;
@@ -103,8 +109,9 @@ TEST_F(PrepareCommand, TestOnlyLocationsAndOverrides) {
 TEST_F(PrepareCommand, UnknownLocationListsTheKnownOnes) {
   expectOneLineError(prepare("boston"), {fixture.dataroot().string(), "no samples at location 'boston'",
                                          "singapore-onenorth, boston-seaport"});
-  expectOneLineError(runLcpr("prepare --dataroot /nonexistent/nuscenes --location x --out " + shellQuote(out())),
-                     {"/nonexistent/nuscenes", "not a folder"});
+  expectOneLineError(
+      runLcpr("prepare --dataroot /nonexistent/nuscenes --location x --out " + shellQuote(out())),
+      {"/nonexistent/nuscenes", "not a folder"});
 }
 
 TEST_F(PrepareCommand, MissingTable) {
@@ -117,27 +124,31 @@ TEST_F(PrepareCommand, MalformedJson) {
   std::string text = readText(table("v1.0-trainval", "ego_pose"));
   text[text.find("\n],", text.size() / 2) + 1] = '}';
   writeText(table("v1.0-trainval", "ego_pose"), text);
-  expectOneLineError(prepare("boston-seaport"), {table("v1.0-trainval", "ego_pose"), "malformed JSON at byte offset"});
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-trainval", "ego_pose"), "malformed JSON at byte offset"});
 }
 
 TEST_F(PrepareCommand, DanglingToken) {
   test["sample_data"][5]["calibrated_sensor_token"] = std::string(32, '9');
   write();
-  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample_data"), "row 5",
-                                                 "calibrated_sensor_token '" + std::string(32, '9') + "' is not in"});
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-test", "sample_data"), "row 5",
+                      "calibrated_sensor_token '" + std::string(32, '9') + "' is not in"});
 }
 
 TEST_F(PrepareCommand, BrokenChainAndMissingCamera) {
   test.row("sample", NuScenesFixture::sampleToken("scene-3", 0))["next"] = std::string(32, '7');
   write();
-  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample"), "next '" + std::string(32, '7') + "'"});
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-test", "sample"), "next '" + std::string(32, '7') + "'"});
   test = fixture.tables({{"scene-3", "boston-seaport", {{50, 0, 0, kT0}}}}, false);
   test.tables["scene"][0]["nbr_samples"] = 1;
   auto& rows = test["sample_data"];
   for (std::size_t i = 0; i < rows.size(); ++i)
     if (rows[i]["token"] == NuScenesFixture::sampleDataToken("scene-3", 0, "CAM_FRONT")) rows.erase(i);
   write();
-  expectOneLineError(prepare("boston-seaport"), {table("v1.0-test", "sample_data"), "has no CAM_FRONT key frame"});
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-test", "sample_data"), "has no CAM_FRONT key frame"});
 }
 
 }  // namespace

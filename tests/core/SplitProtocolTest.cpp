@@ -25,7 +25,9 @@ std::string token(std::size_t i) {
   return buf;
 }
 
-SplitSample at(std::size_t i, double x, double y, std::int64_t t = kT0) { return {token(i), x, y, t}; }
+SplitSample at(std::size_t i, double x, double y, std::int64_t t = kT0) {
+  return {token(i), x, y, t};
+}
 
 SplitSettings exact() {
   SplitSettings s;
@@ -82,7 +84,8 @@ TEST(SplitProtocol, Day105Boundary) {
                                              static_cast<std::int64_t>(105 * kDay) + 1,
                                              static_cast<std::int64_t>(200 * kDay)};
   std::vector<SplitSample> s = {at(0, 0.0, 0.0, kT0)};
-  for (std::size_t k = 0; k < offsets.size(); ++k) s.push_back(at(1 + k, 0.1 * static_cast<double>(k), 0.0, kT0 + offsets[k]));
+  for (std::size_t k = 0; k < offsets.size(); ++k)
+    s.push_back(at(1 + k, 0.1 * static_cast<double>(k), 0.0, kT0 + offsets[k]));
   const SplitResult r = SplitProtocol::run(s, exact());
   EXPECT_EQ(r.database, std::vector<std::size_t>{0});
   EXPECT_EQ(r.train, (std::vector<std::size_t>{1, 2, 3}));
@@ -100,7 +103,8 @@ TEST(SplitProtocol, ValidationIsFloorOfAQuarterOfTheLaterQueries) {
   for (std::size_t n : {0u, 1u, 3u, 4u, 7u, 40u, 401u}) {
     std::vector<SplitSample> s = {at(0, 0.0, 0.0, kT0)};
     for (std::size_t k = 0; k < n; ++k)
-      s.push_back(at(1 + k, 0.5, 0.5, kT0 + static_cast<std::int64_t>(106 * kDay) + static_cast<std::int64_t>(k)));
+      s.push_back(
+          at(1 + k, 0.5, 0.5, kT0 + static_cast<std::int64_t>(106 * kDay) + static_cast<std::int64_t>(k)));
     const SplitResult r = SplitProtocol::run(s, SplitSettings{});
     EXPECT_EQ(r.counts.validation, n / 4) << n;
     EXPECT_EQ(r.counts.test, n - n / 4) << n;
@@ -146,7 +150,8 @@ TEST(SplitProtocol, WithTheReferenceSettingsNoQueryIsEverDropped) {
 
 TEST(SplitProtocol, TestOnlyLocation) {
   std::vector<SplitSample> s;
-  for (std::size_t i = 0; i <= 20; ++i) s.push_back(at(i, 0.5 * static_cast<double>(i), 0.0, kT0 + static_cast<std::int64_t>(i * 10 * kDay)));
+  for (std::size_t i = 0; i <= 20; ++i)
+    s.push_back(at(i, 0.5 * static_cast<double>(i), 0.0, kT0 + static_cast<std::int64_t>(i * 10 * kDay)));
   SplitSettings settings;
   settings.location_trains = false;
   const SplitResult r = SplitProtocol::run(s, settings);
@@ -166,7 +171,9 @@ std::vector<SplitSample> clusteredQueries(std::size_t n, std::uint64_t seed) {
   std::uniform_real_distribution<double> pos(-0.6, 0.6);
   std::vector<SplitSample> s = {at(0, 0.0, 0.0, kT0)};
   for (std::size_t k = 1; k <= n; ++k)
-    s.push_back(at(k, pos(rng), pos(rng), kT0 + static_cast<std::int64_t>((k % 2 ? 50 : 150) * kDay) + static_cast<std::int64_t>(k)));
+    s.push_back(
+        at(k, pos(rng), pos(rng),
+           kT0 + static_cast<std::int64_t>((k % 2 ? 50 : 150) * kDay) + static_cast<std::int64_t>(k)));
   return s;
 }
 
@@ -182,7 +189,8 @@ TEST(SplitProtocol, IdenticalAcrossRunsAndIndependentOfQueryOrder) {
   std::shuffle(shuffled.begin() + 1, shuffled.end(), std::mt19937_64(5));
   const SplitResult c = SplitProtocol::run(shuffled, SplitSettings{});
   for (std::size_t i = 0; i < shuffled.size(); ++i) {
-    const auto orig = std::find_if(s.begin(), s.end(), [&](const SplitSample& x) { return x.token == shuffled[i].token; });
+    const auto orig =
+        std::find_if(s.begin(), s.end(), [&](const SplitSample& x) { return x.token == shuffled[i].token; });
     EXPECT_EQ(c.roles[i], a.roles[static_cast<std::size_t>(orig - s.begin())]) << shuffled[i].token;
   }
   // Another seed draws another validation set of the same size.
@@ -245,7 +253,8 @@ print(" ".join(str(i) for i in chosen))
                                  {(dir / "tokens.txt").string(), "1"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::string expect;
-  for (std::size_t i : SplitProtocol::selectValidation(tokens, 0.25, 1)) expect += (expect.empty() ? "" : " ") + std::to_string(i);
+  for (std::size_t i : SplitProtocol::selectValidation(tokens, 0.25, 1))
+    expect += (expect.empty() ? "" : " ") + std::to_string(i);
   EXPECT_EQ(r.output, expect + "\n");
 }
 
@@ -290,7 +299,8 @@ TEST(SplitProtocol, GridDatabaseEqualsBruteForce) {
   std::vector<std::size_t> brute;
   for (std::size_t i = 0; i < x.size(); ++i) {
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t k : brute) best = std::min(best, std::sqrt((x[k] - x[i]) * (x[k] - x[i]) + (y[k] - y[i]) * (y[k] - y[i])));
+    for (std::size_t k : brute)
+      best = std::min(best, std::sqrt((x[k] - x[i]) * (x[k] - x[i]) + (y[k] - y[i]) * (y[k] - y[i])));
     if (best > 1.0) brute.push_back(i);
   }
   EXPECT_EQ(SplitProtocol::selectDatabase(x, y, 1.0), brute);
@@ -312,7 +322,8 @@ TEST(SplitProtocol, GridDatabaseEqualsBruteForce) {
 TEST(SplitProtocol, BadInputIsAnError) {
   std::vector<SplitSample> s = {at(0, 0, 0), at(1, 1, 1)};
   s[1].token = s[0].token;
-  test::expectError([&] { SplitProtocol::run(s, SplitSettings{}); }, {"token " + s[0].token, "appears twice"});
+  test::expectError([&] { SplitProtocol::run(s, SplitSettings{}); },
+                    {"token " + s[0].token, "appears twice"});
   s[1] = at(1, std::nan(""), 0);
   test::expectError([&] { SplitProtocol::run(s, SplitSettings{}); }, {"split sample 1", "not finite"});
   s[1] = at(1, 1, 1);
@@ -333,7 +344,8 @@ TEST(SplitCounts, SummaryInThePublishedTableForm) {
   c.train = 8407;
   c.validation = 1002;
   c.test = 3008;
-  EXPECT_EQ(c.summary(true), "samples / database / train / val / test = 22103 / 9686 / 8407 / 1002 / 3008; dropped 0");
+  EXPECT_EQ(c.summary(true),
+            "samples / database / train / val / test = 22103 / 9686 / 8407 / 1002 / 3008; dropped 0");
   SplitCounts son;
   son.samples = 8104;
   son.database = 4796;
@@ -341,7 +353,8 @@ TEST(SplitCounts, SummaryInThePublishedTableForm) {
   son.dropped = 2;
   son.dropped_test = 2;
   EXPECT_EQ(son.summary(false),
-            "samples / database / train / val / test = 8104 / 4796 / - / - / 3308; dropped 2 (train 0, val 0, test 2)");
+            "samples / database / train / val / test = 8104 / 4796 / - / - / 3308; dropped 2 (train 0, val "
+            "0, test 2)");
 }
 
 }  // namespace

@@ -26,12 +26,14 @@ std::vector<FixturePose> line(double x0, double y0, double step, int n, std::int
 
 // v1.0-trainval: the real scene-0061 + scene-9001 (boston-seaport, 5) + scene-9002 (singapore-onenorth, 3);
 // v1.0-test: scene-9101 (boston-seaport, 4).
-const std::vector<FixtureScene> kTrainval = {{"scene-9001", "boston-seaport", line(100, 200, 2, 5, kT0)},
-                                             {"scene-9002", "singapore-onenorth", line(400, 1100, 3, 3, kT0 + 4000000000LL)}};
-const std::vector<FixtureScene> kTest = {{"scene-9101", "boston-seaport", line(100, 201, 2.5, 4, kT0 + 86400000000LL * 120)}};
+const std::vector<FixtureScene> kTrainval = {
+    {"scene-9001", "boston-seaport", line(100, 200, 2, 5, kT0)},
+    {"scene-9002", "singapore-onenorth", line(400, 1100, 3, 3, kT0 + 4000000000LL)}};
+const std::vector<FixtureScene> kTest = {
+    {"scene-9101", "boston-seaport", line(100, 201, 2.5, 4, kT0 + 86400000000LL * 120)}};
 
 class NuScenesDatasetTest : public ::testing::Test {
-protected:
+ protected:
   NuScenesDatasetTest() : fixture(dir.path()) {
     trainval = fixture.tables(kTrainval, true);
     test = fixture.tables(kTest, false);
@@ -87,10 +89,12 @@ TEST(NuScenesRealKeyframe, LoadsTheOneSampleDataroot) {
     const SensorRecord& cam = s.cameras[c];
     EXPECT_EQ(cam.channel, kCameraChannels[c]);
     EXPECT_TRUE(fs::is_regular_file(cam.path)) << cam.path;
-    EXPECT_NE(fs::path(cam.path).filename().string().find("__" + cam.channel + "__"), std::string::npos) << cam.path;
+    EXPECT_NE(fs::path(cam.path).filename().string().find("__" + cam.channel + "__"), std::string::npos)
+        << cam.path;
     EXPECT_NE(cam.path.find("/samples/" + cam.channel + "/"), std::string::npos) << cam.path;
     // The file name carries the capture time.
-    EXPECT_NE(fs::path(cam.path).filename().string().find(std::to_string(cam.timestamp)), std::string::npos) << cam.path;
+    EXPECT_NE(fs::path(cam.path).filename().string().find(std::to_string(cam.timestamp)), std::string::npos)
+        << cam.path;
     EXPECT_TRUE(cam.calibration.has_intrinsic);
     EXPECT_EQ(cam.width, 1600);
     EXPECT_EQ(cam.height, 900);
@@ -123,6 +127,9 @@ TEST_F(NuScenesDatasetTest, TwoVersionsLoadSceneBySceneAlongNext) {
   ASSERT_EQ(d.samples.size(), 1u + 5 + 3 + 4);
   EXPECT_EQ(d.samples[0].token, test::RealKeyframe::kSampleToken);
   EXPECT_EQ(d.locations(), (std::vector<std::string>{"singapore-onenorth", "boston-seaport"}));
+  const auto index = d.indexByToken();
+  ASSERT_EQ(index.size(), d.samples.size());
+  for (std::size_t i = 0; i < d.samples.size(); ++i) EXPECT_EQ(index.at(d.samples[i].token), i);
 
   std::size_t k = 1;
   for (const auto* scenes : {&kTrainval, &kTest}) {
@@ -139,7 +146,8 @@ TEST_F(NuScenesDatasetTest, TwoVersionsLoadSceneBySceneAlongNext) {
         EXPECT_DOUBLE_EQ(s.y, p.y);
         EXPECT_NEAR(s.yaw, p.yaw, 1e-12);
         EXPECT_EQ(s.lidar.sample_data_token, NuScenesFixture::sampleDataToken(sc.name, i, "LIDAR_TOP"));
-        EXPECT_EQ(s.lidar.path, (dir.path() / NuScenesFixture::keyFrameFile(sc.name, i, "LIDAR_TOP")).string());
+        EXPECT_EQ(s.lidar.path,
+                  (dir.path() / NuScenesFixture::keyFrameFile(sc.name, i, "LIDAR_TOP")).string());
         for (std::size_t c = 0; c < kNumCameras; ++c) {
           const std::string ch(kCameraChannels[c]);
           const SensorRecord& cam = s.cameras[c];
@@ -176,12 +184,14 @@ TEST_F(NuScenesDatasetTest, LocationFilterKeepsOnlyThoseScenes) {
 TEST_F(NuScenesDatasetTest, DetectVersionsPrefersTrainvalAndTest) {
   write();
   fixture.write("v1.0-mini", fixture.tables({}, true));
-  EXPECT_EQ(NuScenesDataset::detectVersions(dir.path()), (std::vector<std::string>{"v1.0-trainval", "v1.0-test"}));
+  EXPECT_EQ(NuScenesDataset::detectVersions(dir.path()),
+            (std::vector<std::string>{"v1.0-trainval", "v1.0-test"}));
   fs::remove_all(dir.path() / "v1.0-trainval");
   fs::remove_all(dir.path() / "v1.0-test");
   EXPECT_EQ(NuScenesDataset::detectVersions(dir.path()), std::vector<std::string>{"v1.0-mini"});
   fs::remove_all(dir.path() / "v1.0-mini");
-  test::expectError([&] { NuScenesDataset::detectVersions(dir.path()); }, {dir.path().string(), "no nuScenes table folder"});
+  test::expectError([&] { NuScenesDataset::detectVersions(dir.path()); },
+                    {dir.path().string(), "no nuScenes table folder"});
   test::expectError([&] { NuScenesDataset::detectVersions(dir.path() / "nope"); }, {"nope", "not a folder"});
 }
 
@@ -190,7 +200,8 @@ TEST_F(NuScenesDatasetTest, MissingTable) {
   fs::remove(dir.path() / "v1.0-test/ego_pose.json");
   NuScenesOptions o;
   o.dataroot = dir.path();
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose"), "table file is missing"});
+  test::expectError([&] { NuScenesDataset::load(o); },
+                    {tablePath("v1.0-test", "ego_pose"), "table file is missing"});
   o.versions = {"v1.0-nope"};
   test::expectError([&] { NuScenesDataset::load(o); }, {"v1.0-nope", "table folder is missing"});
 }
@@ -205,7 +216,8 @@ TEST_F(NuScenesDatasetTest, MalformedJsonNamesTheByteOffset) {
   NuScenesOptions o;
   o.dataroot = dir.path();
   test::expectError([&] { NuScenesDataset::load(o); },
-                    {tablePath("v1.0-test", "sample_data"), "malformed JSON at byte offset " + std::to_string(at + 3), "invalid literal"});
+                    {tablePath("v1.0-test", "sample_data"),
+                     "malformed JSON at byte offset " + std::to_string(at + 3), "invalid literal"});
 }
 
 TEST_F(NuScenesDatasetTest, TruncatedAndNonArrayTables) {
@@ -214,15 +226,21 @@ TEST_F(NuScenesDatasetTest, TruncatedAndNonArrayTables) {
   test::writeText(dir.path() / "v1.0-test/ego_pose.json", text.substr(0, text.size() - 40));
   NuScenesOptions o;
   o.dataroot = dir.path();
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset"});
+  test::expectError([&] { NuScenesDataset::load(o); },
+                    {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset"});
   test::writeText(dir.path() / "v1.0-test/ego_pose.json", "");
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset 0 (line 1, column 1)"});
+  test::expectError(
+      [&] { NuScenesDataset::load(o); },
+      {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset 0 (line 1, column 1)"});
   test::writeText(dir.path() / "v1.0-test/ego_pose.json", "{\"token\": \"x\"}");
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose"), "must be a JSON array"});
+  test::expectError([&] { NuScenesDataset::load(o); },
+                    {tablePath("v1.0-test", "ego_pose"), "must be a JSON array"});
   test::writeText(dir.path() / "v1.0-test/ego_pose.json", "[1, 2]");
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose"), "row 0 is a scalar, not an object"});
+  test::expectError([&] { NuScenesDataset::load(o); },
+                    {tablePath("v1.0-test", "ego_pose"), "row 0 is a scalar, not an object"});
   test::writeText(dir.path() / "v1.0-test/ego_pose.json", "[] []");
-  test::expectError([&] { NuScenesDataset::load(o); }, {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset"});
+  test::expectError([&] { NuScenesDataset::load(o); },
+                    {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset"});
 }
 
 TEST_F(NuScenesDatasetTest, MissingFieldAndWrongType) {
@@ -230,14 +248,16 @@ TEST_F(NuScenesDatasetTest, MissingFieldAndWrongType) {
   test.row("sample", s2).erase("timestamp");
   loadError({tablePath("v1.0-test", "sample"), "row 2 (token " + s2 + ")", "field 'timestamp' is missing"});
   test.row("sample", s2)["timestamp"] = "1533000000000000";
-  loadError({tablePath("v1.0-test", "sample"), "token " + s2, "field 'timestamp' must be an integer, not a string"});
+  loadError({tablePath("v1.0-test", "sample"), "token " + s2,
+             "field 'timestamp' must be an integer, not a string"});
   test.row("sample", s2)["timestamp"] = 1.5;
   loadError({"field 'timestamp' must be an integer, not a number"});
   test.row("sample", s2)["timestamp"] = kT0;
 
   const std::string sd = NuScenesFixture::sampleDataToken("scene-9101", 1, "LIDAR_TOP");
   test.row("ego_pose", sd)["translation"] = {1.0, 2.0};
-  loadError({tablePath("v1.0-test", "ego_pose"), "token " + sd, "field 'translation' must be an array of 3 numbers"});
+  loadError({tablePath("v1.0-test", "ego_pose"), "token " + sd,
+             "field 'translation' must be an array of 3 numbers"});
   test.row("ego_pose", sd)["translation"] = {1.0, "2", 3.0};
   loadError({"field 'translation' must be an array of 3 numbers"});
   test.row("ego_pose", sd)["translation"] = {1.0, 2.0, 3.0};
@@ -258,7 +278,8 @@ TEST_F(NuScenesDatasetTest, NonFiniteNumber) {
   o.dataroot = dir.path();
   // JSON has no infinity; nlohmann rejects the overflowing literal.
   test::expectError([&] { NuScenesDataset::load(o); },
-                    {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset", "number overflow parsing '1e999'"});
+                    {tablePath("v1.0-test", "ego_pose"), "malformed JSON at byte offset",
+                     "number overflow parsing '1e999'"});
 }
 
 TEST_F(NuScenesDatasetTest, CameraWithoutIntrinsics) {
@@ -271,28 +292,35 @@ TEST_F(NuScenesDatasetTest, CameraWithoutIntrinsics) {
 TEST_F(NuScenesDatasetTest, DanglingSampleDataTokens) {
   const std::string sd = NuScenesFixture::sampleDataToken("scene-9101", 3, "CAM_BACK");
   test.row("sample_data", sd)["sample_token"] = std::string(32, 'a');
-  loadError({tablePath("v1.0-test", "sample_data"), "token " + sd, "sample_token '" + std::string(32, 'a') + "' is not in",
-             tablePath("v1.0-test", "sample")});
+  loadError({tablePath("v1.0-test", "sample_data"), "token " + sd,
+             "sample_token '" + std::string(32, 'a') + "' is not in", tablePath("v1.0-test", "sample")});
   test.row("sample_data", sd)["sample_token"] = NuScenesFixture::sampleToken("scene-9101", 3);
   test.row("sample_data", sd)["calibrated_sensor_token"] = std::string(32, 'b');
-  loadError({tablePath("v1.0-test", "sample_data"), "calibrated_sensor_token '" + std::string(32, 'b') + "' is not in"});
-  test.row("sample_data", sd)["calibrated_sensor_token"] = test.row("sample_data", NuScenesFixture::sampleDataToken("scene-9101", 2, "CAM_BACK"))["calibrated_sensor_token"];
+  loadError({tablePath("v1.0-test", "sample_data"),
+             "calibrated_sensor_token '" + std::string(32, 'b') + "' is not in"});
+  test.row("sample_data", sd)["calibrated_sensor_token"] =
+      test.row("sample_data",
+               NuScenesFixture::sampleDataToken("scene-9101", 2, "CAM_BACK"))["calibrated_sensor_token"];
   test.row("sample_data", sd)["ego_pose_token"] = std::string(32, 'c');
-  loadError({tablePath("v1.0-test", "sample_data"), "sample_data " + sd, "CAM_BACK",
-             "ego_pose_token '" + std::string(32, 'c') + "' is not in " + tablePath("v1.0-test", "ego_pose")});
+  loadError(
+      {tablePath("v1.0-test", "sample_data"), "sample_data " + sd, "CAM_BACK",
+       "ego_pose_token '" + std::string(32, 'c') + "' is not in " + tablePath("v1.0-test", "ego_pose")});
 }
 
 TEST_F(NuScenesDatasetTest, DanglingSceneSampleAndSensorTokens) {
   const std::string scene = NuScenesFixture::sceneToken("scene-9101");
   test.row("scene", scene)["log_token"] = std::string(32, 'd');
-  loadError({tablePath("v1.0-test", "scene"), "token " + scene, "log_token '" + std::string(32, 'd') + "' is not in"});
+  loadError({tablePath("v1.0-test", "scene"), "token " + scene,
+             "log_token '" + std::string(32, 'd') + "' is not in"});
   test = fixture.tables(kTest, false);
   const std::string s0 = NuScenesFixture::sampleToken("scene-9101", 0);
   test.row("sample", s0)["scene_token"] = std::string(32, 'e');
-  loadError({tablePath("v1.0-test", "sample"), "token " + s0, "scene_token '" + std::string(32, 'e') + "' is not in"});
+  loadError({tablePath("v1.0-test", "sample"), "token " + s0,
+             "scene_token '" + std::string(32, 'e') + "' is not in"});
   test = fixture.tables(kTest, false);
   test["calibrated_sensor"][0]["sensor_token"] = std::string(32, 'f');
-  loadError({tablePath("v1.0-test", "calibrated_sensor"), "sensor_token '" + std::string(32, 'f') + "' is not in"});
+  loadError(
+      {tablePath("v1.0-test", "calibrated_sensor"), "sensor_token '" + std::string(32, 'f') + "' is not in"});
   test = fixture.tables(kTest, false);
   test.row("scene", scene)["first_sample_token"] = std::string(32, '1');
   loadError({tablePath("v1.0-test", "scene"), "first_sample_token '" + std::string(32, '1') + "' is not in"});
@@ -301,21 +329,25 @@ TEST_F(NuScenesDatasetTest, DanglingSceneSampleAndSensorTokens) {
 TEST_F(NuScenesDatasetTest, BrokenLoopingAndForeignNextChains) {
   const std::string s1 = NuScenesFixture::sampleToken("scene-9101", 1);
   test.row("sample", s1)["next"] = std::string(32, '2');
-  loadError({tablePath("v1.0-test", "sample"), "token " + s1, "next '" + std::string(32, '2') + "' is not in", "breaks"});
+  loadError({tablePath("v1.0-test", "sample"), "token " + s1, "next '" + std::string(32, '2') + "' is not in",
+             "breaks"});
 
   test = fixture.tables(kTest, false);
-  test.row("sample", NuScenesFixture::sampleToken("scene-9101", 3))["next"] = NuScenesFixture::sampleToken("scene-9101", 1);
+  test.row("sample", NuScenesFixture::sampleToken("scene-9101", 3))["next"] =
+      NuScenesFixture::sampleToken("scene-9101", 1);
   loadError({tablePath("v1.0-test", "scene"), "scene-9101", "loops back to sample " + s1});
 
   // scene-9001's chain runs into scene-9002's samples.
   test = fixture.tables(kTest, false);
-  trainval.row("sample", NuScenesFixture::sampleToken("scene-9001", 4))["next"] = NuScenesFixture::sampleToken("scene-9002", 0);
-  loadError({tablePath("v1.0-trainval", "sample"), "reached along the next chain of scene-9001", "scene_token"});
+  trainval.row("sample", NuScenesFixture::sampleToken("scene-9001", 4))["next"] =
+      NuScenesFixture::sampleToken("scene-9002", 0);
+  loadError(
+      {tablePath("v1.0-trainval", "sample"), "reached along the next chain of scene-9001", "scene_token"});
 
   trainval = fixture.tables(kTrainval, true);
   test.row("sample", NuScenesFixture::sampleToken("scene-9101", 2))["next"] = "";
-  loadError({tablePath("v1.0-test", "scene"), "ends at sample " + NuScenesFixture::sampleToken("scene-9101", 2),
-             "not at last_sample_token"});
+  loadError({tablePath("v1.0-test", "scene"),
+             "ends at sample " + NuScenesFixture::sampleToken("scene-9101", 2), "not at last_sample_token"});
 
   test = fixture.tables(kTest, false);
   test.row("scene", NuScenesFixture::sceneToken("scene-9101"))["nbr_samples"] = 5;
@@ -324,14 +356,16 @@ TEST_F(NuScenesDatasetTest, BrokenLoopingAndForeignNextChains) {
 
 TEST_F(NuScenesDatasetTest, SampleWithoutLidarOrCamera) {
   const std::string s2 = NuScenesFixture::sampleToken("scene-9101", 2);
-  test.row("sample_data", NuScenesFixture::sampleDataToken("scene-9101", 2, "LIDAR_TOP"))["is_key_frame"] = false;
+  test.row("sample_data", NuScenesFixture::sampleDataToken("scene-9101", 2, "LIDAR_TOP"))["is_key_frame"] =
+      false;
   loadError({tablePath("v1.0-test", "sample_data"), "sample " + s2, "has no LIDAR_TOP key frame"});
   test = fixture.tables(kTest, false);
   auto& rows = test["sample_data"];
   const std::string gone = NuScenesFixture::sampleDataToken("scene-9101", 2, "CAM_BACK_LEFT");
   for (std::size_t i = 0; i < rows.size(); ++i)
     if (rows[i]["token"] == gone) rows.erase(i);
-  loadError({tablePath("v1.0-test", "sample_data"), "sample " + s2, "(scene-9101)", "has no CAM_BACK_LEFT key frame"});
+  loadError({tablePath("v1.0-test", "sample_data"), "sample " + s2, "(scene-9101)",
+             "has no CAM_BACK_LEFT key frame"});
 }
 
 TEST_F(NuScenesDatasetTest, TwoKeyFramesOfOneChannel) {

@@ -30,7 +30,7 @@ std::vector<FixtureScene> scenes() {
 }
 
 class SplitsFileTest : public ::testing::Test {
-protected:
+ protected:
   SplitsFileTest() : fixture(dir / "nuscenes") {
     fixture.write("v1.0-trainval", fixture.tables(scenes(), true));
     NuScenesOptions o;
@@ -95,7 +95,7 @@ TEST_F(SplitsFileTest, WriteReadRoundTrip) {
 }
 
 class SplitsFileErrors : public SplitsFileTest {
-protected:
+ protected:
   SplitsFileErrors() {
     SplitsFile::make(dataset, "boston-seaport", SplitSettings{}).write(path());
     text = test::readText(path());
@@ -132,24 +132,29 @@ TEST_F(SplitsFileErrors, MalformedJsonWithByteOffset) {
 TEST_F(SplitsFileErrors, NotASplitsFile) {
   expectReadError("[1, 2, 3]", {"not an lcpr splits file"});
   expectReadError(replaced("\"lcpr-splits\"", "\"something-else\""), {"not an lcpr splits file"});
-  expectReadError(replaced("\"format_version\": 1", "\"format_version\": 9"), {"format_version 9 is not supported"});
+  expectReadError(replaced("\"format_version\": 1", "\"format_version\": 9"),
+                  {"format_version 9 is not supported"});
 }
 
 TEST_F(SplitsFileErrors, MissingOrMistypedFields) {
   expectReadError(replaced("\"location\"", "\"place\""), {"field 'location' is missing"});
-  expectReadError(replaced("\"train_days\":105.0", "\"train_days\":\"105\""), {"settings", "field 'train_days' must be a number"});
+  expectReadError(replaced("\"train_days\":105.0", "\"train_days\":\"105\""),
+                  {"settings", "field 'train_days' must be a number"});
   const std::string first_token = NuScenesFixture::sampleToken("scene-1", 0);
   expectReadError(replaced("{\"token\":\"" + first_token + "\",", "{\"tok\":\"" + first_token + "\","),
                   {"samples[0]", "field 'token' is missing"});
   expectReadError(replaced("\"timestamp\":" + std::to_string(kT0) + ",", "\"timestamp\":1.5,"),
                   {"samples[0]", "field 'timestamp' must be an integer"});
-  expectReadError(replaced("\"role\":\"database\"", "\"role\":\"map\""), {"samples[0]", "'map', not database, train"});
+  expectReadError(replaced("\"role\":\"database\"", "\"role\":\"map\""),
+                  {"samples[0]", "'map', not database, train"});
 }
 
 TEST_F(SplitsFileErrors, CountsThatDisagreeAndDuplicates) {
   expectReadError(replaced("\"role\":\"database\"", "\"role\":\"test\""), {"counts", "disagree"});
-  const std::string t0 = NuScenesFixture::sampleToken("scene-1", 0), t1 = NuScenesFixture::sampleToken("scene-1", 1);
-  expectReadError(replaced("\"token\":\"" + t1 + "\"", "\"token\":\"" + t0 + "\""), {"samples[1]", "appears twice"});
+  const std::string t0 = NuScenesFixture::sampleToken("scene-1", 0),
+                    t1 = NuScenesFixture::sampleToken("scene-1", 1);
+  expectReadError(replaced("\"token\":\"" + t1 + "\"", "\"token\":\"" + t0 + "\""),
+                  {"samples[1]", "appears twice"});
 }
 
 }  // namespace

@@ -88,7 +88,7 @@ struct FixtureTables {
 };
 
 class NuScenesFixture {
-public:
+ public:
   static constexpr int kSweepsPerGap = 2;  ///< lidar and camera sweeps between two key frames
 
   explicit NuScenesFixture(std::filesystem::path dataroot) : dataroot_(std::move(dataroot)) {}
@@ -110,17 +110,22 @@ public:
   }
   static std::string sceneToken(const std::string& scene) { return fixtureToken(scene + "/scene"); }
   /// Capture time offset of a channel's key frame from the sample time, microseconds.
-  static std::int64_t channelOffset(std::size_t slot) { return slot == 0 ? 0 : static_cast<std::int64_t>(slot) * 8000; }
+  static std::int64_t channelOffset(std::size_t slot) {
+    return slot == 0 ? 0 : static_cast<std::int64_t>(slot) * 8000;
+  }
   /// Relative file name of a generated key frame.
   static std::string keyFrameFile(const std::string& scene, std::size_t i, const std::string& channel) {
     return "samples/" + channel + "/" + scene + "-" + std::to_string(i) + "__" + channel +
-           (channel == "LIDAR_TOP" ? ".pcd.bin" : channel == "RADAR_FRONT" ? ".pcd" : ".jpg");
+           (channel == "LIDAR_TOP"     ? ".pcd.bin"
+            : channel == "RADAR_FRONT" ? ".pcd"
+                                       : ".jpg");
   }
 
   /// The tables of a version with `scenes` generated, after the real scene-0061 when `with_real`.
   FixtureTables tables(const std::vector<FixtureScene>& scenes, bool with_real) {
     FixtureTables t;
-    for (const char* name : {"sensor", "calibrated_sensor", "log", "scene", "sample", "sample_data", "ego_pose"})
+    for (const char* name :
+         {"sensor", "calibrated_sensor", "log", "scene", "sample", "sample_data", "ego_pose"})
       t[name] = with_real ? RealKeyframe::table(name) : OrderedJson::array();
     if (with_real) linkRealFiles();
     addRadarSensor(t, with_real);
@@ -130,7 +135,7 @@ public:
 
   void write(const std::string& version, const FixtureTables& t) const { t.write(dataroot_ / version); }
 
-private:
+ private:
   static std::string realCalibToken(FixtureTables& t, const std::string& channel) {
     std::string sensor;
     for (const auto& r : t["sensor"])
@@ -148,7 +153,8 @@ private:
       t["sensor"] = real_sensors;
       t["calibrated_sensor"] = real_calibs;
     }
-    t["sensor"].push_back({{"token", fixtureToken("sensor/RADAR_FRONT")}, {"channel", "RADAR_FRONT"}, {"modality", "radar"}});
+    t["sensor"].push_back(
+        {{"token", fixtureToken("sensor/RADAR_FRONT")}, {"channel", "RADAR_FRONT"}, {"modality", "radar"}});
     t["calibrated_sensor"].push_back({{"token", fixtureToken("cs/RADAR_FRONT")},
                                       {"sensor_token", fixtureToken("sensor/RADAR_FRONT")},
                                       {"translation", {3.412, 0.0, 0.5}},
@@ -181,57 +187,81 @@ private:
   }
 
   static OrderedJson sampleData(const std::string& token, const std::string& sample, const std::string& calib,
-                                std::int64_t ts, bool key, const std::string& channel, const std::string& file,
-                                const std::string& prev, const std::string& next) {
+                                std::int64_t ts, bool key, const std::string& channel,
+                                const std::string& file, const std::string& prev, const std::string& next) {
     const bool cam = channel.rfind("CAM_", 0) == 0;
-    return {{"token", token},          {"sample_token", sample},
-            {"ego_pose_token", token}, {"calibrated_sensor_token", calib},
-            {"timestamp", ts},         {"fileformat", cam ? "jpg" : "pcd"},
-            {"is_key_frame", key},     {"height", cam ? 900 : 0},
-            {"width", cam ? 1600 : 0}, {"filename", file},
-            {"prev", prev},            {"next", next}};
+    return {{"token", token},
+            {"sample_token", sample},
+            {"ego_pose_token", token},
+            {"calibrated_sensor_token", calib},
+            {"timestamp", ts},
+            {"fileformat", cam ? "jpg" : "pcd"},
+            {"is_key_frame", key},
+            {"height", cam ? 900 : 0},
+            {"width", cam ? 1600 : 0},
+            {"filename", file},
+            {"prev", prev},
+            {"next", next}};
   }
 
   void addScene(FixtureTables& t, const FixtureScene& s) {
     const std::string log = fixtureToken(s.name + "/log"), scene = sceneToken(s.name);
-    t["log"].push_back({{"token", log}, {"logfile", "fixture-" + s.name}, {"vehicle", "n000"},
-                        {"date_captured", "2018-08-01"}, {"location", s.location}});
+    t["log"].push_back({{"token", log},
+                        {"logfile", "fixture-" + s.name},
+                        {"vehicle", "n000"},
+                        {"date_captured", "2018-08-01"},
+                        {"location", s.location}});
     const std::size_t n = s.samples.size();
-    t["scene"].push_back({{"token", scene}, {"log_token", log}, {"nbr_samples", n},
+    t["scene"].push_back({{"token", scene},
+                          {"log_token", log},
+                          {"nbr_samples", n},
                           {"first_sample_token", n ? sampleToken(s.name, 0) : ""},
-                          {"last_sample_token", n ? sampleToken(s.name, n - 1) : ""}, {"name", s.name},
+                          {"last_sample_token", n ? sampleToken(s.name, n - 1) : ""},
+                          {"name", s.name},
                           {"description", "generated by the lcpr test fixture"}});
     for (std::size_t i = 0; i < n; ++i)
-      t["sample"].push_back({{"token", sampleToken(s.name, i)}, {"timestamp", s.samples[i].timestamp},
+      t["sample"].push_back({{"token", sampleToken(s.name, i)},
+                             {"timestamp", s.samples[i].timestamp},
                              {"prev", i ? sampleToken(s.name, i - 1) : ""},
-                             {"next", i + 1 < n ? sampleToken(s.name, i + 1) : ""}, {"scene_token", scene}});
+                             {"next", i + 1 < n ? sampleToken(s.name, i + 1) : ""},
+                             {"scene_token", scene}});
     const auto chans = channels();
     for (std::size_t slot = 0; slot < chans.size(); ++slot) addChannel(t, s, chans[slot], slot);
   }
 
   // One channel's sample_data chain over a scene: key frames at the samples, sweeps between.
   void addChannel(FixtureTables& t, const FixtureScene& s, const std::string& channel, std::size_t slot) {
-    const std::string calib = channel == "RADAR_FRONT" ? fixtureToken("cs/RADAR_FRONT") : realCalibToken(t, channel);
-    const std::string real_file =
-        channel == "RADAR_FRONT" ? std::string() : RealKeyframe::sampleData(channel)["filename"].get<std::string>();
-    struct Row { std::string token; std::size_t sample; bool key; std::int64_t ts; };
+    const std::string calib =
+        channel == "RADAR_FRONT" ? fixtureToken("cs/RADAR_FRONT") : realCalibToken(t, channel);
+    const std::string real_file = channel == "RADAR_FRONT"
+                                      ? std::string()
+                                      : RealKeyframe::sampleData(channel)["filename"].get<std::string>();
+    struct Row {
+      std::string token;
+      std::size_t sample;
+      bool key;
+      std::int64_t ts;
+    };
     std::vector<Row> rows;
     for (std::size_t i = 0; i < s.samples.size(); ++i) {
       const std::int64_t ts = s.samples[i].timestamp + channelOffset(slot);
       rows.push_back({sampleDataToken(s.name, i, channel), i, true, ts});
       if (i + 1 < s.samples.size() && channel != "RADAR_FRONT")
         for (int k = 1; k <= kSweepsPerGap; ++k)
-          rows.push_back({fixtureToken(s.name + "/sweep/" + std::to_string(i) + "/" + channel + "/" + std::to_string(k)),
-                          i, false, ts + k * 100000});
+          rows.push_back(
+              {fixtureToken(s.name + "/sweep/" + std::to_string(i) + "/" + channel + "/" + std::to_string(k)),
+               i, false, ts + k * 100000});
     }
     for (std::size_t r = 0; r < rows.size(); ++r) {
       const Row& row = rows[r];
       const FixturePose& p = s.samples[row.sample];
-      std::string file = row.key ? keyFrameFile(s.name, row.sample, channel)
-                                 : "sweeps/" + channel + "/" + row.token + (channel == "LIDAR_TOP" ? ".pcd.bin" : ".jpg");
+      std::string file =
+          row.key ? keyFrameFile(s.name, row.sample, channel)
+                  : "sweeps/" + channel + "/" + row.token + (channel == "LIDAR_TOP" ? ".pcd.bin" : ".jpg");
       if (row.key && !real_file.empty()) link(file, real_file);
-      t["sample_data"].push_back(sampleData(row.token, sampleToken(s.name, row.sample), calib, row.ts, row.key, channel,
-                                            file, r ? rows[r - 1].token : "", r + 1 < rows.size() ? rows[r + 1].token : ""));
+      t["sample_data"].push_back(sampleData(row.token, sampleToken(s.name, row.sample), calib, row.ts,
+                                            row.key, channel, file, r ? rows[r - 1].token : "",
+                                            r + 1 < rows.size() ? rows[r + 1].token : ""));
       // Key frames: the sample's pose moved 1 mm per channel slot (so each camera's own pose is
       // recognisable); sweeps: 1 km off.
       const double off = row.key ? 0.001 * static_cast<double>(slot) : 1000.0;
