@@ -103,7 +103,9 @@ SplitSettings readSettings(const Reader& r, const Json& s) {
   out.positive_radius_m = r.number(s, "positive_radius_m", w);
   out.train_days = r.number(s, "train_days", w);
   out.validation_fraction = r.number(s, "validation_fraction", w);
-  out.validation_seed = static_cast<std::uint64_t>(r.integer(s, "validation_seed", w));
+  const Json& seed = r.field(s, "validation_seed", w);
+  if (!seed.is_number_unsigned()) r.fail(w, "field 'validation_seed' must be a non-negative integer");
+  out.validation_seed = seed.get<std::uint64_t>();
   out.location_trains = r.boolean(s, "location_trains", w);
   out.reference_float32 = r.boolean(s, "reference_float32", w);
   return out;
