@@ -66,7 +66,7 @@ TEST_F(SplitsFileTest, MakeCountsTheFixtureByHand) {
 TEST_F(SplitsFileTest, WriteReadRoundTrip) {
   SplitSettings settings;
   settings.positive_radius_m = 0.45;  // the 6 training queries are 0.5 m from the database: dropped
-  settings.validation_seed = 77;
+  settings.validation_seed = 0xfedcba9876543210ULL;  // above 2^63
   SplitsFile s = SplitsFile::make(dataset, "boston-seaport", settings);
   EXPECT_EQ(s.counts.dropped_train, 6u);
   EXPECT_GT(s.counts.dropped, 6u);
@@ -78,7 +78,7 @@ TEST_F(SplitsFileTest, WriteReadRoundTrip) {
   EXPECT_EQ(r.versions, s.versions);
   EXPECT_EQ(r.counts, s.counts);
   EXPECT_EQ(r.settings.positive_radius_m, 0.45);
-  EXPECT_EQ(r.settings.validation_seed, 77u);
+  EXPECT_EQ(r.settings.validation_seed, 0xfedcba9876543210ULL);
   EXPECT_TRUE(r.settings.location_trains);
   EXPECT_TRUE(r.settings.reference_float32);
   ASSERT_EQ(r.samples.size(), s.samples.size());
@@ -147,6 +147,8 @@ TEST_F(SplitsFileErrors, MissingOrMistypedFields) {
                   {"samples[0]", "field 'timestamp' must be an integer"});
   expectReadError(replaced("\"role\":\"database\"", "\"role\":\"map\""),
                   {"samples[0]", "'map', not database, train"});
+  expectReadError(replaced("\"validation_seed\":1", "\"validation_seed\":-1"),
+                  {"settings", "'validation_seed' must be a non-negative integer"});
 }
 
 TEST_F(SplitsFileErrors, CountsThatDisagreeAndDuplicates) {
