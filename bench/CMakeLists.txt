@@ -1,2 +1,9 @@
 # Benchmark programs (Google Benchmark for kernels, runners for end-to-end stages); results and
 # commands in BENCHMARKS.md. Each bench/<name>.cpp becomes the executable bench_<name>.
+
+# Sensor preprocessing (issue 2): range projection and the six-camera pipeline on the real keyframe.
+add_executable(bench_range_projection range_projection.cpp)
+target_link_libraries(bench_range_projection PRIVATE lcpr_core benchmark::benchmark)
+target_compile_definitions(bench_range_projection PRIVATE LCPR_SHARED_DIR="${LCPR_SHARED_DIR}")
+target_compile_options(bench_range_projection PRIVATE ${LCPR_WARNINGS})
+set_target_properties(bench_range_projection PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
