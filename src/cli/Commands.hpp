@@ -8,5 +8,7 @@ class App;
 namespace lcpr::cli {
 
 void addVersionCommand(CLI::App& app);
+void addProjectCommand(CLI::App& app);
+void addImagesCommand(CLI::App& app);
 
 }  // namespace lcpr::cli
