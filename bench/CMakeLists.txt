@@ -7,3 +7,9 @@ target_link_libraries(bench_range_projection PRIVATE lcpr_core benchmark::benchm
 target_compile_definitions(bench_range_projection PRIVATE LCPR_SHARED_DIR="${LCPR_SHARED_DIR}")
 target_compile_options(bench_range_projection PRIVATE ${LCPR_WARNINGS})
 set_target_properties(bench_range_projection PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+
+add_executable(bench_camera_pipeline camera_pipeline.cpp)
+target_link_libraries(bench_camera_pipeline PRIVATE lcpr_data lcpr_core benchmark::benchmark)
+target_compile_definitions(bench_camera_pipeline PRIVATE LCPR_SHARED_DIR="${LCPR_SHARED_DIR}")
+target_compile_options(bench_camera_pipeline PRIVATE ${LCPR_WARNINGS})
+set_target_properties(bench_camera_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")

@@ -2,6 +2,7 @@
 // Reference (LCPR tools/gen_range.py, numpy): 17 ms on this machine. Run:
 //   build/bench/bench_range_projection [--benchmark_repetitions=10]
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <cstring>
 #include <fstream>
@@ -48,4 +49,13 @@ BENCHMARK(BM_RotateYaw)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
