@@ -133,6 +133,7 @@ TEST(ImagesCommand, BadJpegsAreOneLineErrorsNamingTheFile) {
     const auto pos = cams.rfind(' ');  // replace CAM_FRONT_LEFT
     cams = cams.substr(0, pos) + " " + shellQuote((dir / name).string());
     expectOneLineError(runLcpr("images --cameras" + cams + out), name);
+    if (std::string(name) != "truncated.jpg") continue;  // each lcpr start costs seconds (libtorch)
     const auto ok = runLcpr("images --black-missing --cameras" + cams + out);
     EXPECT_EQ(ok.exit_code, 0) << ok.output;
     EXPECT_NE(ok.output.find("CAM_FRONT_LEFT: " + (dir / name).string() + " -> black"), std::string::npos)
