@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@
 #include "data/JpegCodec.hpp"
 
 namespace {
+
+/// The fastest repetition: on a shared machine the least disturbed one.
+double minOf(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
 
 using Files = std::array<std::filesystem::path, lcpr::kNumCameras>;
 
@@ -45,7 +51,7 @@ void BM_JpegDecodeSix(benchmark::State& state) {
       benchmark::DoNotOptimize(img.data.data());
     }
 }
-BENCHMARK(BM_JpegDecodeSix)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JpegDecodeSix)->Arg(1)->Arg(2)->ComputeStatistics("min", minOf)->Unit(benchmark::kMillisecond);
 
 /// Six resizes 1600 x 900 (range(0) = 1) or 800 x 450 (2) -> 704 x 256, one thread.
 void BM_PilResizeSix(benchmark::State& state, lcpr::PilResizeKernel kernel) {
@@ -62,9 +68,11 @@ void BM_PilResizeSix(benchmark::State& state, lcpr::PilResizeKernel kernel) {
 BENCHMARK_CAPTURE(BM_PilResizeSix, avx2, lcpr::PilResizeKernel::kAuto)
     ->Arg(1)
     ->Arg(2)
+    ->ComputeStatistics("min", minOf)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PilResizeSix, scalar, lcpr::PilResizeKernel::kScalar)
     ->Arg(1)
+    ->ComputeStatistics("min", minOf)
     ->Unit(benchmark::kMillisecond);
 
 /// Six 256 x 704 RGB images -> 6 x 3 x 256 x 704 float32, one thread.
@@ -77,7 +85,7 @@ void BM_NormalizeSix(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
 }
-BENCHMARK(BM_NormalizeSix)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NormalizeSix)->ComputeStatistics("min", minOf)->Unit(benchmark::kMillisecond);
 
 /// The whole pipeline: read six files, decode, resize, normalise. range(0) = threads,
 /// range(1) = DCT scale denominator (1 exact, 2 fast).
@@ -100,6 +108,7 @@ BENCHMARK(BM_CameraPipeline)
     ->Args({2, 2})
     ->Args({1, 2})
     ->UseRealTime()
+    ->ComputeStatistics("min", minOf)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -13,6 +14,11 @@
 #include "core/RotateYaw.hpp"
 
 namespace {
+
+/// The fastest repetition: on a shared machine the least disturbed one.
+double minOf(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
 
 lcpr::PointCloud loadSweep() {
   const std::string path = std::string(LCPR_SHARED_DIR) +
@@ -36,7 +42,7 @@ void BM_RangeProjection(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(cloud.size());
 }
-BENCHMARK(BM_RangeProjection)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RangeProjection)->ComputeStatistics("min", minOf)->Unit(benchmark::kMicrosecond);
 
 void BM_RotateYaw(benchmark::State& state) {
   const auto cloud = loadSweep();
@@ -45,7 +51,7 @@ void BM_RotateYaw(benchmark::State& state) {
     benchmark::DoNotOptimize(rotated.data.data());
   }
 }
-BENCHMARK(BM_RotateYaw)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RotateYaw)->ComputeStatistics("min", minOf)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

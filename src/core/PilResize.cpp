@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -295,13 +296,26 @@ void vertical(const std::uint8_t* src, std::size_t row_bytes, const Coeffs& v, i
 }  // namespace
 
 ImageU8 pilResizeBilinear(const ImageU8& src, int height, int width, PilResizeKernel kernel) {
-  if (src.height <= 0 || src.width <= 0 || src.channels < 1 || src.channels > 4 ||
-      src.data.size() != static_cast<std::size_t>(src.height) * src.width * src.channels)
+  if (src.data.size() !=
+      static_cast<std::size_t>(std::max(src.height, 0)) * std::max(src.width, 0) * src.channels)
+    throw Error("PIL resize: the image's data does not hold H x W x C bytes");
+  return pilResizeBilinear(src.data.data(), src.height, src.width, src.channels, height, width, kernel);
+}
+
+ImageU8 pilResizeBilinear(const std::uint8_t* src, int src_height, int src_width, int channels, int height,
+                          int width, PilResizeKernel kernel) {
+  if (src_height <= 0 || src_width <= 0 || channels < 1 || channels > 4 || src == nullptr)
     throw Error("PIL resize: the input must be a non-empty H x W x C image with C in 1..4");
   if (height <= 0 || width <= 0)
     throw Error("PIL resize: the size must be positive, got " + std::to_string(height) + "x" +
                 std::to_string(width));
-  if (height == src.height && width == src.width) return src;  // Image.resize returns a copy
+  const int C = channels;
+  const std::size_t src_row = static_cast<std::size_t>(src_width) * C;
+  if (height == src_height && width == src_width) {  // Image.resize returns a copy
+    ImageU8 copy(height, width, C);
+    std::memcpy(copy.data.data(), src, copy.size());
+    return copy;
+  }
 
 #ifdef LCPR_PIL_AVX2
   const bool simd = kernel == PilResizeKernel::kAuto && haveAvx2();
@@ -309,27 +323,27 @@ ImageU8 pilResizeBilinear(const ImageU8& src, int height, int width, PilResizeKe
   const bool simd = false;
   (void)kernel;
 #endif
-  const int C = src.channels;
-  const Coeffs cv = precompute(src.height, height);
+  const Coeffs cv = precompute(src_height, height);
   // ImagingResampleInner: the horizontal pass covers only the rows the vertical pass reads.
   const int ybox_first = cv.bounds[0];
   const int ybox_last = cv.bounds[2 * height - 2] + cv.bounds[2 * height - 1];
 
-  const std::uint8_t* rows = src.data.data();
-  std::size_t row_bytes = static_cast<std::size_t>(src.width) * C;
-  int shift = 0;
-  ImageU8 temp;
-  if (width != src.width) {
-    const Coeffs ch = precompute(src.width, width);
-    temp = ImageU8(ybox_last - ybox_first, width, C);
-    horizontal(src.data.data(), row_bytes, C, ybox_first, temp.height, ch, width, temp.data.data(), simd);
-    if (height == src.height) return temp;
-    rows = temp.data.data();
-    row_bytes = static_cast<std::size_t>(width) * C;
-    shift = ybox_first;
-  }
   ImageU8 out(height, width, C);
-  vertical(rows, row_bytes, cv, shift, height, out.data.data(), simd);
+  if (width == src_width) {
+    vertical(src, src_row, cv, 0, height, out.data.data(), simd);
+    return out;
+  }
+  const Coeffs ch = precompute(src_width, width);
+  const int temp_rows = ybox_last - ybox_first;
+  const std::size_t temp_row = static_cast<std::size_t>(width) * C;
+  if (height == src_height) {
+    horizontal(src, src_row, C, ybox_first, temp_rows, ch, width, out.data.data(), simd);
+    return out;
+  }
+  // Every byte of the intermediate is written before it is read: no need to zero it.
+  std::unique_ptr<std::uint8_t[]> temp(new std::uint8_t[temp_row * temp_rows]);
+  horizontal(src, src_row, C, ybox_first, temp_rows, ch, width, temp.get(), simd);
+  vertical(temp.get(), temp_row, cv, ybox_first, height, out.data.data(), simd);
   return out;
 }
 

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstdint>
+
 #include "core/ImageU8.hpp"
 
 namespace lcpr {
@@ -20,5 +22,9 @@ enum class PilResizeKernel {
 /// input or a non-positive size.
 ImageU8 pilResizeBilinear(const ImageU8& src, int height, int width,
                           PilResizeKernel kernel = PilResizeKernel::kAuto);
+
+/// The same for pixels in a caller buffer: src_height x src_width x channels bytes, interleaved.
+ImageU8 pilResizeBilinear(const std::uint8_t* src, int src_height, int src_width, int channels, int height,
+                          int width, PilResizeKernel kernel = PilResizeKernel::kAuto);
 
 }  // namespace lcpr

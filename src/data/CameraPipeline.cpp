@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -59,8 +60,13 @@ CameraPipeline::CameraPipeline(const CameraPipelineSettings& settings) : setting
 }
 
 ImageU8 CameraPipeline::loadOne(const std::filesystem::path& file) const {
-  const ImageU8 decoded = JpegCodec::decodeFile(file, settings_.jpeg_scale_denom);
-  return pilResizeBilinear(decoded, settings_.height, settings_.width);
+  const std::vector<std::uint8_t> jpeg = readFileBytes(file);
+  const std::string source = file.string();
+  const auto [w, h] = JpegCodec::decodedSize(jpeg.data(), jpeg.size(), source, settings_.jpeg_scale_denom);
+  // Decoded straight into an uninitialised buffer: zeroing 4 MB first would cost 5 % of the time.
+  std::unique_ptr<std::uint8_t[]> rgb(new std::uint8_t[static_cast<std::size_t>(w) * h * 3]);
+  JpegCodec::decodeInto(jpeg.data(), jpeg.size(), source, settings_.jpeg_scale_denom, rgb.get());
+  return pilResizeBilinear(rgb.get(), h, w, 3, settings_.height, settings_.width);
 }
 
 CameraImages CameraPipeline::load(const std::array<std::filesystem::path, kNumCameras>& files,

@@ -30,35 +30,44 @@ void checkMagic(const std::uint8_t* data, std::size_t size, const std::string& s
 
 }  // namespace
 
-std::pair<int, int> JpegCodec::readSize(const std::uint8_t* data, std::size_t size, const std::string& source) {
+std::pair<int, int> JpegCodec::readSize(const std::uint8_t* data, std::size_t size,
+                                        const std::string& source) {
   checkMagic(data, size, source);
   TjHandle h = makeDecompressor();
   int w = 0, hgt = 0, subsamp = 0, colorspace = 0;
-  if (tjDecompressHeader3(h.get(), data, static_cast<unsigned long>(size), &w, &hgt, &subsamp, &colorspace) != 0)
+  if (tjDecompressHeader3(h.get(), data, static_cast<unsigned long>(size), &w, &hgt, &subsamp, &colorspace) !=
+      0)
     throw Error::at(source, std::string("corrupt JPEG header: ") + tjGetErrorStr2(h.get()));
   return {w, hgt};
 }
 
-ImageU8 JpegCodec::decode(const std::uint8_t* data, std::size_t size, const std::string& source,
-                          int scale_denom) {
+std::pair<int, int> JpegCodec::decodedSize(const std::uint8_t* data, std::size_t size,
+                                           const std::string& source, int scale_denom) {
   if (scale_denom != 1 && scale_denom != 2 && scale_denom != 4 && scale_denom != 8)
-    throw Error::at(source, "JPEG scale denominator must be 1, 2, 4 or 8, got " + std::to_string(scale_denom));
-  checkMagic(data, size, source);
-  TjHandle h = makeDecompressor();
-  int w = 0, hgt = 0, subsamp = 0, colorspace = 0;
-  if (tjDecompressHeader3(h.get(), data, static_cast<unsigned long>(size), &w, &hgt, &subsamp, &colorspace) != 0)
-    throw Error::at(source, std::string("corrupt JPEG header: ") + tjGetErrorStr2(h.get()));
+    throw Error::at(source,
+                    "JPEG scale denominator must be 1, 2, 4 or 8, got " + std::to_string(scale_denom));
+  const auto [w, hgt] = readSize(data, size, source);
   if (w <= 0 || hgt <= 0 || w > 65535 || hgt > 65535)
     throw Error::at(source, "JPEG has an invalid size " + std::to_string(w) + "x" + std::to_string(hgt));
-  const int ow = TJSCALED(w, (tjscalingfactor{1, scale_denom}));
-  const int oh = TJSCALED(hgt, (tjscalingfactor{1, scale_denom}));
-  ImageU8 img(oh, ow, 3);
+  return {TJSCALED(w, (tjscalingfactor{1, scale_denom})), TJSCALED(hgt, (tjscalingfactor{1, scale_denom}))};
+}
+
+void JpegCodec::decodeInto(const std::uint8_t* data, std::size_t size, const std::string& source,
+                           int scale_denom, std::uint8_t* out) {
+  const auto [ow, oh] = decodedSize(data, size, source, scale_denom);
+  TjHandle h = makeDecompressor();
   // Accurate DCT and fancy upsampling (PIL's defaults); warnings such as a premature end of the
   // data are errors, as PIL raises on truncated images.
   const int flags = TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING;
-  if (tjDecompress2(h.get(), data, static_cast<unsigned long>(size), img.data.data(), ow, 0, oh, TJPF_RGB,
-                    flags) != 0)
+  if (tjDecompress2(h.get(), data, static_cast<unsigned long>(size), out, ow, 0, oh, TJPF_RGB, flags) != 0)
     throw Error::at(source, std::string("corrupt or truncated JPEG: ") + tjGetErrorStr2(h.get()));
+}
+
+ImageU8 JpegCodec::decode(const std::uint8_t* data, std::size_t size, const std::string& source,
+                          int scale_denom) {
+  const auto [ow, oh] = decodedSize(data, size, source, scale_denom);
+  ImageU8 img(oh, ow, 3);
+  decodeInto(data, size, source, scale_denom, img.data.data());
   return img;
 }
 
@@ -79,8 +88,8 @@ std::vector<std::uint8_t> JpegCodec::encode(const ImageU8& image, int quality) {
   unsigned long out_size = 0;
   const int pf = image.channels == 3 ? TJPF_RGB : TJPF_GRAY;
   const int subsamp = image.channels == 3 ? TJSAMP_420 : TJSAMP_GRAY;
-  if (tjCompress2(h.get(), image.data.data(), image.width, 0, image.height, pf, &out, &out_size, subsamp, quality,
-                  TJFLAG_ACCURATEDCT) != 0) {
+  if (tjCompress2(h.get(), image.data.data(), image.width, 0, image.height, pf, &out, &out_size, subsamp,
+                  quality, TJFLAG_ACCURATEDCT) != 0) {
     std::string why = tjGetErrorStr2(h.get());
     tjFree(out);
     throw Error("JPEG encode failed: " + why);

@@ -19,6 +19,14 @@ struct JpegCodec {
                         int scale_denom = 1);
   static ImageU8 decodeFile(const std::filesystem::path& path, int scale_denom = 1);
 
+  /// Width and height the decode at 1/scale_denom produces (checks the header as decode does).
+  static std::pair<int, int> decodedSize(const std::uint8_t* data, std::size_t size,
+                                         const std::string& source, int scale_denom = 1);
+  /// decode() into a caller buffer of decodedSize() width * height * 3 bytes (RGB, HWC), for
+  /// callers that reuse or do not zero their buffers.
+  static void decodeInto(const std::uint8_t* data, std::size_t size, const std::string& source,
+                         int scale_denom, std::uint8_t* out);
+
   /// Width and height from the header only. Throws lcpr::Error if not a JPEG.
   static std::pair<int, int> readSize(const std::uint8_t* data, std::size_t size, const std::string& source);
 

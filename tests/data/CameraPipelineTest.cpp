@@ -98,6 +98,19 @@ TEST(CameraPipeline, JpegDecodeEqualsPilBitForBit) {
   }
 }
 
+TEST(CameraPipeline, JpegDecodedSizeAndDecodeIntoAtEveryScale) {
+  const auto bytes = readFileBytes(keyframeCameras()[0]);
+  for (int denom : {1, 2, 4, 8}) {
+    const auto [w, h] = JpegCodec::decodedSize(bytes.data(), bytes.size(), "front.jpg", denom);
+    EXPECT_EQ(w, (1600 + denom - 1) / denom);
+    EXPECT_EQ(h, (900 + denom - 1) / denom);
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(w) * h * 3, 7);
+    JpegCodec::decodeInto(bytes.data(), bytes.size(), "front.jpg", denom, buf.data());
+    EXPECT_EQ(buf, JpegCodec::decode(bytes.data(), bytes.size(), "front.jpg", denom).data) << denom;
+  }
+  EXPECT_THROW(JpegCodec::decodedSize(bytes.data(), bytes.size(), "front.jpg", 3), Error);
+}
+
 TEST(CameraPipeline, NormalizedOutputIsTheNetworkInputLayout) {
   const CameraPipeline pipe;
   std::vector<float> buf(kNumCameras * pipe.floatsPerCamera(), std::nanf(""));
