@@ -4,6 +4,7 @@
 //   build/bench/bench_camera_pipeline [--benchmark_repetitions=10]
 #include <benchmark/benchmark.h>
 #include <malloc.h>
+#include <time.h>
 
 #include <algorithm>
 #include <string>
@@ -16,6 +17,12 @@
 #include "data/JpegCodec.hpp"
 
 namespace {
+
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 /// The fastest repetition: on a shared machine the least disturbed one.
 double minOf(const std::vector<double>& v) {
@@ -96,10 +103,15 @@ void BM_CameraPipeline(benchmark::State& state) {
   const lcpr::CameraPipeline pipe(s);
   const Files files = cameraFiles();
   std::vector<float> out(6 * pipe.floatsPerCamera());
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     auto images = pipe.load(files, out.data());
     benchmark::DoNotOptimize(out.data());
   }
+  // CPU time of all threads together per frame: on a machine shared with other jobs the wall
+  // time is not the pipeline's, but its work is.
+  state.counters["cpu_all_threads_ms"] =
+      benchmark::Counter((processCpuSeconds() - cpu0) * 1e3 / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_CameraPipeline)
     ->ArgNames({"threads", "scale"})
