@@ -23,14 +23,14 @@ namespace {
 constexpr double kPi = 3.141592653589793;  // numpy.pi, M_PI
 constexpr double kHalfPi = kPi / 2;
 
-// Speed: the reference angles (libm atan2 and asin in float64, about 40 ns a point) are only
-// needed where a point lies within a hair of a pixel border. Everywhere else a polynomial atan2
-// with a proven error bound decides the pixel, and the exact formula runs for the few points
-// whose approximate coordinate is closer than that bound to a border. The pixel is therefore
-// always the one the exact formula gives.
+// Speed: the reference angles (libm atan2 and asin in float64, 0.54 ms for a 35k-point sweep) are
+// only needed where a point lies within a hair of a pixel border. Everywhere else a polynomial
+// atan2 with a known error decides the pixel, and the exact formula runs for the few points whose
+// approximate coordinate lies closer to a border than the error bound allows. The pixel is
+// therefore always the one the exact formula gives.
 //
-// atan(a) ~= a * P(a^2) on [0, 1]: a least-squares minimax fit, max abs error 3.8e-8 rad
-// (RangeProjectionTest measures it on a dense grid).
+// atan(a) ~= a * P(a^2) on [0, 1]: a least-squares minimax fit, max abs error 3.8e-8 rad on a
+// 2M-point grid of [0, 1] (RangeProjectionTest puts points a few ulps from every border).
 constexpr double kAtanCoeffs[8] = {0.9999993356183468,   -0.33329860863829586, 0.19946566131958238,
                                    -0.13908630714048598, 0.09642198248015912,  -0.05591231987407154,
                                    0.021862943323885595, -0.004054561165049236};
