@@ -11,6 +11,7 @@
 #endif
 
 #include "core/Error.hpp"
+#include "core/FastAtan2.hpp"
 
 // The reference rounds every float64 operation separately; keep compilers from fusing them.
 #ifdef __clang__
@@ -29,13 +30,9 @@ constexpr double kHalfPi = kPi / 2;
 // approximate coordinate lies closer to a border than the error bound allows. The pixel is
 // therefore always the one the exact formula gives.
 //
-// atan(a) ~= a * P(a^2) on [0, 1]: a least-squares minimax fit, max abs error 3.8e-8 rad on a
-// 2M-point grid of [0, 1] (RangeProjectionTest puts points a few ulps from every border).
-constexpr double kAtanCoeffs[8] = {0.9999993356183468,   -0.33329860863829586, 0.19946566131958238,
-                                   -0.13908630714048598, 0.09642198248015912,  -0.05591231987407154,
-                                   0.021862943323885595, -0.004054561165049236};
-// What the fallback decision assumes about |approximate - exact angle|: 25 x the fit's error.
+// What the fallback decision assumes about |approximate - exact angle|: 25 x fastAtan2's error.
 constexpr double kAngleErrorBound = 1e-6;
+static_assert(kAngleErrorBound > 20 * kFastAtan2MaxError, "keep a wide margin over the polynomial's error");
 
 /// What a point became in the classification pass.
 enum Status : std::uint8_t { kNonFinite = 0, kInBox = 1, kOutOfRange = 2, kPixel = 3, kExactPixel = 4 };
@@ -49,23 +46,6 @@ struct Constants {
   double col_margin, row_margin;  ///< decide between the fast and the exact pixel
   int width, height;
 };
-
-inline double atanUnit(double a) {
-  const double s = a * a;
-  double p = kAtanCoeffs[7];
-  for (int i = 6; i >= 0; --i) p = p * s + kAtanCoeffs[i];
-  return a * p;
-}
-
-/// atan2(y, x) within kAngleErrorBound for (x, y) != (0, 0).
-inline double approxAtan2(double y, double x) {
-  const double ax = std::fabs(x), ay = std::fabs(y);
-  const double mx = std::max(ax, ay), mn = std::min(ax, ay);
-  double r = atanUnit(mn / mx);
-  r = ay > ax ? kHalfPi - r : r;
-  r = x < 0 ? kPi - r : r;
-  return y < 0 ? -r : r;
-}
 
 /// floor(v) clamped into [0, n - 1], as the reference does (np.floor, np.minimum, np.maximum).
 inline int clampFloor(double v, int n) {
@@ -110,8 +90,8 @@ Status classifyOne(const float* p, const Constants& k, std::int32_t& pixel, floa
   range = static_cast<float>(depth);
   const double rxy = std::sqrt(rxy2);
   // Approximate coordinates; asin(z / r) = atan2(z, rxy).
-  const double fx = (0.5 - approxAtan2(y, x) * (0.5 / kPi)) * k.w;
-  const double fy = (1.0 - (approxAtan2(z, rxy) - k.fov_down) * k.inv_fov) * k.h;
+  const double fx = (0.5 - fastAtan2(y, x) * (0.5 / kPi)) * k.w;
+  const double fy = (1.0 - (fastAtan2(z, rxy) - k.fov_down) * k.inv_fov) * k.h;
   const int c0 = clampFloor(fx - k.col_margin, k.width), c1 = clampFloor(fx + k.col_margin, k.width);
   const int r0 = clampFloor(fy - k.row_margin, k.height), r1 = clampFloor(fy + k.row_margin, k.height);
   // On an axis, and for near-vertical points (where asin's conditioning differs from atan2's), or
@@ -133,13 +113,14 @@ void classifyScalar(const float* pts, std::size_t n, const Constants& k, std::in
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define LCPR_RANGE_AVX2 1
 
+/// fastAtan2, four lanes at a time (same operations, same results).
 __attribute__((target("avx2"))) inline __m256d atan2Avx2(__m256d y, __m256d x) {
   const __m256d sign = _mm256_set1_pd(-0.0);
   const __m256d ax = _mm256_andnot_pd(sign, x), ay = _mm256_andnot_pd(sign, y);
   const __m256d a = _mm256_div_pd(_mm256_min_pd(ax, ay), _mm256_max_pd(ax, ay));
   const __m256d s = _mm256_mul_pd(a, a);
-  __m256d p = _mm256_set1_pd(kAtanCoeffs[7]);
-  for (int i = 6; i >= 0; --i) p = _mm256_add_pd(_mm256_mul_pd(p, s), _mm256_set1_pd(kAtanCoeffs[i]));
+  __m256d p = _mm256_set1_pd(kFastAtanCoeffs[7]);
+  for (int i = 6; i >= 0; --i) p = _mm256_add_pd(_mm256_mul_pd(p, s), _mm256_set1_pd(kFastAtanCoeffs[i]));
   __m256d r = _mm256_mul_pd(a, p);
   r = _mm256_blendv_pd(r, _mm256_sub_pd(_mm256_set1_pd(kHalfPi), r), _mm256_cmp_pd(ay, ax, _CMP_GT_OQ));
   r = _mm256_blendv_pd(r, _mm256_sub_pd(_mm256_set1_pd(kPi), r),
