@@ -9,5 +9,7 @@ namespace lcpr::cli {
 
 void addVersionCommand(CLI::App& app);
 void addPrepareCommand(CLI::App& app);
+void addProjectCommand(CLI::App& app);
+void addImagesCommand(CLI::App& app);
 
 }  // namespace lcpr::cli
