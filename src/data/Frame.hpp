@@ -21,6 +21,7 @@ struct Frame {
   PointCloud lidar;            ///< the LIDAR_TOP sweep, sensor frame
   std::array<ImageU8, kNumCameras> cameras;  ///< RGB HWC, already resized, kCameraChannels order
   std::array<bool, kNumCameras> camera_substituted{};  ///< true where a missing image became black
+  bool lidar_substituted = false;  ///< true where a missing sweep became an empty cloud
 };
 
 }  // namespace lcpr
