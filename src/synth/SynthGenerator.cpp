@@ -1,0 +1,240 @@
+#include "synth/SynthGenerator.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/Error.hpp"
+#include "data/FileBytes.hpp"
+#include "data/JpegCodec.hpp"
+#include "data/PcdBin.hpp"
+#include "synth/CameraRenderer.hpp"
+#include "synth/CityBuilder.hpp"
+#include "synth/DrivePlanner.hpp"
+#include "synth/EgoVehicle.hpp"
+#include "synth/Hash.hpp"
+#include "synth/LidarModel.hpp"
+#include "synth/MapMask.hpp"
+#include "synth/NuScenesTables.hpp"
+#include "synth/Rigid.hpp"
+#include "synth/SensorRig.hpp"
+#include "synth/SynthNaming.hpp"
+
+namespace lcpr::synth {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr const char* kMarker = "lcpr_synth.json";
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+nlohmann::ordered_json settingsJson(const SynthSettings& s) {
+  nlohmann::ordered_json j;
+  j["generator"] = "lcpr synth";
+  j["seed"] = s.seed;
+  nlohmann::ordered_json locs = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < s.locations.size(); ++i)
+    locs.push_back({{"name", s.locations[i]}, {"role", i == 0 ? "train" : "test"}});
+  j["locations"] = locs;
+  j["logs_per_location"] = s.logs;
+  j["scenes_per_log"] = s.scenes;
+  j["frames_per_scene"] = s.frames;
+  j["image_width"] = s.width;
+  j["image_height"] = s.height;
+  j["city_size_m"] = s.city_size;
+  j["night_every"] = s.night_every;
+  j["span_days"] = s.span_days;
+  j["speed_min"] = s.speed_min;
+  j["speed_max"] = s.speed_max;
+  j["jpeg_quality"] = s.jpeg_quality;
+  return j;
+}
+
+// Creates the dataroot's folders; refuses to write over a dataset unless it is one of ours and
+// --overwrite was given.
+void prepareOutput(const SynthSettings& s) {
+  const fs::path& out = s.out;
+  std::error_code ec;
+  if (fs::exists(out) && !fs::is_directory(out)) throw Error::at(out.string(), "exists and is not a folder");
+  const fs::path tables = out / s.version;
+  if (fs::exists(tables)) {
+    if (!s.overwrite)
+      throw Error::at(tables.string(),
+                      "already exists; pass --overwrite to replace a dataset written by lcpr synth");
+    if (!fs::exists(tables / kMarker))
+      throw Error::at(tables.string(), std::string("holds no ") + kMarker +
+                                           ", so it was not written by lcpr synth; refusing to overwrite it");
+    for (const char* sub : {"samples", "maps"}) fs::remove_all(out / sub, ec);
+    fs::remove_all(tables, ec);
+    if (ec) throw Error::at(tables.string(), "cannot remove the old dataset: " + ec.message());
+  }
+  for (int c = 0; c < SynthNaming::kChannels; ++c)
+    fs::create_directories(out / "samples" / std::string(SynthNaming::channel(c)), ec);
+  fs::create_directories(out / "maps", ec);
+  fs::create_directories(tables, ec);
+  if (ec || !fs::is_directory(tables))
+    throw Error::at(out.string(), "cannot create the dataset folders: " + ec.message());
+  nlohmann::ordered_json marker = settingsJson(s);
+  marker["status"] = "incomplete";
+  writeFileAtomic(tables / kMarker, marker.dump(2) + "\n");
+}
+
+Headlights headlightsFor(const Pose& ego) {
+  const Mat3 r = ego.matrix();
+  return {apply(ego, EgoVehicle::headlightLeft()), apply(ego, EgoVehicle::headlightRight()),
+          rotate(r, Vec3{1.0, 0.0, -0.03}).normalized()};
+}
+
+std::uint64_t frameKey(const SynthPlan& plan, const SynthLog& log, int scene, int frame) {
+  return hashOf(
+      hashOf(plan.seed, static_cast<std::uint64_t>(log.location), static_cast<std::uint64_t>(log.index)),
+      static_cast<std::uint64_t>(scene), static_cast<std::uint64_t>(frame));
+}
+
+// Runs f(job) for job in [0, count) on `threads` workers; rethrows the first error.
+template <typename F>
+void parallelFor(int count, int threads, F&& f) {
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (;;) {
+      const int job = next.fetch_add(1);
+      if (job >= count || failed) return;
+      try {
+        f(job);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const int n = std::max(1, std::min(threads, count));
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+SynthGenerator::FrameData SynthGenerator::renderFrame(const World& world, const SynthPlan& plan,
+                                                      const SynthLog& log, int scene, int frame) {
+  const SynthFrame& fr = log.scenes[scene].frames[frame];
+  const SensorRig rig = SensorRig::make(plan.width, plan.height, log.vehicle_seed);
+  const Shader shader(world, log.lighting);
+  const std::uint64_t key = frameKey(plan, log, scene, frame);
+  FrameData data;
+  for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
+    const Pose& ego = fr.camera_ego[c];
+    const Headlights lights = headlightsFor(ego);
+    data.images[c] = CameraRenderer::render(world, shader, rig.cameras[c], ego, log.night ? &lights : nullptr,
+                                            hashOf(key, static_cast<std::uint64_t>(c)));
+  }
+  const LidarModel lidar(rig.lidar, rig.lidar_to_ego);
+  data.lidar = lidar.scan(world, shader.surfaces(), fr.ego, hashOf(key, SynthNaming::kLidar));
+  return data;
+}
+
+SynthSummary SynthGenerator::run(const SynthSettings& settings, const ProgressFn& progress) {
+  const Clock::time_point t0 = Clock::now();
+  settings.validate();
+  const SynthPlan plan = DrivePlanner::plan(settings);
+  prepareOutput(settings);
+  SynthSummary summary;
+  summary.threads =
+      settings.threads > 0 ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::mutex progress_mutex;
+  std::atomic<std::int64_t> done{0}, bytes{0};
+  const std::int64_t total = settings.samples();
+  auto report = [&](const std::string& stage) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress({done.load(), total, since(t0), stage});
+  };
+  double render_seconds = 0.0;
+  for (int li = 0; li < static_cast<int>(plan.locations.size()); ++li) {
+    const SynthLocation& loc = plan.locations[li];
+    report("city " + loc.name);
+    const CityLayout city = CityBuilder::build(loc.style, loc.seed);
+    MapMask::write(settings.out / SynthNaming::mapFile(plan.seed, li), city.network, loc.style.size);
+    SynthLocationSummary ls;
+    ls.name = loc.name;
+    ls.style = loc.style.name;
+    ls.route_length = loc.route_length;
+    ls.buildings = city.buildings;
+    ls.trees = city.trees;
+    ls.primitives = static_cast<int>(city.primitives.size());
+    ls.parking_spaces = static_cast<int>(city.parking.size());
+    for (const SynthLog& log : loc.logs) {
+      const std::unique_ptr<World> world = CityBuilder::world(city, log.index);
+      const int per_scene = settings.frames;
+      const Clock::time_point r0 = Clock::now();
+      parallelFor(settings.scenes * per_scene, summary.threads, [&](int job) {
+        const int q = job / per_scene, f = job % per_scene;
+        const FrameData data = renderFrame(*world, plan, log, q, f);
+        const SynthFrame& fr = log.scenes[q].frames[f];
+        std::int64_t written = 0;
+        for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
+          const auto jpeg = JpegCodec::encode(data.images[c], settings.jpeg_quality);
+          writeFileAtomic(settings.out / SynthNaming::sampleFile(log.logfile, c, fr.camera_timestamps[c]),
+                          jpeg.data(), jpeg.size());
+          written += static_cast<std::int64_t>(jpeg.size());
+        }
+        const auto pcd = PcdBin::serialize(data.lidar);
+        writeFileAtomic(
+            settings.out / SynthNaming::sampleFile(log.logfile, SynthNaming::kLidar, fr.timestamp),
+            pcd.data(), pcd.size());
+        bytes += written + static_cast<std::int64_t>(pcd.size());
+        ++done;
+        report("frames");
+      });
+      render_seconds += since(r0);
+      ++ls.logs;
+      ls.scenes += static_cast<int>(log.scenes.size());
+      ls.samples += settings.scenes * per_scene;
+      ls.night_logs += log.night ? 1 : 0;
+    }
+    ls.first_day = loc.logs.front().day;
+    ls.last_day = loc.logs.back().day;
+    ls.first_date = loc.logs.front().date;
+    ls.last_date = loc.logs.back().date;
+    summary.locations.push_back(ls);
+  }
+  report("tables");
+  NuScenesTables::write(plan, settings.out, settings.version);
+  summary.samples = done.load();
+  summary.files = summary.samples * SynthNaming::kChannels;
+  summary.bytes = bytes.load();
+  summary.render_seconds = render_seconds;
+  summary.seconds = since(t0);
+  nlohmann::ordered_json marker = settingsJson(settings);
+  marker["status"] = "complete";
+  nlohmann::ordered_json locs = nlohmann::ordered_json::array();
+  for (const SynthLocationSummary& l : summary.locations)
+    locs.push_back({{"name", l.name},
+                    {"style", l.style},
+                    {"logs", l.logs},
+                    {"scenes", l.scenes},
+                    {"samples", l.samples},
+                    {"night_logs", l.night_logs},
+                    {"first_date", l.first_date},
+                    {"last_date", l.last_date},
+                    {"route_length_m", l.route_length},
+                    {"buildings", l.buildings},
+                    {"trees", l.trees}});
+  marker["summary"] = locs;
+  writeFileAtomic(settings.out / settings.version / kMarker, marker.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace lcpr::synth
