@@ -79,11 +79,11 @@ class LogPlanner {
   double side_, dir_;
 };
 
-std::string describe(const SynthLocation& loc, const SynthLog& log) {
+std::string describe(const SynthLocation& loc, const SynthLog& log, const SynthScene& scene) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s, %s, %s, route %s, lane %d, %.1f m/s", log.night ? "Night" : "Day",
-                loc.name.c_str(), log.overcast > 0.5 ? "overcast" : "clear",
-                log.reverse ? "reverse" : "forward", log.lane, log.speed);
+  std::snprintf(buf, sizeof buf, "%s, %s, %s, stretch %d %s, lane %d, %.1f m/s", log.night ? "Night" : "Day",
+                loc.name.c_str(), log.overcast > 0.5 ? "overcast" : "clear", scene.slot,
+                scene.reverse ? "reverse" : "forward", log.lane, log.speed);
   return buf;
 }
 
@@ -97,7 +97,7 @@ void planLog(const SynthSettings& st, const DrivePath& path, double spacing, std
   log.hour = log.night ? rng.uniform(20.5, 23.0) : rng.uniform(8.0, 16.5);
   log.overcast = rng.chance(0.3) ? rng.uniform(0.6, 1.0) : rng.uniform(0.0, 0.3);
   log.reverse = k % 2 == 1;
-  log.lane = rng.chance(0.3) ? 1 : 0;
+  log.lane = rng.chance(0.2) ? 1 : 0;
   log.speed = rng.uniform(st.speed_min, st.speed_max);
   const int vehicle = k % 2;
   log.vehicle_seed = hashOf(loc.seed, 0x7E41ull, static_cast<std::uint64_t>(vehicle));
@@ -111,28 +111,29 @@ void planLog(const SynthSettings& st, const DrivePath& path, double spacing, std
                                     hashOf(loc.seed, 0x11ull, static_cast<std::uint64_t>(k)));
   const double bias = rng.uniform(-0.4, 0.4), weave = rng.uniform(0.05, 0.25);
   const double weave_period = rng.uniform(40.0, 90.0), weave_phase = rng.uniform(0.0, 2.0 * kPi);
-  const LogPlanner drive(path, lateralProfile(path, log.lane, bias, weave, weave_period, weave_phase),
-                         log.reverse);
+  const std::vector<double> offsets = lateralProfile(path, log.lane, bias, weave, weave_period, weave_phase);
+  const LogPlanner forward(path, offsets, false), backward(path, offsets, true);
 
+  // Scene q drives stretch q / 2, there and back: the first pass in the log's first direction,
+  // the second the other way, so every log drives every stretch in both directions.
   const double duration = (st.frames - 1) * kKeyframeInterval;
   const std::int64_t start_us = start_s * 1000000 + static_cast<std::int64_t>(rng.uniform(0.0, 1e6));
   for (int q = 0; q < st.scenes; ++q) {
-    const int slot = log.reverse ? st.scenes - 1 - q : q;
-    const double anchor = kRouteMargin + slot * spacing;
+    SynthScene scene;
+    scene.slot = q / 2;
+    scene.reverse = (q % 2 == 1) != log.reverse;
+    const LogPlanner& drive = scene.reverse ? backward : forward;
+    const double anchor = kRouteMargin + scene.slot * spacing;
     Motion m;
-    m.direction = log.reverse ? -1.0 : 1.0;
+    m.direction = scene.reverse ? -1.0 : 1.0;
     m.speed = log.speed * rng.uniform(0.95, 1.05);
     m.surge = rng.uniform(0.02, 0.08);
     m.period = rng.uniform(12.0, 30.0);
     m.phase = rng.uniform(0.0, 2.0 * kPi);
-    m.start =
-        log.reverse ? anchor + m.distance(duration) + rng.uniform(0.0, 4.0) : anchor + rng.uniform(0.0, 4.0);
-    const double lead =
-        log.reverse ? (kRouteMargin + (st.scenes - 1) * spacing - anchor) : (anchor - kRouteMargin);
-    const std::int64_t t0 =
-        start_us + static_cast<std::int64_t>(std::llround(lead / log.speed * 1e6)) + 60000000LL * q;
-    SynthScene scene;
-    scene.slot = slot;
+    m.start = scene.reverse ? anchor + m.distance(duration) + rng.uniform(0.0, 4.0) : anchor + rng.uniform(0.0, 4.0);
+    // Time: the passes before this one, a minute to turn round after each, and the way between stretches.
+    const double lead = q * (duration + 60.0) + scene.slot * spacing / log.speed;
+    const std::int64_t t0 = start_us + static_cast<std::int64_t>(std::llround(lead * 1e6));
     for (int f = 0; f < st.frames; ++f) {
       SynthFrame fr;
       fr.timestamp = t0 + static_cast<std::int64_t>(f) * 500000 +
@@ -171,7 +172,7 @@ SynthPlan DrivePlanner::plan(const SynthSettings& st) {
     loc.seed = hashOf(st.seed, hashString(loc.name));
     loc.style = CityStyle::preset(li, st.city_size);
     const StreetNetwork net = StreetNetwork::generate(loc.style, loc.seed);
-    const double needed = 2.0 * kRouteMargin + st.scenes * spacing;
+    const double needed = 2.0 * kRouteMargin + ((st.scenes + 1) / 2) * spacing;
     const DrivePath path(net, DrivePath::randomWalk(net, needed + 30.0, loc.seed));
     loc.route_length = path.length();
     const std::int64_t base_s = epoch_s + static_cast<std::int64_t>(li) * 3 * 86400;
@@ -185,7 +186,7 @@ SynthPlan DrivePlanner::plan(const SynthSettings& st) {
         char name[32];
         std::snprintf(name, sizeof name, "scene-%04d", ++scene_number);
         scene.name = name;
-        scene.description = describe(loc, log);
+        scene.description = describe(loc, log, scene);
       }
     }
     plan.locations.push_back(std::move(loc));

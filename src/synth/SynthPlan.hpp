@@ -22,11 +22,13 @@ struct SynthFrame {
   double arc = 0.0;  ///< position along the location's route at `timestamp`, metres
 };
 
-/// One scene: `frames` consecutive keyframes at 2 Hz on one stretch (slot) of the route.
+/// One scene: `frames` consecutive keyframes at 2 Hz on one stretch (slot) of the route, driven
+/// in one direction.
 struct SynthScene {
   std::string name;         ///< "scene-0001", numbered over the whole dataset in table order
   std::string description;  ///< location, Day/Night, sky, direction, lane, speed
-  int slot = 0;             ///< which stretch of the route (the same slots on every log)
+  int slot = 0;             ///< which stretch of the route (the same stretches on every log)
+  bool reverse = false;     ///< driven against the route's direction (in the opposite lanes)
   std::vector<SynthFrame> frames;
 };
 
