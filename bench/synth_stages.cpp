@@ -11,6 +11,7 @@
 #include <string>
 
 #include "data/JpegCodec.hpp"
+#include "data/PcdBin.hpp"
 #include "synth/CityBuilder.hpp"
 #include "synth/DrivePlanner.hpp"
 #include "synth/SynthGenerator.hpp"
@@ -62,11 +63,16 @@ int main(int argc, char** argv) {
       render += since(t);
       t = Stamp{};
       for (const auto& img : data.images) JpegCodec::encode(img, 90);
+      PcdBin::serialize(data.lidar);
       encode += since(t);
     }
     const double rays = 6.0 * s.width * s.height + 32.0 * 1084;
-    std::printf("  render frame  %8.3f s  (%.2f M rays/s single-threaded)\n  jpeg x6       %8.3f s\n",
-                render / frames, rays * frames / render / 1e6, encode / frames);
+    const double frame = (render + encode) / frames;
+    std::printf(
+        "  render frame  %8.3f s  (%.2f M rays/s single-threaded)\n  encode        %8.3f s  (6 JPEG + "
+        ".pcd.bin)\n"
+        "  whole frame   %8.3f s  = %.2f frames/s on 2 free cores\n",
+        render / frames, rays * frames / render / 1e6, encode / frames, frame, 2.0 / frame);
   }
   return 0;
 }

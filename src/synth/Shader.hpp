@@ -43,7 +43,7 @@ class Shader {
   const World& world_;
   Lighting lighting_;
   SurfaceModel surfaces_;
-  std::array<float, 16385> gamma_lut_{};  // 8-bit levels of exposure-scaled radiance 4 (i / 16384)^2
+  std::array<float, 4097> gamma_lut_{};  // 8-bit levels of exposure-scaled radiance 4 (i / 4096)^2
 };
 
 }  // namespace lcpr::synth
