@@ -25,15 +25,20 @@ double lineCoverage(double x, double half, double footprint) {
   return std::clamp((hi - lo) / footprint, 0.0, 1.0);
 }
 
-// Value noise in [-1, 1] on a square lattice of `scale` metres, faded where a pixel is larger
-// than the lattice.
+// Smooth value noise in [-1, 1] on a square lattice of `scale` metres (bilinear between lattice
+// values), faded where a pixel is larger than the lattice.
 double textureNoise(std::uint64_t seed, double x, double y, double scale, double footprint) {
   const double fade = std::clamp(1.0 - footprint / scale, 0.0, 1.0);
   if (fade <= 0.0) return 0.0;
-  const auto ix = static_cast<std::int64_t>(std::floor(x / scale)),
-             iy = static_cast<std::int64_t>(std::floor(y / scale));
-  const double u = unitFromHash(hashOf(seed, static_cast<std::uint64_t>(ix), static_cast<std::uint64_t>(iy)));
-  return (2.0 * u - 1.0) * fade;
+  const double gx = x / scale, gy = y / scale;
+  const double fx = std::floor(gx), fy = std::floor(gy);
+  const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>(fx));
+  const auto iy = static_cast<std::uint64_t>(static_cast<std::int64_t>(fy));
+  const double tx = gx - fx, ty = gy - fy;
+  const double a = unitFromHash(hashOf(seed, ix, iy)), b = unitFromHash(hashOf(seed, ix + 1, iy));
+  const double c = unitFromHash(hashOf(seed, ix, iy + 1)), d = unitFromHash(hashOf(seed, ix + 1, iy + 1));
+  const double v = (a + (b - a) * tx) * (1.0 - ty) + (c + (d - c) * tx) * ty;
+  return (2.0 * v - 1.0) * fade;
 }
 
 GroundSample sample(GroundKind kind, Vec3 albedo, double reflectivity) {
@@ -134,8 +139,8 @@ double RoadIndex::clearanceAtEnd(int road) const {
 
 GroundSample RoadIndex::at(double x, double y, double footprint) const {
   if (inJunction(x, y)) {
-    const double n = textureNoise(seed_ ^ 0xA5, x, y, 0.4, footprint);
-    return sample(GroundKind::Asphalt, kAsphalt * (1.0 + 0.12 * n), 0.07);
+    const double n = textureNoise(seed_ ^ 0xA5, x, y, 0.6, footprint);
+    return sample(GroundKind::Asphalt, kAsphalt * (1.0 + 0.15 * n), 0.07);
   }
   const RoadFrame f = nearestRoad(x, y, 0.0);
   if (f.road < 0 || f.inside > net_.roads[f.road].sidewalk) return lotGround(x, y, footprint);
@@ -155,10 +160,10 @@ GroundSample RoadIndex::lotGround(double x, double y, double footprint) const {
 
 GroundSample RoadIndex::roadGround(const RoadFrame& f, double x, double y, double footprint) const {
   const Road& road = net_.roads[f.road];
-  const double n = textureNoise(seed_ ^ 0xA5, x, y, 0.4, footprint);
+  const double n = textureNoise(seed_ ^ 0xA5, x, y, 0.6, footprint);
   if (f.inside > kKerb) return sample(GroundKind::Sidewalk, kConcrete * (1.0 + 0.1 * n), 0.22);
   if (f.inside > 0.0) return sample(GroundKind::Kerb, kKerbStone, 0.3);
-  const Vec3 asphalt = kAsphalt * (1.0 + 0.12 * n);
+  const Vec3 asphalt = kAsphalt * (1.0 + 0.15 * n);
   const double ad = std::abs(f.d), hw = road.halfWidth(), len = road.length();
   const double ra = net_.nodes[road.from].radius, rb = net_.nodes[road.to].radius;
   double white = 0.0, yellow = 0.0;
