@@ -222,51 +222,58 @@ class Builder {
     }
   }
 
+  void roundTower(const Rect& r, double floors) {
+    const int facade = makeFacade(false, rng_.chance(0.5));
+    const double h = floors * out_.facades[facade].floor_height * 1.2;
+    Primitive p =
+        cylinder(r.c, std::min(r.hx, r.hy) * 0.95, 0.0, h, Material::Facade, out_.facades[facade].wall, 0.4);
+    p.facade = facade;
+    p.seed = static_cast<std::uint32_t>(rng_.next());
+    out_.primitives.push_back(p);
+  }
+
+  // A tower on a podium: the podium fills the lot, the tower stands back from the street.
+  void towerOnPodium(const Rect& r, Vec2 front, double floors, bool shop) {
+    const bool street = front.norm() > 0.5;
+    const int podium = makeFacade(shop, false), tower = makeFacade(false, rng_.chance(0.6));
+    const double hp = out_.facades[podium].floor_height * rng_.integer(1, 3);
+    const double ht = hp + std::max(floors, 6.0) * out_.facades[tower].floor_height * 1.3;
+    addFacadeBox(r, 0.0, hp, podium);
+    const double sx = rng_.uniform(0.55, 0.8), sy = rng_.uniform(0.55, 0.8);
+    const Vec2 back = street ? front * (-(1.0 - sy) * r.hy) : Vec2{};
+    const Rect t{r.c + back, r.ax, r.hx * sx, r.hy * sy};
+    addFacadeBox(t, hp, ht, tower);
+    roofStructures(t, ht);
+    if (shop) shopFront(r, front, podium);
+  }
+
+  // An L: a street wing across the frontage and a side wing reaching back, of another height.
+  void lShape(const Rect& r, Vec2 front, int facade, double h) {
+    const double fh = out_.facades[facade].floor_height;
+    const Vec2 toward = front.norm() > 0.5 ? front : r.ay();
+    const Rect a{r.c + toward * (0.5 * r.hy), r.ax, r.hx, 0.5 * r.hy};
+    const double side = rng_.chance(0.5) ? 1.0 : -1.0;
+    const double wx = r.hx * rng_.uniform(0.3, 0.5);
+    const Rect b{r.c - toward * (0.5 * r.hy) + r.ax * (side * (r.hx - wx)), r.ax, wx, 0.5 * r.hy};
+    const double hb = std::max(fh, h + fh * rng_.integer(-3, 3));
+    addFacadeBox(a, 0.0, h, facade);
+    addFacadeBox(b, 0.0, hb, facade);
+    roofStructures(a, h);
+  }
+
   // One building on the lot r; `front` is the unit normal towards the street (zero inside blocks).
   void addBuilding(const Rect& r, Vec2 front, double floor_scale) {
     ++out_.buildings;
     const double floors = std::max(1.0, std::round(sampleFloors(r.c) * floor_scale));
     const double roll = rng_.uniform();
-    const bool street = front.norm() > 0.5;
-    if (roll < style_.round_chance && std::min(r.hx, r.hy) > 6.0) {
-      const int facade = makeFacade(false, rng_.chance(0.5));
-      const double h = floors * out_.facades[facade].floor_height * 1.2;
-      Primitive p = cylinder(r.c, std::min(r.hx, r.hy) * 0.95, 0.0, h, Material::Facade,
-                             out_.facades[facade].wall, 0.4);
-      p.facade = facade;
-      p.seed = static_cast<std::uint32_t>(rng_.next());
-      out_.primitives.push_back(p);
-      return;
-    }
-    const bool shop = street && rng_.chance(style_.shop_chance);
-    if (roll < style_.round_chance + style_.tower_chance && r.hx > 5.0 && r.hy > 5.0) {
-      // A tower on a podium: the podium fills the lot, the tower stands back from the street.
-      const int podium = makeFacade(shop, false), tower = makeFacade(false, rng_.chance(0.6));
-      const double hp = out_.facades[podium].floor_height * rng_.integer(1, 3);
-      const double ht = hp + std::max(floors, 6.0) * out_.facades[tower].floor_height * 1.3;
-      addFacadeBox(r, 0.0, hp, podium);
-      const double sx = rng_.uniform(0.55, 0.8), sy = rng_.uniform(0.55, 0.8);
-      const Vec2 back = street ? front * (-(1.0 - sy) * r.hy) : Vec2{};
-      const Rect t{r.c + back, r.ax, r.hx * sx, r.hy * sy};
-      addFacadeBox(t, hp, ht, tower);
-      roofStructures(t, ht);
-      if (shop) shopFront(r, front, podium);
-      return;
-    }
+    if (roll < style_.round_chance && std::min(r.hx, r.hy) > 6.0) return roundTower(r, floors);
+    const bool shop = front.norm() > 0.5 && rng_.chance(style_.shop_chance);
+    if (roll < style_.round_chance + style_.tower_chance && r.hx > 5.0 && r.hy > 5.0)
+      return towerOnPodium(r, front, floors, shop);
     const int facade = makeFacade(shop, false);
-    const double fh = out_.facades[facade].floor_height;
-    const double h = floors * fh + rng_.uniform(0.2, 0.8);
+    const double h = floors * out_.facades[facade].floor_height + rng_.uniform(0.2, 0.8);
     if (roll < style_.round_chance + style_.tower_chance + style_.lshape_chance && r.hy > 6.0) {
-      // An L: a street wing across the frontage and a side wing reaching back, of other heights.
-      const Vec2 toward = street ? front : r.ay();
-      const Rect a{r.c + toward * (0.5 * r.hy), r.ax, r.hx, 0.5 * r.hy};
-      const double side = rng_.chance(0.5) ? 1.0 : -1.0;
-      const double wx = r.hx * rng_.uniform(0.3, 0.5);
-      const Rect b{r.c - toward * (0.5 * r.hy) + r.ax * (side * (r.hx - wx)), r.ax, wx, 0.5 * r.hy};
-      const double hb = std::max(fh, h + fh * rng_.integer(-3, 3));
-      addFacadeBox(a, 0.0, h, facade);
-      addFacadeBox(b, 0.0, hb, facade);
-      roofStructures(a, h);
+      lShape(r, front, facade, h);
     } else {
       addFacadeBox(r, 0.0, h, facade);
       roofStructures(r, h);

@@ -87,9 +87,9 @@ std::string describe(const SynthLocation& loc, const SynthLog& log, const SynthS
   return buf;
 }
 
-void planLog(const SynthSettings& st, const DrivePath& path, double spacing, std::int64_t base_s,
-             SynthLocation& loc, int k) {
-  Rng rng(hashOf(loc.seed, 0x106ull, static_cast<std::uint64_t>(k)));
+// The conditions of log k: day, time, sky, lane, speed, vehicle, lighting (no scenes yet).
+SynthLog logConditions(const SynthSettings& st, const SynthLocation& loc, int k, std::int64_t base_s,
+                       Rng& rng) {
   SynthLog log;
   log.index = k;
   log.day = st.logs > 1 ? static_cast<int>(std::lround(k * st.span_days / (st.logs - 1))) : 0;
@@ -109,46 +109,58 @@ void planLog(const SynthSettings& st, const DrivePath& path, double spacing, std
       static_cast<double>(start_s / 86400 - CivilTime::daysFromCivil(civil.year, 1, 1)) + log.hour / 24.0;
   log.lighting = Lighting::forDrive(log.night, log.hour, log.overcast, day_of_year,
                                     hashOf(loc.seed, 0x11ull, static_cast<std::uint64_t>(k)));
+  return log;
+}
+
+// Scene q of a log: stretch q / 2, driven one way (q even: the log's first direction) or back.
+SynthScene planScene(const SynthSettings& st, double spacing, const SynthLog& log, const LogPlanner& forward,
+                     const LogPlanner& backward, int q, std::int64_t start_us, Rng& rng) {
+  const double duration = (st.frames - 1) * kKeyframeInterval;
+  SynthScene scene;
+  scene.slot = q / 2;
+  scene.reverse = (q % 2 == 1) != log.reverse;
+  const LogPlanner& drive = scene.reverse ? backward : forward;
+  const double anchor = kRouteMargin + scene.slot * spacing;
+  Motion m;
+  m.direction = scene.reverse ? -1.0 : 1.0;
+  m.speed = log.speed * rng.uniform(0.95, 1.05);
+  m.surge = rng.uniform(0.02, 0.08);
+  m.period = rng.uniform(12.0, 30.0);
+  m.phase = rng.uniform(0.0, 2.0 * kPi);
+  m.start =
+      scene.reverse ? anchor + m.distance(duration) + rng.uniform(0.0, 4.0) : anchor + rng.uniform(0.0, 4.0);
+  // Time: the passes before this one, a minute to turn round after each, and the way between stretches.
+  const double lead = q * (duration + 60.0) + scene.slot * spacing / log.speed;
+  const std::int64_t t0 = start_us + static_cast<std::int64_t>(std::llround(lead * 1e6));
+  for (int f = 0; f < st.frames; ++f) {
+    SynthFrame fr;
+    fr.timestamp =
+        t0 + static_cast<std::int64_t>(f) * 500000 + static_cast<std::int64_t>(rng.uniform(-1500.0, 1500.0));
+    const double t = static_cast<double>(fr.timestamp - t0) * 1e-6;
+    fr.arc = m.arcAt(t);
+    fr.ego = drive.pose(fr.arc);
+    for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
+      fr.camera_timestamps[c] = fr.timestamp + SensorRig::timestampOffsetUs(c);
+      fr.camera_ego[c] = drive.pose(m.arcAt(static_cast<double>(fr.camera_timestamps[c] - t0) * 1e-6));
+    }
+    scene.frames.push_back(fr);
+  }
+  return scene;
+}
+
+void planLog(const SynthSettings& st, const DrivePath& path, double spacing, std::int64_t base_s,
+             SynthLocation& loc, int k) {
+  Rng rng(hashOf(loc.seed, 0x106ull, static_cast<std::uint64_t>(k)));
+  SynthLog log = logConditions(st, loc, k, base_s, rng);
   const double bias = rng.uniform(-0.4, 0.4), weave = rng.uniform(0.05, 0.25);
   const double weave_period = rng.uniform(40.0, 90.0), weave_phase = rng.uniform(0.0, 2.0 * kPi);
   const std::vector<double> offsets = lateralProfile(path, log.lane, bias, weave, weave_period, weave_phase);
   const LogPlanner forward(path, offsets, false), backward(path, offsets, true);
-
-  // Scene q drives stretch q / 2, there and back: the first pass in the log's first direction,
-  // the second the other way, so every log drives every stretch in both directions.
-  const double duration = (st.frames - 1) * kKeyframeInterval;
+  const std::int64_t start_s = base_s + static_cast<std::int64_t>(log.day) * 86400 +
+                               static_cast<std::int64_t>(std::lround(log.hour * 3600.0));
   const std::int64_t start_us = start_s * 1000000 + static_cast<std::int64_t>(rng.uniform(0.0, 1e6));
-  for (int q = 0; q < st.scenes; ++q) {
-    SynthScene scene;
-    scene.slot = q / 2;
-    scene.reverse = (q % 2 == 1) != log.reverse;
-    const LogPlanner& drive = scene.reverse ? backward : forward;
-    const double anchor = kRouteMargin + scene.slot * spacing;
-    Motion m;
-    m.direction = scene.reverse ? -1.0 : 1.0;
-    m.speed = log.speed * rng.uniform(0.95, 1.05);
-    m.surge = rng.uniform(0.02, 0.08);
-    m.period = rng.uniform(12.0, 30.0);
-    m.phase = rng.uniform(0.0, 2.0 * kPi);
-    m.start = scene.reverse ? anchor + m.distance(duration) + rng.uniform(0.0, 4.0) : anchor + rng.uniform(0.0, 4.0);
-    // Time: the passes before this one, a minute to turn round after each, and the way between stretches.
-    const double lead = q * (duration + 60.0) + scene.slot * spacing / log.speed;
-    const std::int64_t t0 = start_us + static_cast<std::int64_t>(std::llround(lead * 1e6));
-    for (int f = 0; f < st.frames; ++f) {
-      SynthFrame fr;
-      fr.timestamp = t0 + static_cast<std::int64_t>(f) * 500000 +
-                     static_cast<std::int64_t>(rng.uniform(-1500.0, 1500.0));
-      const double t = static_cast<double>(fr.timestamp - t0) * 1e-6;
-      fr.arc = m.arcAt(t);
-      fr.ego = drive.pose(fr.arc);
-      for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
-        fr.camera_timestamps[c] = fr.timestamp + SensorRig::timestampOffsetUs(c);
-        fr.camera_ego[c] = drive.pose(m.arcAt(static_cast<double>(fr.camera_timestamps[c] - t0) * 1e-6));
-      }
-      scene.frames.push_back(fr);
-    }
-    log.scenes.push_back(std::move(scene));
-  }
+  for (int q = 0; q < st.scenes; ++q)
+    log.scenes.push_back(planScene(st, spacing, log, forward, backward, q, start_us, rng));
   loc.logs.push_back(std::move(log));
 }
 

@@ -68,27 +68,49 @@ struct PngWriter {
   }
 };
 
+// The drivable area as capsules (road segments swept by the carriageway's half width, and the
+// junction discs), bucketed by 8 m bands of y so that each row looks at a few.
+struct Capsules {
+  static constexpr double kBand = 8.0;
+  std::vector<Capsule> caps;
+  std::vector<std::vector<int>> by_band;
+
+  Capsules(const StreetNetwork& net, double size) {
+    for (const Road& r : net.roads)
+      for (std::size_t i = 0; i + 1 < r.points.size(); ++i)
+        caps.push_back({r.points[i], r.points[i + 1], r.halfWidth()});
+    for (const RoadNode& node : net.nodes) caps.push_back({node.position, node.position, node.radius});
+    const int bands = static_cast<int>(std::ceil(size / kBand)) + 1;
+    by_band.resize(bands);
+    for (int k = 0; k < static_cast<int>(caps.size()); ++k) {
+      const double y0 = std::min(caps[k].a.y, caps[k].b.y) - caps[k].radius;
+      const double y1 = std::max(caps[k].a.y, caps[k].b.y) + caps[k].radius;
+      for (int b = std::max(0, static_cast<int>(y0 / kBand));
+           b <= std::min(bands - 1, static_cast<int>(y1 / kBand)); ++b)
+        by_band[b].push_back(k);
+    }
+  }
+
+  // Sets the drivable pixels of the row at height y (pixel centres at (c + 0.5) * resolution).
+  void fillRow(double y, double resolution, std::vector<png_byte>& row) const {
+    std::fill(row.begin(), row.end(), 0);
+    const int n = static_cast<int>(row.size());
+    const int b = std::clamp(static_cast<int>(y / kBand), 0, static_cast<int>(by_band.size()) - 1);
+    for (int k : by_band[b]) {
+      double x0, x1;
+      if (!capsuleSpan(caps[k], y, x0, x1)) continue;
+      const int c0 = std::max(0, static_cast<int>(std::ceil(x0 / resolution - 0.5)));
+      const int c1 = std::min(n - 1, static_cast<int>(std::floor(x1 / resolution - 0.5)));
+      if (c0 <= c1) std::fill(row.begin() + c0, row.begin() + c1 + 1, 255);
+    }
+  }
+};
+
 }  // namespace
 
 void MapMask::write(const std::filesystem::path& path, const StreetNetwork& net, double size) {
   const int n = static_cast<int>(std::ceil(size / kResolution));
-  std::vector<Capsule> caps;
-  for (const Road& r : net.roads)
-    for (std::size_t i = 0; i + 1 < r.points.size(); ++i)
-      caps.push_back({r.points[i], r.points[i + 1], r.halfWidth()});
-  for (const RoadNode& node : net.nodes) caps.push_back({node.position, node.position, node.radius});
-  // Capsules by 8 m band of y, so each row looks at a few.
-  constexpr double kBand = 8.0;
-  const int bands = static_cast<int>(std::ceil(size / kBand)) + 1;
-  std::vector<std::vector<int>> by_band(bands);
-  for (int k = 0; k < static_cast<int>(caps.size()); ++k) {
-    const double y0 = std::min(caps[k].a.y, caps[k].b.y) - caps[k].radius;
-    const double y1 = std::max(caps[k].a.y, caps[k].b.y) + caps[k].radius;
-    for (int b = std::max(0, static_cast<int>(y0 / kBand));
-         b <= std::min(bands - 1, static_cast<int>(y1 / kBand)); ++b)
-      by_band[b].push_back(k);
-  }
-
+  const Capsules capsules(net, size);
   const std::string where = path.string();
   const std::filesystem::path tmp = where + ".tmp";
   PngWriter w;
@@ -107,16 +129,7 @@ void MapMask::write(const std::filesystem::path& path, const StreetNetwork& net,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(w.png, w.info);
   for (int r = 0; r < n; ++r) {
-    const double y = (n - r - 0.5) * kResolution;
-    std::fill(row.begin(), row.end(), 0);
-    const int b = std::clamp(static_cast<int>(y / kBand), 0, bands - 1);
-    for (int k : by_band[b]) {
-      double x0, x1;
-      if (!capsuleSpan(caps[k], y, x0, x1)) continue;
-      const int c0 = std::max(0, static_cast<int>(std::ceil(x0 / kResolution - 0.5)));
-      const int c1 = std::min(n - 1, static_cast<int>(std::floor(x1 / kResolution - 0.5)));
-      if (c0 <= c1) std::fill(row.begin() + c0, row.begin() + c1 + 1, 255);
-    }
+    capsules.fillRow((n - r - 0.5) * kResolution, kResolution, row);
     png_write_row(w.png, row.data());
   }
   png_write_end(w.png, nullptr);

@@ -65,23 +65,7 @@ SurfaceSample SurfaceModel::facade(const Primitive& p, const Hit& hit, double fo
     return s;
   }
   const double z = hit.point.z, u = hit.u;
-  if (f.shop_height > 0.0 && z < f.shop_height) {
-    const double band = f.shop_height - 1.0;
-    if (z >= band) {
-      s.albedo = f.shop;
-      if (night_) s.emission = f.shop * 0.25;
-      return s;
-    }
-    const double cu = std::fmod(u, 4.5);
-    if (cu < 0.45 || z < 0.4) {
-      s.albedo = f.trim;
-      return s;
-    }
-    s.albedo = f.glass * 1.6 + Vec3{0.02, 0.02, 0.02};
-    s.reflectivity = 0.1;
-    if (night_ && unitFromHash(hashOf(f.seed, 0x5409ull)) < 0.7) s.emission = kWarmLight * 0.25;
-    return s;
-  }
+  if (f.shop_height > 0.0 && z < f.shop_height) return shopFront(f, p, z, u);
   const double fh = f.floor_height, sp = f.window_spacing, ww = f.window_width;
   const double level = std::floor(z / fh), vz = z - level * fh;
   const double col = std::floor(u / sp), cu = u - col * sp - 0.5 * sp;
@@ -121,6 +105,24 @@ SurfaceSample SurfaceModel::facade(const Primitive& p, const Hit& hit, double fo
   s.albedo = albedo;
   s.emission = emission;
   s.reflectivity = refl;
+  return s;
+}
+
+SurfaceSample SurfaceModel::shopFront(const FacadeStyle& f, const Primitive& p, double z, double u) const {
+  SurfaceSample s;
+  s.reflectivity = p.reflectivity;
+  if (z >= f.shop_height - 1.0) {  // the coloured band above the windows
+    s.albedo = f.shop;
+    if (night_) s.emission = f.shop * 0.25;
+    return s;
+  }
+  if (std::fmod(u, 4.5) < 0.45 || z < 0.4) {  // pillars every 4.5 m and the base
+    s.albedo = f.trim;
+    return s;
+  }
+  s.albedo = f.glass * 1.6 + Vec3{0.02, 0.02, 0.02};
+  s.reflectivity = 0.1;
+  if (night_ && unitFromHash(hashOf(f.seed, 0x5409ull)) < 0.7) s.emission = kWarmLight * 0.25;
   return s;
 }
 

@@ -25,6 +25,7 @@ class SurfaceModel {
 
  private:
   SurfaceSample facade(const Primitive& p, const Hit& hit, double footprint) const;
+  SurfaceSample shopFront(const FacadeStyle& f, const Primitive& p, double z, double u) const;
   SurfaceSample object(const Primitive& p, const Hit& hit, double footprint) const;
 
   const World& world_;

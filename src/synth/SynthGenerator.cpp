@@ -145,28 +145,30 @@ SynthGenerator::FrameData SynthGenerator::renderFrame(const World& world, const 
   return data;
 }
 
-SynthSummary SynthGenerator::run(const SynthSettings& settings, const ProgressFn& progress) {
-  const Clock::time_point t0 = Clock::now();
-  settings.validate();
-  const SynthPlan plan = DrivePlanner::plan(settings);
-  prepareOutput(settings);
-  SynthSummary summary;
-  summary.threads =
-      settings.threads > 0 ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::mutex progress_mutex;
-  std::atomic<std::int64_t> done{0}, bytes{0};
-  const std::int64_t total = settings.samples();
-  auto report = [&](const std::string& stage) {
-    if (!progress) return;
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    progress({done.load(), total, since(t0), stage});
-  };
-  double render_seconds = 0.0;
-  for (int li = 0; li < static_cast<int>(plan.locations.size()); ++li) {
-    const SynthLocation& loc = plan.locations[li];
+namespace {
+
+// Shared state of one run: the settings, the plan, counters and the progress callback.
+class Run {
+ public:
+  Run(const SynthSettings& settings, const SynthPlan& plan, const SynthGenerator::ProgressFn& progress,
+      Clock::time_point t0)
+      : settings_(settings), plan_(plan), progress_(progress), t0_(t0) {
+    threads_ = settings.threads > 0 ? settings.threads
+                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+
+  void report(const std::string& stage) {
+    if (!progress_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    progress_({done_.load(), settings_.samples(), since(t0_), stage});
+  }
+
+  // The city, its map mask and every log's frames of one location.
+  SynthLocationSummary location(int li) {
+    const SynthLocation& loc = plan_.locations[li];
     report("city " + loc.name);
     const CityLayout city = CityBuilder::build(loc.style, loc.seed);
-    MapMask::write(settings.out / SynthNaming::mapFile(plan.seed, li), city.network, loc.style.size);
+    MapMask::write(settings_.out / SynthNaming::mapFile(plan_.seed, li), city.network, loc.style.size);
     SynthLocationSummary ls;
     ls.name = loc.name;
     ls.style = loc.style.name;
@@ -176,47 +178,67 @@ SynthSummary SynthGenerator::run(const SynthSettings& settings, const ProgressFn
     ls.primitives = static_cast<int>(city.primitives.size());
     ls.parking_spaces = static_cast<int>(city.parking.size());
     for (const SynthLog& log : loc.logs) {
-      const std::unique_ptr<World> world = CityBuilder::world(city, log.index);
-      const int per_scene = settings.frames;
-      const Clock::time_point r0 = Clock::now();
-      parallelFor(settings.scenes * per_scene, summary.threads, [&](int job) {
-        const int q = job / per_scene, f = job % per_scene;
-        const FrameData data = renderFrame(*world, plan, log, q, f);
-        const SynthFrame& fr = log.scenes[q].frames[f];
-        std::int64_t written = 0;
-        for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
-          const auto jpeg = JpegCodec::encode(data.images[c], settings.jpeg_quality);
-          writeFileAtomic(settings.out / SynthNaming::sampleFile(log.logfile, c, fr.camera_timestamps[c]),
-                          jpeg.data(), jpeg.size());
-          written += static_cast<std::int64_t>(jpeg.size());
-        }
-        const auto pcd = PcdBin::serialize(data.lidar);
-        writeFileAtomic(
-            settings.out / SynthNaming::sampleFile(log.logfile, SynthNaming::kLidar, fr.timestamp),
-            pcd.data(), pcd.size());
-        bytes += written + static_cast<std::int64_t>(pcd.size());
-        ++done;
-        report("frames");
-      });
-      render_seconds += since(r0);
+      renderLog(city, log);
       ++ls.logs;
       ls.scenes += static_cast<int>(log.scenes.size());
-      ls.samples += settings.scenes * per_scene;
+      ls.samples += settings_.scenes * settings_.frames;
       ls.night_logs += log.night ? 1 : 0;
     }
     ls.first_day = loc.logs.front().day;
     ls.last_day = loc.logs.back().day;
     ls.first_date = loc.logs.front().date;
     ls.last_date = loc.logs.back().date;
-    summary.locations.push_back(ls);
+    return ls;
   }
-  report("tables");
-  NuScenesTables::write(plan, settings.out, settings.version);
-  summary.samples = done.load();
-  summary.files = summary.samples * SynthNaming::kChannels;
-  summary.bytes = bytes.load();
-  summary.render_seconds = render_seconds;
-  summary.seconds = since(t0);
+
+  std::int64_t done() const { return done_.load(); }
+  std::int64_t bytes() const { return bytes_.load(); }
+  double renderSeconds() const { return render_seconds_; }
+  int threads() const { return threads_; }
+
+ private:
+  // All frames of one log, in parallel, on that day's world.
+  void renderLog(const CityLayout& city, const SynthLog& log) {
+    const std::unique_ptr<World> world = CityBuilder::world(city, log.index);
+    const int per_scene = settings_.frames;
+    const Clock::time_point r0 = Clock::now();
+    parallelFor(settings_.scenes * per_scene, threads_, [&](int job) {
+      const int q = job / per_scene, f = job % per_scene;
+      bytes_ += writeFrame(log, q, f, SynthGenerator::renderFrame(*world, plan_, log, q, f));
+      ++done_;
+      report("frames");
+    });
+    render_seconds_ += since(r0);
+  }
+
+  // Writes a frame's six JPEGs and its sweep; returns the bytes written.
+  std::int64_t writeFrame(const SynthLog& log, int q, int f, const SynthGenerator::FrameData& data) const {
+    const SynthFrame& fr = log.scenes[q].frames[f];
+    std::int64_t written = 0;
+    for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
+      const auto jpeg = JpegCodec::encode(data.images[c], settings_.jpeg_quality);
+      writeFileAtomic(settings_.out / SynthNaming::sampleFile(log.logfile, c, fr.camera_timestamps[c]),
+                      jpeg.data(), jpeg.size());
+      written += static_cast<std::int64_t>(jpeg.size());
+    }
+    const auto pcd = PcdBin::serialize(data.lidar);
+    writeFileAtomic(settings_.out / SynthNaming::sampleFile(log.logfile, SynthNaming::kLidar, fr.timestamp),
+                    pcd.data(), pcd.size());
+    return written + static_cast<std::int64_t>(pcd.size());
+  }
+
+  const SynthSettings& settings_;
+  const SynthPlan& plan_;
+  const SynthGenerator::ProgressFn& progress_;
+  Clock::time_point t0_;
+  int threads_ = 1;
+  std::mutex mutex_;
+  std::atomic<std::int64_t> done_{0}, bytes_{0};
+  double render_seconds_ = 0.0;
+};
+
+// lcpr_synth.json once the run is complete: the settings and what each location holds.
+std::string completeMarker(const SynthSettings& settings, const SynthSummary& summary) {
   nlohmann::ordered_json marker = settingsJson(settings);
   marker["status"] = "complete";
   nlohmann::ordered_json locs = nlohmann::ordered_json::array();
@@ -233,7 +255,29 @@ SynthSummary SynthGenerator::run(const SynthSettings& settings, const ProgressFn
                     {"buildings", l.buildings},
                     {"trees", l.trees}});
   marker["summary"] = locs;
-  writeFileAtomic(settings.out / settings.version / kMarker, marker.dump(2) + "\n");
+  return marker.dump(2) + "\n";
+}
+
+}  // namespace
+
+SynthSummary SynthGenerator::run(const SynthSettings& settings, const ProgressFn& progress) {
+  const Clock::time_point t0 = Clock::now();
+  settings.validate();
+  const SynthPlan plan = DrivePlanner::plan(settings);
+  prepareOutput(settings);
+  Run run(settings, plan, progress, t0);
+  SynthSummary summary;
+  for (int li = 0; li < static_cast<int>(plan.locations.size()); ++li)
+    summary.locations.push_back(run.location(li));
+  run.report("tables");
+  NuScenesTables::write(plan, settings.out, settings.version);
+  summary.threads = run.threads();
+  summary.samples = run.done();
+  summary.files = summary.samples * SynthNaming::kChannels;
+  summary.bytes = run.bytes();
+  summary.render_seconds = run.renderSeconds();
+  summary.seconds = since(t0);
+  writeFileAtomic(settings.out / settings.version / kMarker, completeMarker(settings, summary));
   return summary;
 }
 
