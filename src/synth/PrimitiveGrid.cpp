@@ -8,27 +8,30 @@ namespace {
 
 constexpr double kInf = 1e300;
 
-// One 2-D DDA walker over square cells of size `cell` (Amanatides and Woo 1987).
+// One 2-D DDA walker over square cells of size `cell` (Amanatides and Woo 1987). `inv` holds
+// 1 / dir.x and 1 / dir.y (infinite for a zero component), computed once per ray.
 struct Dda {
   int i, j, step_i, step_j;
   double t_next_x, t_next_y, t_delta_x, t_delta_y;
 
-  Dda(const Ray& ray, double t, double cell, int i_lo, int i_hi, int j_lo, int j_hi) {
+  Dda(const Ray& ray, const double inv[2], double t, double cell, double inv_cell, int i_lo, int i_hi,
+      int j_lo, int j_hi) {
     const double px = ray.origin.x + ray.dir.x * t, py = ray.origin.y + ray.dir.y * t;
-    i = std::clamp(static_cast<int>(std::floor(px / cell)), i_lo, i_hi);
-    j = std::clamp(static_cast<int>(std::floor(py / cell)), j_lo, j_hi);
-    init(ray.origin.x, ray.dir.x, i, cell, step_i, t_next_x, t_delta_x);
-    init(ray.origin.y, ray.dir.y, j, cell, step_j, t_next_y, t_delta_y);
+    i = std::clamp(static_cast<int>(std::floor(px * inv_cell)), i_lo, i_hi);
+    j = std::clamp(static_cast<int>(std::floor(py * inv_cell)), j_lo, j_hi);
+    init(ray.origin.x, ray.dir.x, inv[0], i, cell, step_i, t_next_x, t_delta_x);
+    init(ray.origin.y, ray.dir.y, inv[1], j, cell, step_j, t_next_y, t_delta_y);
   }
-  static void init(double o, double d, int idx, double cell, int& step, double& t_next, double& t_delta) {
+  static void init(double o, double d, double inv, int idx, double cell, int& step, double& t_next,
+                   double& t_delta) {
     if (d > 1e-15) {
       step = 1;
-      t_delta = cell / d;
-      t_next = ((idx + 1) * cell - o) / d;
+      t_delta = cell * inv;
+      t_next = ((idx + 1) * cell - o) * inv;
     } else if (d < -1e-15) {
       step = -1;
-      t_delta = -cell / d;
-      t_next = (idx * cell - o) / d;
+      t_delta = -cell * inv;
+      t_next = (idx * cell - o) * inv;
     } else {
       step = 0;
       t_delta = kInf;
@@ -97,9 +100,9 @@ PrimitiveGrid::PrimitiveGrid(const std::vector<Primitive>& primitives, double si
     }
 }
 
-bool PrimitiveGrid::walkCoarseCell(const Ray& ray, int ci, int cj, double t_enter, double t_exit,
-                                   double t_min, Hit& best) const {
-  Dda dda(ray, t_enter, cell_, ci * kCoarse, ci * kCoarse + kCoarse - 1, cj * kCoarse,
+bool PrimitiveGrid::walkCoarseCell(const Ray& ray, const double inv[2], int ci, int cj, double t_enter,
+                                   double t_exit, double t_min, Hit& best) const {
+  Dda dda(ray, inv, t_enter, cell_, 1.0 / cell_, ci * kCoarse, ci * kCoarse + kCoarse - 1, cj * kCoarse,
           cj * kCoarse + kCoarse - 1);
   double t0 = t_enter;
   Hit h;
@@ -147,14 +150,15 @@ bool PrimitiveGrid::intersect(const Ray& ray, double t_min, double t_max, Hit& h
   if (t0 >= t1) return false;
 
   const double coarse = cell_ * kCoarse;
-  Dda dda(ray, t0, coarse, 0, nc_ - 1, 0, nc_ - 1);
+  const double inv[2] = {1.0 / ray.dir.x, 1.0 / ray.dir.y};
+  Dda dda(ray, inv, t0, coarse, 1.0 / coarse, 0, nc_ - 1, 0, nc_ - 1);
   Hit best;
   best.t = t1;
   double te = t0;
   for (;;) {
     const double tx = std::min(dda.exitT(), t1);
     if (lowestZ(ray, te, tx) <= coarse_top_[static_cast<std::size_t>(dda.j) * nc_ + dda.i] &&
-        walkCoarseCell(ray, dda.i, dda.j, te, tx, t_min, best))
+        walkCoarseCell(ray, inv, dda.i, dda.j, te, tx, t_min, best))
       break;
     if (best.primitive >= 0 && best.t <= tx) break;
     if (tx >= t1) break;

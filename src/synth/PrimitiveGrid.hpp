@@ -44,8 +44,8 @@ class PrimitiveGrid {
  private:
   static constexpr int kCoarse = 8;  // fine cells per coarse cell, per axis
   int clampI(int i) const { return i < 0 ? 0 : (i >= n_ ? n_ - 1 : i); }
-  bool walkCoarseCell(const Ray& ray, int ci, int cj, double t_enter, double t_exit, double t_min,
-                      Hit& best) const;
+  bool walkCoarseCell(const Ray& ray, const double inv[2], int ci, int cj, double t_enter, double t_exit,
+                      double t_min, Hit& best) const;
 
   const std::vector<Primitive>& prims_;
   double size_ = 0.0, cell_ = 4.0;
