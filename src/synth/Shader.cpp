@@ -8,7 +8,7 @@
 namespace lcpr::synth {
 namespace {
 
-constexpr int kLut = 4096;  // 16 KB: stays in the L1 cache
+constexpr int kLut = 4096;           // 16 KB: stays in the L1 cache
 constexpr double kLutMax = 4.0;      // exposure-scaled radiance at the top of the table (saturated)
 constexpr double kLampReach = 16.0;  // metres; World::forEachLampNear finds every lamp this close
 

@@ -31,8 +31,8 @@ void SynthSettings::validate() const {
           "--image-size must be between 16x16 and 8192x8192, got " + std::to_string(height) + "x" +
               std::to_string(width));
   require(threads >= 0 && threads <= 1024, "--threads must be 0..1024, got " + std::to_string(threads));
-  require(std::isfinite(city_size) && city_size >= 300.0 && city_size <= 20000.0,
-          "--city-size must be 300..20000 m, got " + std::to_string(city_size));
+  require(std::isfinite(city_size) && city_size >= 300.0 && city_size <= 3000.0,
+          "--city-size must be 300..3000 m, got " + std::to_string(city_size));
   require(night_every >= 0, "--night-every must be >= 0");
   require(std::isfinite(span_days) && span_days >= 0.0 && span_days <= 3650.0, "--span-days must be 0..3650");
   require(std::isfinite(speed_min) && std::isfinite(speed_max) && speed_min >= 1.0 && speed_max <= 30.0 &&

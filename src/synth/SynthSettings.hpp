@@ -22,7 +22,7 @@ struct SynthSettings {
   int frames = 40;                 ///< keyframes per scene, 2 Hz (nuScenes scenes have about 40)
   int width = 1600, height = 900;  ///< camera image size, pixels
   int threads = 0;                 ///< worker threads; 0: all cores
-  double city_size = 1000.0;       ///< each city is city_size x city_size metres
+  double city_size = 1000.0;       ///< each city is city_size x city_size metres (300..3000)
   int night_every = 3;             ///< logs 3, 6, 9, ... (1-based) of a location are driven at night; 0: none
   double span_days = 160.0;        ///< a location's logs are spread over this many days (> 105)
   double speed_min = 5.5, speed_max = 9.5;  ///< m/s, each log drives at one speed in this range

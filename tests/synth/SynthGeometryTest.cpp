@@ -223,7 +223,7 @@ TEST_F(SynthGeometry, KnownWorldPointsProjectToThePixelThatShowsThem) {
               const Vec3 side = x_face ? ay * (along * p.hy) : ax * (along * p.hx);
               const Vec3 point = Vec3{p.cx, p.cy, z} + n * h + side;
               // Walls facing away, or seen edge-on (one pixel then spans metres of them), are left out.
-            if ((point - origin).dot(n) > -0.2 * (point - origin).norm()) continue;
+              if ((point - origin).dot(n) > -0.2 * (point - origin).norm()) continue;
               // Projection, computed here: global -> ego -> camera -> K.
               const Vec3 in_ego =
                   rotateTransposed(ego.matrix(), point - Vec3{ego.translation[0], ego.translation[1], 0.0});
