@@ -90,6 +90,7 @@ void addSynthCommand(CLI::App& app) {
   cmd->add_option("--speed-max", s.speed_max, "Fastest log speed, m/s")->capture_default_str();
   cmd->add_option("--jpeg-quality", s.jpeg_quality, "JPEG quality 1..100")->capture_default_str();
   cmd->add_option("--version", s.version, "Name of the table folder")->capture_default_str();
+  cmd->add_flag("--shadows", s.shadows, "Cast sun shadows on day drives (slower)");
   cmd->add_flag("--overwrite", s.overwrite, "Replace a dataset that lcpr synth wrote before in --out");
   cmd->add_flag("--quiet", opt->quiet, "Print only the summary");
   cmd->callback([opt] {

@@ -109,6 +109,7 @@ SynthLog logConditions(const SynthSettings& st, const SynthLocation& loc, int k,
       static_cast<double>(start_s / 86400 - CivilTime::daysFromCivil(civil.year, 1, 1)) + log.hour / 24.0;
   log.lighting = Lighting::forDrive(log.night, log.hour, log.overcast, day_of_year,
                                     hashOf(loc.seed, 0x11ull, static_cast<std::uint64_t>(k)));
+  log.lighting.shadows = st.shadows && !log.night;
   return log;
 }
 

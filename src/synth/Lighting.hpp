@@ -23,6 +23,7 @@ struct Lighting {
   double noise_sigma = 1.5;          ///< image noise, standard deviation in 8-bit levels
   double autumn = 0.0;               ///< foliage colour shift, 0 (summer) .. 1
   double headlight_intensity = 0.0;  ///< irradiance at 1 m on the beam axis (0: lights off)
+  bool shadows = false;              ///< cast sun shadows (one more ray per sunlit pixel)
   std::uint64_t seed = 0;            ///< for clouds and noise
 
   /// Conditions for a drive: `hour` local solar time (0..24), `overcast` 0..1, `day_of_year`

@@ -77,7 +77,15 @@ Vec3 Shader::sky(const Vec3& dir) const {
 
 Vec3 Shader::irradiance(const Vec3& p, const Vec3& n, const Headlights* lights) const {
   const Lighting& l = lighting_;
-  if (!l.night) return l.ambient * (0.75 + 0.25 * n.z) + l.sun * std::max(0.0, n.dot(l.sun_dir));
+  if (!l.night) {
+    const Vec3 sky = l.ambient * (0.75 + 0.25 * n.z);
+    const double facing = n.dot(l.sun_dir);
+    if (facing <= 0.0) return sky;
+    // Hard shadows: one ray towards the sun (it leaves the city's height range quickly).
+    Hit blocker;
+    if (l.shadows && world_.intersect({p + n * 1e-3, l.sun_dir}, 2000.0, blocker)) return sky;
+    return sky + l.sun * facing;
+  }
   Vec3 e = l.ambient * (0.75 + 0.25 * n.z);
   world_.forEachLampNear(p, [&](const LampLight& lamp) {
     const Vec3 v = lamp.position - p;

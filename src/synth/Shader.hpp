@@ -11,11 +11,11 @@
 
 namespace lcpr::synth {
 
-/// Turns a camera ray's hit into a colour: Lambertian surfaces lit by the sun and the sky
-/// (day), or by street lamps, the ego vehicle's low beams (falling off with distance and outside
-/// the beam) and a faint ambient (night); emissive windows, signs and lamps at night; aerial
-/// haze towards the horizon colour; a sky with a sun halo and drifting clouds. No shadows.
-/// Then the camera: exposure, white balance, a soft shoulder, sRGB gamma, noise.
+/// Turns a camera ray's hit into a colour: Lambertian surfaces lit by the sky and the sun, with
+/// hard shadows if Lighting::shadows (one more ray towards the sun) (day), or by street lamps, the ego
+/// vehicle's low beams (falling off with distance and outside the beam) and a faint ambient (night); emissive
+/// windows, signs and lamps at night; aerial haze towards the horizon colour; a sky with a sun halo and
+/// drifting clouds. Then the camera: exposure, white balance, a soft shoulder, sRGB gamma, noise.
 class Shader {
  public:
   Shader(const World& world, const Lighting& lighting);

@@ -53,6 +53,7 @@ nlohmann::ordered_json settingsJson(const SynthSettings& s) {
   j["speed_min"] = s.speed_min;
   j["speed_max"] = s.speed_max;
   j["jpeg_quality"] = s.jpeg_quality;
+  j["shadows"] = s.shadows;
   return j;
 }
 

@@ -27,6 +27,7 @@ struct SynthSettings {
   double span_days = 160.0;        ///< a location's logs are spread over this many days (> 105)
   double speed_min = 5.5, speed_max = 9.5;  ///< m/s, each log drives at one speed in this range
   int jpeg_quality = 90;
+  bool shadows = false;    ///< sun shadows on day drives (about 45 % more rendering time)
   bool overwrite = false;  ///< replace an existing dataset in `out`
 
   std::int64_t samples() const {

@@ -17,6 +17,7 @@
 #include "synth/MapMask.hpp"
 #include "synth/Rigid.hpp"
 #include "synth/Rng.hpp"
+#include "synth/Shader.hpp"
 #include "synth/SynthTestSupport.hpp"
 #include "synth/Token.hpp"
 
@@ -310,6 +311,46 @@ TEST(SynthWorld, PlannedDrivesStayOnTheCarriageway) {
           ++total;
         }
     EXPECT_GE(on_road, total * 99 / 100) << loc.name;
+  }
+}
+
+}  // namespace
+}  // namespace lcpr::synth
+
+namespace lcpr::synth {
+namespace {
+
+TEST(SynthWorld, SunShadowsDarkenTheGroundBehindABuilding) {
+  CityStyle style = CityStyle::preset(0, 400.0);
+  const StreetNetwork net = StreetNetwork::generate(style, 1);
+  Primitive tower;
+  tower.cx = 200;
+  tower.cy = 200;
+  tower.hx = tower.hy = 5;
+  tower.z0 = 0;
+  tower.z1 = 30;
+  tower.material = Material::RoofStructure;
+  const World world(style, 1, net, {tower}, {}, {});
+  Lighting l = Lighting::forDrive(false, 12.0, 0.0, 172.0, 4);
+  l.sun_dir = Vec3{-1.0, 0.0, 1.0}.normalized();  // the sun in the west-ish, 45 degrees up
+  Hit behind, open;
+  ASSERT_TRUE(world.intersect({{210.0, 200.0, 10.0}, Vec3{0.5, 0.0, -1.0}.normalized()}, 100.0, behind));
+  ASSERT_TRUE(world.intersect({{190.0, 230.0, 10.0}, Vec3{0.0, 0.0, -1.0}}, 100.0, open));
+  ASSERT_EQ(behind.primitive, Hit::kGround);
+  const Ray down{{0, 0, 10}, {0, 0, -1}};
+  for (const bool shadows : {false, true}) {
+    l.shadows = shadows;
+    const Shader shader(world, l);
+    const double in_shade = shader.radiance(down, behind, 0.0, nullptr).y;
+    const double in_sun = shader.radiance(down, open, 0.0, nullptr).y;
+    const GroundSample a = world.ground().at(behind.point.x, behind.point.y);
+    const GroundSample b = world.ground().at(open.point.x, open.point.y);
+    const double ratio = (in_shade / a.albedo.y) / (in_sun / b.albedo.y);  // irradiance ratio
+    if (shadows) {
+      EXPECT_LT(ratio, 0.5) << "sunlight blocked";
+    } else {
+      EXPECT_NEAR(ratio, 1.0, 0.1);  // up to the haze over slightly different distances
+    }
   }
 }
 
