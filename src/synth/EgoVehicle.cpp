@@ -20,9 +20,11 @@ Primitive bodyBox(double x0, double x1, double hy, double z0, double z1) {
   return p;
 }
 
-// The roof around the LiDAR's mast and the body below it.
+// The roof around the LiDAR's mount and the body below it, as far as the LiDAR sees it: in real
+// nuScenes sweeps the body shows within about 1.5 m of the sensor (the reference's 2 m crop
+// removes it); the bonnet further ahead lies below the lowest beam's reach past the roof.
 const Primitive kCabin = bodyBox(0.3, 1.6, 0.62, 0.25, 1.56);
-const Primitive kBonnet = bodyBox(-0.6, 3.4, 0.87, 0.25, 0.95);
+const Primitive kBonnet = bodyBox(-0.6, 2.3, 0.87, 0.25, 1.05);
 
 }  // namespace
 
@@ -34,7 +36,7 @@ bool EgoVehicle::intersect(const Ray& ego_ray, double t_max, Hit& hit) {
 }
 
 bool EgoVehicle::near(const Vec3& p, double margin) {
-  const bool inside = p.x > -0.6 && p.x < 3.4 && std::abs(p.y) < 0.87 && p.z > 0.25 && p.z < 1.56;
+  const bool inside = p.x > -0.6 && p.x < 2.3 && std::abs(p.y) < 0.87 && p.z > 0.25 && p.z < 1.56;
   return inside || std::min(kCabin.distance(p), kBonnet.distance(p)) < margin;
 }
 
