@@ -37,6 +37,7 @@ double since(Clock::time_point t0) {
 nlohmann::ordered_json settingsJson(const SynthSettings& s) {
   nlohmann::ordered_json j;
   j["generator"] = "lcpr synth";
+  j["version"] = s.version;
   j["seed"] = s.seed;
   nlohmann::ordered_json locs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < s.locations.size(); ++i)
@@ -57,33 +58,39 @@ nlohmann::ordered_json settingsJson(const SynthSettings& s) {
   return j;
 }
 
-// Creates the dataroot's folders; refuses to write over a dataset unless it is one of ours and
-// --overwrite was given.
+// Creates the dataroot's folders. Writes only into an empty (or new) folder, or over a dataset
+// that lcpr synth wrote (its lcpr_synth.json says so) when --overwrite is given.
 void prepareOutput(const SynthSettings& s) {
   const fs::path& out = s.out;
   std::error_code ec;
   if (fs::exists(out) && !fs::is_directory(out)) throw Error::at(out.string(), "exists and is not a folder");
-  const fs::path tables = out / s.version;
-  if (fs::exists(tables)) {
+  const bool ours = fs::exists(out / kMarker);
+  if (fs::exists(out) && !fs::is_empty(out) && !ours)
+    throw Error::at(out.string(), std::string("is not empty and has no ") + kMarker +
+                                      ", so it was not written by lcpr synth; refusing to write into it");
+  if (ours) {
     if (!s.overwrite)
-      throw Error::at(tables.string(),
-                      "already exists; pass --overwrite to replace a dataset written by lcpr synth");
-    if (!fs::exists(tables / kMarker))
-      throw Error::at(tables.string(), std::string("holds no ") + kMarker +
-                                           ", so it was not written by lcpr synth; refusing to overwrite it");
-    for (const char* sub : {"samples", "maps"}) fs::remove_all(out / sub, ec);
-    fs::remove_all(tables, ec);
-    if (ec) throw Error::at(tables.string(), "cannot remove the old dataset: " + ec.message());
+      throw Error::at(out.string(),
+                      "already holds a dataset; pass --overwrite to replace a dataset written by lcpr synth");
+    std::string old_version = s.version;
+    try {
+      old_version = nlohmann::json::parse(readFileBytes(out / kMarker)).at("version").get<std::string>();
+    } catch (const std::exception&) {
+      // An unreadable marker of ours: the folders we write are removed below anyway.
+    }
+    for (const std::string& sub : {std::string("samples"), std::string("maps"), old_version, s.version})
+      if (sub.find('/') == std::string::npos && !sub.empty()) fs::remove_all(out / sub, ec);
+    if (ec) throw Error::at(out.string(), "cannot remove the old dataset: " + ec.message());
   }
   for (int c = 0; c < SynthNaming::kChannels; ++c)
     fs::create_directories(out / "samples" / std::string(SynthNaming::channel(c)), ec);
   fs::create_directories(out / "maps", ec);
-  fs::create_directories(tables, ec);
-  if (ec || !fs::is_directory(tables))
+  fs::create_directories(out / s.version, ec);
+  if (ec || !fs::is_directory(out / s.version))
     throw Error::at(out.string(), "cannot create the dataset folders: " + ec.message());
   nlohmann::ordered_json marker = settingsJson(s);
   marker["status"] = "incomplete";
-  writeFileAtomic(tables / kMarker, marker.dump(2) + "\n");
+  writeFileAtomic(out / kMarker, marker.dump(2) + "\n");
 }
 
 Headlights headlightsFor(const Pose& ego) {
@@ -278,7 +285,7 @@ SynthSummary SynthGenerator::run(const SynthSettings& settings, const ProgressFn
   summary.bytes = run.bytes();
   summary.render_seconds = run.renderSeconds();
   summary.seconds = since(t0);
-  writeFileAtomic(settings.out / settings.version / kMarker, completeMarker(settings, summary));
+  writeFileAtomic(settings.out / kMarker, completeMarker(settings, summary));
   return summary;
 }
 

@@ -15,7 +15,8 @@ namespace lcpr::synth {
 /// city (CityBuilder) and writes its map mask, then for each log builds that day's world and
 /// renders every keyframe in parallel over `threads` workers (six camera images by ray casting,
 /// JPEG-encoded; one LiDAR sweep, .pcd.bin), and finally writes the tables (NuScenesTables) and
-/// `<version>/lcpr_synth.json` (the settings and summary of the run). Output bytes depend only on
+/// `<out>/lcpr_synth.json` (the settings and summary of the run; the version folder holds
+/// exactly the 13 tables, as a real one). Output bytes depend only on
 /// the settings (seed included), not on the number of threads.
 class SynthGenerator {
  public:
