@@ -286,3 +286,50 @@ TEST_F(SynthTables, CalibrationIsNuScenesLike) {
 
 }  // namespace
 }  // namespace lcpr::synth
+
+namespace lcpr::synth {
+namespace {
+
+// Mean level of the rows [y0, y1) and columns [x0, x1) of an image.
+double meanLevel(const ImageU8& img, int y0, int y1, int x0, int x1) {
+  double sum = 0.0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) sum += img.pixel(y, x)[c];
+  return sum / (3.0 * (y1 - y0) * (x1 - x0));
+}
+
+TEST_F(SynthTables, NightImagesAreDarkAndLitByTheHeadlightsAhead) {
+  const Tables& t = *tables_;
+  double day = 0.0, night = 0.0, night_ahead = 0.0, night_sky = 0.0;
+  int n_day = 0, n_night = 0, n_front = 0;
+  for (const json& d : t.table.at("sample_data")) {
+    if (d["fileformat"] != "jpg") continue;
+    const json& scene = t.row("scene", t.row("sample", d["sample_token"])["scene_token"]);
+    const bool is_night = scene["description"].get<std::string>().rfind("Night", 0) == 0;
+    const ImageU8 img = JpegCodec::decodeFile(settings_.out / d["filename"].get<std::string>());
+    const double mean = meanLevel(img, 0, img.height, 0, img.width);
+    (is_night ? night : day) += mean;
+    ++(is_night ? n_night : n_day);
+    if (is_night && t.channelOf(d) == "CAM_FRONT") {
+      // The road just ahead (bottom centre) against the rest of the lower half.
+      const int w = img.width, h = img.height;
+      night_ahead += meanLevel(img, 3 * h / 4, h, 3 * w / 8, 5 * w / 8);
+      night_sky += meanLevel(img, 0, h / 4, 0, w);
+      ++n_front;
+    }
+  }
+  ASSERT_GT(n_day, 0);
+  ASSERT_GT(n_night, 0);
+  day /= n_day;
+  night /= n_night;
+  night_ahead /= n_front;
+  night_sky /= n_front;
+  std::printf("mean image level: day %.1f, night %.1f; night CAM_FRONT road ahead %.1f, sky %.1f\n", day,
+              night, night_ahead, night_sky);
+  EXPECT_LT(night, 0.4 * day) << "night images are dark";
+  EXPECT_GT(night_ahead, 2.0 * night_sky) << "the low beams light the road ahead";
+}
+
+}  // namespace
+}  // namespace lcpr::synth
