@@ -154,16 +154,20 @@ TEST_F(SynthGeometry, CameraPixelsShowTheColourOfTheSurfaceTheirRayHits) {
     const Pose ego = test::poseOf(tables_->row("ego_pose", sd["ego_pose_token"]));
     const ImageU8 img = JpegCodec::decodeFile(settings_.out / sd["filename"].get<std::string>());
     ASSERT_EQ(img.width, cam.width);
-    // The ray through pixel (u, v), computed here from K, calibrated_sensor and ego_pose.
+    // The ray through pixel (u, v), computed here from K, calibrated_sensor and ego_pose, is the
+    // renderer's ray.
     const auto r_ego = ego.matrix(), r_cam = cam.to_ego.matrix();
+    for (int v = 0; v < cam.height; v += 7)
+      for (int u = 0; u < cam.width; u += 7) {
+        const Vec3 dc = Vec3{(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0}.normalized();
+        ASSERT_LT((cam.ray(u, v, ego).dir - rotate(r_ego, rotate(r_cam, dc))).norm(), 1e-9);
+      }
+    // Each pixel against the colour of the surface that a camera `model` sees through it.
     auto score = [&](const CameraModel& model) {
       int close = 0, total = 0;
       double abs_sum = 0.0;
       for (int v = 0; v < cam.height; ++v)
         for (int u = 0; u < cam.width; ++u) {
-          const Vec3 dc = Vec3{(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0}.normalized();
-          const Vec3 dw = rotate(r_ego, rotate(r_cam, dc));
-          EXPECT_LT((model.ray(u, v, ego).dir - dw).norm(), model.channel == cam.channel ? 1e-9 : 10.0);
           const auto want =
               shader.toLevels(CameraRenderer::pixelRadiance(*world, shader, model, ego, nullptr, u, v));
           const std::uint8_t* got = img.pixel(v, u);
@@ -185,12 +189,10 @@ TEST_F(SynthGeometry, CameraPixelsShowTheColourOfTheSurfaceTheirRayHits) {
     turned.to_ego.rotation = quaternionFromMatrix(
         multiply(Mat3{std::cos(0.07), -std::sin(0.07), 0, std::sin(0.07), std::cos(0.07), 0, 0, 0, 1},
                  cam.to_ego.matrix()));
-    turned.channel = "turned";
     const auto [wrong_fraction, wrong_mean] = score(turned);
     std::printf("%s: %.3f of pixels within 24 levels (mean error %.2f); turned 4 degrees: %.3f (%.2f)\n",
                 std::string(channel).c_str(), fraction, mean_abs, wrong_fraction, wrong_mean);
     EXPECT_GT(wrong_mean, mean_abs + 3.0) << channel;
-    (void)wrong_fraction;
   }
 }
 
