@@ -24,3 +24,6 @@ target_link_libraries(bench_camera_pipeline PRIVATE lcpr_data lcpr_core benchmar
 target_compile_definitions(bench_camera_pipeline PRIVATE LCPR_SHARED_DIR="${LCPR_SHARED_DIR}")
 target_compile_options(bench_camera_pipeline PRIVATE ${LCPR_WARNINGS})
 set_target_properties(bench_camera_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+add_executable(bench_synth_stages synth_stages.cpp)
+target_compile_options(bench_synth_stages PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(bench_synth_stages PRIVATE lcpr_synth lcpr_data)

@@ -11,5 +11,6 @@ void addVersionCommand(CLI::App& app);
 void addPrepareCommand(CLI::App& app);
 void addProjectCommand(CLI::App& app);
 void addImagesCommand(CLI::App& app);
+void addSynthCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

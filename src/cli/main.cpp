@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   lcpr::cli::addPrepareCommand(app);
   lcpr::cli::addProjectCommand(app);
   lcpr::cli::addImagesCommand(app);
+  lcpr::cli::addSynthCommand(app);
 
   try {
     app.parse(argc, argv);
