@@ -12,6 +12,8 @@ PACKAGES=(
   libfaiss-dev
   # data layer
   libturbojpeg0-dev nlohmann-json3-dev libyaml-cpp-dev
+  # checkpoints (CRC-32 of zip records)
+  zlib1g-dev
   # CLI and logging
   libcli11-dev libspdlog-dev libfmt-dev
   # tests, benchmarks, fuzzing and sanitizers

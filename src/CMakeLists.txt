@@ -11,7 +11,7 @@
 lcpr_add_layer(NAME core DEPS Threads::Threads)
 lcpr_add_layer(NAME data DEPS lcpr_core nlohmann_json::nlohmann_json PkgConfig::TURBOJPEG)
 lcpr_add_layer(NAME model DEPS lcpr_core TORCH)
-lcpr_add_layer(NAME checkpoint DEPS lcpr_model lcpr_data TORCH)
+lcpr_add_layer(NAME checkpoint DEPS lcpr_model lcpr_data ZLIB::ZLIB TORCH)
 lcpr_add_layer(NAME retrieval DEPS lcpr_core lcpr_data faiss nlohmann_json::nlohmann_json)
 lcpr_add_layer(NAME synth DEPS lcpr_core lcpr_data nlohmann_json::nlohmann_json)
 lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_retrieval TORCH)
