@@ -56,7 +56,7 @@ ResNetInit::Report ResNetInit::apply(torch::nn::Module& net, const PyValue& resn
   Report report;
   PyValue::Dict mapped;
   mapped.ordered = true;
-  std::vector<std::string> foreign;
+  std::vector<std::string> foreign;  // keys that are not ResNet-18's, or that have no place in the network
   for (const auto& [k, v] : sd.asDict().items) {
     if (!k.isString()) {
       foreign.push_back(k.repr());
@@ -66,12 +66,15 @@ ResNetInit::Report ResNetInit::apply(torch::nn::Module& net, const PyValue& resn
     const auto [head, rest] = splitHead(key);
     if (head == "fc") report.ignored.push_back(key);
     else if (!known(head)) foreign.push_back(key);
-    for (const std::string& t : targetsOf(head, b)) mapped.items.emplace_back(PyValue::string(t + rest), v);
+    for (const std::string& t : targetsOf(head, b)) {
+      if (!own.find(t + rest)) foreign.push_back(key + " (no " + t + rest + " in the network)");
+      mapped.items.emplace_back(PyValue::string(t + rest), v);
+    }
   }
   if (!foreign.empty()) {
     std::string list;
     for (std::size_t i = 0; i < foreign.size(); ++i) list += (i ? ", " : "") + foreign[i];
-    throw Error::at(source, "not a torchvision ResNet state dict: unexpected keys " + list);
+    throw Error::at(source, "not a torchvision ResNet-18 state dict for this network: unexpected keys " + list);
   }
   // The BatchNorm versions in _metadata follow their modules.
   if (const PyValue* meta = sd.asDict().attribute("_metadata"); meta && meta->isDict()) {

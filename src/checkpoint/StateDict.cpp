@@ -89,9 +89,10 @@ const PyValue& StateDict::locate(const PyValue& root, const std::string& source,
       return *v;
     }
   }
-  bool all_tensors = root.asDict().size() > 0;
-  for (const auto& kv : root.asDict().items) all_tensors = all_tensors && kv.first.isString() && kv.second.isTensor();
-  if (all_tensors) {
+  // A bare state dict: str keys and tensors (a non-tensor among them is reported by load).
+  bool bare = false;
+  for (const auto& kv : root.asDict().items) bare = bare || (kv.first.isString() && kv.second.isTensor());
+  if (bare) {
     if (layout) *layout = "bare";
     return root;
   }

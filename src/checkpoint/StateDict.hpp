@@ -26,7 +26,7 @@ public:
   static PyValue of(const torch::nn::Module& module, bool ordered = false);
 
   /// The state dict inside a loaded checkpoint: root['net'] (the reference layout), root['state_dict'],
-  /// root['model'], or root itself when it is a dict of tensors. Throws lcpr::Error naming `source`
+  /// root['model'], or root itself when it holds tensors (a bare state dict). Throws lcpr::Error naming `source`
   /// and the top-level keys otherwise. `layout` receives where it was found.
   static const PyValue& locate(const PyValue& root, const std::string& source, std::string* layout = nullptr);
 

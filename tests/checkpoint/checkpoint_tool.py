@@ -2,9 +2,11 @@
 
   checkpoint_tool.py generate OUTDIR KEYS_TSV   write checkpoints in every form torch.save has,
                                                 and OUTDIR/manifest.json describing each one
-  checkpoint_tool.py walk FILE                  torch.load FILE and print its description (JSON)
-  checkpoint_tool.py load-strict FILE KEYS_TSV  torch.load FILE, then a strict load_state_dict of
-                                                its 'net' into a module with the keys of KEYS_TSV
+  checkpoint_tool.py walk FILE OUT              torch.load FILE, write its description to OUT (JSON)
+  checkpoint_tool.py load-strict FILE TSV OUT   torch.load FILE (the reference layout), a strict
+                                                load_state_dict of its 'net' into a module with the
+                                                keys of TSV and a StepLR load_state_dict of its
+                                                'scheduler'; write what was loaded to OUT (JSON)
 
 A description lists every node of the loaded object in order, one record each, so that the C++
 tests can compare what our reader returns with what PyTorch itself loads, bit for bit (tensors by
@@ -232,6 +234,8 @@ def generate(out, tsv):
     # The old torchvision file layout: a plain dict without BatchNorm counters (pre-0.4.1).
     old = {k: v for k, v in resnet.state_dict().items() if not k.endswith("num_batches_tracked")}
     save("resnet18_old.pth", old)
+    save("resnet18_no_layer4.pth", collections.OrderedDict(
+        (k, v) for k, v in resnet.state_dict().items() if not k.startswith("layer4.")))
     save("resnet_foreign_keys.pth", {"conv1.weight": resnet.conv1.weight.detach(),
                                      "layer1.0.conv3.weight": torch.zeros(256, 64, 1, 1), "head.bias": torch.zeros(3)})
 
@@ -263,7 +267,7 @@ def generate(out, tsv):
         json.dump({"files": files, "torch": torch.__version__}, f)
 
 
-def load_strict(path, tsv):
+def load_strict(path, tsv, out):
     ck = torch.load(path)
     assert type(ck) is dict, type(ck)
     assert list(ck.keys())[:3] == ["epoch", "net", "scheduler"], list(ck.keys())
@@ -279,8 +283,9 @@ def load_strict(path, tsv):
     opt = torch.optim.Adam(net.parameters(), lr=1e-5)
     sched = torch.optim.lr_scheduler.StepLR(opt, step_size=1, gamma=0.5)
     sched.load_state_dict(ck["scheduler"])
-    print(json.dumps({"epoch": ck["epoch"], "keys": len(sd), "last_epoch": sched.last_epoch,
-                      "describe": describe(ck)}))
+    with open(out, "w") as f:
+        json.dump({"epoch": ck["epoch"], "keys": len(sd), "last_epoch": sched.last_epoch,
+                   "describe": describe(ck)}, f)
 
 
 def main():
@@ -288,9 +293,10 @@ def main():
     if cmd == "generate":
         generate(sys.argv[2], sys.argv[3])
     elif cmd == "walk":
-        print(json.dumps(describe(torch.load(sys.argv[2]))))
+        with open(sys.argv[3], "w") as f:
+            json.dump(describe(torch.load(sys.argv[2])), f)
     elif cmd == "load-strict":
-        load_strict(sys.argv[2], sys.argv[3])
+        load_strict(sys.argv[2], sys.argv[3], sys.argv[4])
     else:
         raise SystemExit("unknown command " + cmd)
 
