@@ -104,9 +104,9 @@ void ZipReader::readDirectory(std::uint64_t cd_offset, std::uint64_t cd_size, st
     if (entry_len > cd_end - pos) throw Error("central directory entry runs past the directory");
     if (flags & 0x1) throw Error("encrypted zip entries are not supported");
     Entry e;
-    const std::uint16_t method = c.u16(10);
+    e.method = c.u16(10);
     e.crc32 = c.u32(16);
-    std::uint64_t compressed_size = c.u32(20);
+    e.compressed_size = c.u32(20);
     e.size = c.u32(24);
     e.name.assign(reinterpret_cast<const char*>(data_ + pos + kCentralSize), name_len);
     std::uint64_t local = c.u32(42);
@@ -117,16 +117,14 @@ void ZipReader::readDirectory(std::uint64_t cd_offset, std::uint64_t cd_size, st
       if (id == 0x0001) {
         std::size_t f = x + 4;
         if (e.size == 0xffffffff) e.size = extra.u64(f), f += 8;
-        if (compressed_size == 0xffffffff) compressed_size = extra.u64(f), f += 8;
+        if (e.compressed_size == 0xffffffff) e.compressed_size = extra.u64(f), f += 8;
         if (local == 0xffffffff) local = extra.u64(f), f += 8;
         if (f > x + 4 + len) throw Error("zip64 extra field too short");
       }
       x += 4 + std::size_t{len};
     }
-    if (method != 0)
-      throw Error("entry '" + e.name + "' is compressed (method " + std::to_string(method) +
-                  "); torch.save writes stored entries only: re-save the checkpoint with torch.save");
-    if (e.size != compressed_size) throw Error("stored entry '" + e.name + "' has two different sizes");
+    if (e.method == 0 && e.size != e.compressed_size)
+      throw Error("stored entry '" + e.name + "' has two different sizes");
     locateData(e, local);
     if (!names.insert(e.name).second) throw Error("duplicate entry '" + e.name + "'");
     entries_.push_back(std::move(e));
@@ -139,8 +137,8 @@ void ZipReader::locateData(Entry& e, std::uint64_t local_offset) const {
   const Fields l(data_ + local_offset, kLocalSize);
   if (l.u32(0) != kLocalSig) throw Error("entry '" + e.name + "' has a bad local header signature");
   const std::uint64_t data_offset = local_offset + kLocalSize + l.u16(26) + l.u16(28);
-  if (!inFile(data_offset, e.size, size_))
-    throw Error("entry '" + e.name + "' of " + std::to_string(e.size) + " bytes runs past the end of the " +
+  if (!inFile(data_offset, e.compressed_size, size_))
+    throw Error("entry '" + e.name + "' of " + std::to_string(e.compressed_size) + " bytes runs past the end of the " +
                 std::to_string(size_) + "-byte file (truncated?)");
   e.data_offset = data_offset;
 }
@@ -154,6 +152,9 @@ const ZipReader::Entry* ZipReader::find(std::string_view name) const {
 void ZipReader::extract(const Entry& e, void* dst) const {
   auto* out = static_cast<std::uint8_t*>(dst);
   try {
+    if (e.method != 0)
+      throw Error("compressed (method " + std::to_string(e.method) +
+                  "): torch.save writes stored entries only; re-save the checkpoint with torch.save");
     if (e.size > 0) std::memcpy(out, data_ + e.data_offset, static_cast<std::size_t>(e.size));
     if (crcOf(out, e.size) != e.crc32) throw Error("CRC-32 mismatch (the file is corrupt)");
   } catch (const Error& err) {

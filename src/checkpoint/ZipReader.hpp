@@ -21,7 +21,9 @@ class ZipReader {
 public:
   struct Entry {
     std::string name;
-    std::uint64_t size = 0;  ///< bytes (stored: as many in the file)
+    std::uint16_t method = 0;  ///< 0 stored; anything else is refused when the entry is read
+    std::uint64_t compressed_size = 0;  ///< bytes in the file
+    std::uint64_t size = 0;             ///< bytes when extracted
     std::uint32_t crc32 = 0;
     std::uint64_t data_offset = 0;  ///< where its bytes start in the file
   };
@@ -37,7 +39,8 @@ public:
   const std::vector<Entry>& entries() const { return entries_; }
   /// The entry of that exact name, or nullptr.
   const Entry* find(std::string_view name) const;
-  /// Writes the entry's e.size bytes to dst and checks its CRC-32. Throws lcpr::Error.
+  /// Writes the entry's e.size bytes to dst and checks its CRC-32. Throws lcpr::Error (also for a
+  /// compressed entry).
   void extract(const Entry& e, void* dst) const;
   std::vector<std::uint8_t> read(const Entry& e) const;
 
