@@ -1,8 +1,12 @@
 #include "checkpoint/CheckpointReader.hpp"
 
 #include <ATen/ATen.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <unordered_map>
 
@@ -19,9 +23,10 @@ namespace {
 const std::string kLegacyMagic("\x6c\xfc\x9c\x46\xf9\x20\x6a\xa8\x50\x19", 10);
 constexpr std::int64_t kLegacyProtocolVersion = 1001;
 
-std::uint64_t storageBytes(const Unpickler::StorageRef& ref) {
+std::uint64_t storageBytes(const Unpickler::StorageRef& ref, const std::string& source) {
   const std::uint64_t item = c10::elementSize(ref.dtype);
-  if (static_cast<std::uint64_t>(ref.numel) > UINT64_MAX / item) throw Error("storage size overflows");
+  if (static_cast<std::uint64_t>(ref.numel) > UINT64_MAX / item)
+    throw Error::at(source, "storage '" + ref.key + "' of " + std::to_string(ref.numel) + " elements: size overflows");
   return static_cast<std::uint64_t>(ref.numel) * item;
 }
 
@@ -42,12 +47,39 @@ PyValue headerPickle(const std::uint8_t* data, std::size_t size, std::size_t& po
   return u.build([](const Unpickler::StorageRef&) -> at::Tensor { throw Error("unreachable"); });
 }
 
+// The whole file in one buffer of its exact size (readFileBytes grows its buffer as it reads,
+// which for a 125 MB checkpoint doubles the peak memory). A file that changes size while it is
+// read is an error.
+std::vector<std::uint8_t> readWhole(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error::at(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return readFileBytes(path);  // not a regular file (a pipe, ...): read it as a stream
+  }
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(st.st_size));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? std::strerror(errno) : "the file shrank while it was read";
+      ::close(fd);
+      throw Error::at(path.string(), "read failed: " + why);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return bytes;
+}
+
 }  // namespace
 
 const char* CheckpointReader::formatName(Format f) { return f == Format::Zip ? "zip" : "legacy"; }
 
 CheckpointReader::Result CheckpointReader::read(const std::filesystem::path& path, const UnpickleLimits& limits) {
-  const std::vector<std::uint8_t> bytes = readFileBytes(path);
+  const std::vector<std::uint8_t> bytes = readWhole(path);
   return parse(bytes.data(), bytes.size(), path.string(), limits);
 }
 
@@ -94,17 +126,17 @@ CheckpointReader::Result CheckpointReader::parseZip(const std::uint8_t* data, st
   result.root = u.build([&](const Unpickler::StorageRef& ref) {
     const std::string name = prefix + "data/" + ref.key;
     const ZipReader::Entry* rec = zip.find(name);
-    if (!rec) throw Error("storage record '" + name + "' is missing");
-    if (rec->size != storageBytes(ref))
-      throw Error("storage record '" + name + "' has " + std::to_string(rec->size) + " bytes, but the pickle declares " +
+    if (!rec) throw Error::at(source, "storage record '" + name + "' is missing");
+    if (rec->size != storageBytes(ref, source))
+      throw Error::at(source, "storage record '" + name + "' has " + std::to_string(rec->size) + " bytes, but the pickle declares " +
                   std::to_string(ref.numel) + " x " + StorageTypes::dtypeName(ref.dtype) + " (" +
-                  std::to_string(storageBytes(ref)) + " bytes)");
+                  std::to_string(storageBytes(ref, source)) + " bytes)");
     at::Tensor t = emptyStorage(ref);
     zip.extract(*rec, t.data_ptr());
     return t;
   });
   result.storages = u.storages().size();
-  for (const auto& ref : u.storages()) result.storage_bytes += storageBytes(ref);
+  for (const auto& ref : u.storages()) result.storage_bytes += storageBytes(ref, source);
   return result;
 }
 
@@ -142,7 +174,7 @@ CheckpointReader::Result CheckpointReader::parseLegacy(const std::uint8_t* data,
     if (numel != it->second->numel)
       throw Error::at(source, "storage '" + k.asString() + "' holds " + std::to_string(numel) +
                                   " elements, the pickle declares " + std::to_string(it->second->numel));
-    const std::uint64_t nbytes = storageBytes(*it->second);
+    const std::uint64_t nbytes = storageBytes(*it->second, source);
     if (nbytes > size - pos)
       throw Error::at(source, "truncated: storage '" + k.asString() + "' needs " + std::to_string(nbytes) +
                                   " bytes, " + std::to_string(size - pos) + " left");
@@ -154,13 +186,13 @@ CheckpointReader::Result CheckpointReader::parseLegacy(const std::uint8_t* data,
   result.format = Format::Legacy;
   result.root = u.build([&](const Unpickler::StorageRef& ref) {
     const auto it = offsets.find(ref.key);
-    if (it == offsets.end()) throw Error("storage '" + ref.key + "' has no data in the file");
+    if (it == offsets.end()) throw Error::at(source, "storage '" + ref.key + "' has no data in the file");
     at::Tensor t = emptyStorage(ref);
-    if (ref.numel > 0) std::memcpy(t.data_ptr(), data + it->second, static_cast<std::size_t>(storageBytes(ref)));
+    if (ref.numel > 0) std::memcpy(t.data_ptr(), data + it->second, static_cast<std::size_t>(storageBytes(ref, source)));
     return t;
   });
   result.storages = u.storages().size();
-  for (const auto& ref : u.storages()) result.storage_bytes += storageBytes(ref);
+  for (const auto& ref : u.storages()) result.storage_bytes += storageBytes(ref, source);
   return result;
 }
 

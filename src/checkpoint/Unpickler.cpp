@@ -638,10 +638,23 @@ std::size_t Unpickler::Impl::parse() {
   return pos_;
 }
 
+// An error of the storage loader, which names the file itself: passed through unchanged.
+struct LoaderError : Error {
+  explicit LoaderError(const Error& e) : Error(e.what()) {}
+};
+
 PyValue Unpickler::Impl::build(const StorageLoader& loader) {
   if (!parsed_) parse();
   try {
-    return g_.toValue(root_, [&](std::uint32_t r) { return loader(storages_.at(r)); });
+    return g_.toValue(root_, [&](std::uint32_t r) {
+      try {
+        return loader(storages_.at(r));
+      } catch (const Error& e) {
+        throw LoaderError(e);
+      }
+    });
+  } catch (const LoaderError&) {
+    throw;
   } catch (const Error& e) {
     throw Error::at(source_, e.what());
   }

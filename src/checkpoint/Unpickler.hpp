@@ -38,7 +38,8 @@ public:
     std::string location;    ///< where it was saved from: "cpu", "cuda:0", ... (loaded to CPU)
   };
   /// Returns the elements of a storage: a 1-D contiguous CPU tensor of exactly ref.numel
-  /// elements of ref.dtype. Throws lcpr::Error if the container cannot provide it.
+  /// elements of ref.dtype. Throws lcpr::Error naming the file if the container cannot provide
+  /// it (the error reaches the caller unchanged).
   using StorageLoader = std::function<at::Tensor(const StorageRef& ref)>;
 
   /// `data` must outlive the unpickler; `source` names the file in errors.

@@ -8,5 +8,6 @@ class App;
 namespace lcpr::cli {
 
 void addVersionCommand(CLI::App& app);
+void addCheckpointInfoCommand(CLI::App& app);
 
 }  // namespace lcpr::cli
