@@ -26,7 +26,8 @@ constexpr std::int64_t kLegacyProtocolVersion = 1001;
 std::uint64_t storageBytes(const Unpickler::StorageRef& ref, const std::string& source) {
   const std::uint64_t item = c10::elementSize(ref.dtype);
   if (static_cast<std::uint64_t>(ref.numel) > UINT64_MAX / item)
-    throw Error::at(source, "storage '" + ref.key + "' of " + std::to_string(ref.numel) + " elements: size overflows");
+    throw Error::at(
+        source, "storage '" + ref.key + "' of " + std::to_string(ref.numel) + " elements: size overflows");
   return static_cast<std::uint64_t>(ref.numel) * item;
 }
 
@@ -76,9 +77,12 @@ std::vector<std::uint8_t> readWhole(const std::filesystem::path& path) {
 
 }  // namespace
 
-const char* CheckpointReader::formatName(Format f) { return f == Format::Zip ? "zip" : "legacy"; }
+const char* CheckpointReader::formatName(Format f) {
+  return f == Format::Zip ? "zip" : "legacy";
+}
 
-CheckpointReader::Result CheckpointReader::read(const std::filesystem::path& path, const UnpickleLimits& limits) {
+CheckpointReader::Result CheckpointReader::read(const std::filesystem::path& path,
+                                                const UnpickleLimits& limits) {
   const std::vector<std::uint8_t> bytes = readWhole(path);
   return parse(bytes.data(), bytes.size(), path.string(), limits);
 }
@@ -90,7 +94,8 @@ CheckpointReader::Result CheckpointReader::parse(const std::uint8_t* data, std::
   if (isTar(data, size))
     throw Error::at(source, "a tar archive: the tar checkpoint format of PyTorch < 0.1.10 is not supported");
   if (data[0] != 0x80)
-    throw Error::at(source, "not a PyTorch checkpoint (neither a zip archive nor a legacy torch.save pickle)");
+    throw Error::at(source,
+                    "not a PyTorch checkpoint (neither a zip archive nor a legacy torch.save pickle)");
   return parseLegacy(data, size, source, limits);
 }
 
@@ -128,9 +133,10 @@ CheckpointReader::Result CheckpointReader::parseZip(const std::uint8_t* data, st
     const ZipReader::Entry* rec = zip.find(name);
     if (!rec) throw Error::at(source, "storage record '" + name + "' is missing");
     if (rec->size != storageBytes(ref, source))
-      throw Error::at(source, "storage record '" + name + "' has " + std::to_string(rec->size) + " bytes, but the pickle declares " +
-                  std::to_string(ref.numel) + " x " + StorageTypes::dtypeName(ref.dtype) + " (" +
-                  std::to_string(storageBytes(ref, source)) + " bytes)");
+      throw Error::at(source, "storage record '" + name + "' has " + std::to_string(rec->size) +
+                                  " bytes, but the pickle declares " + std::to_string(ref.numel) + " x " +
+                                  StorageTypes::dtypeName(ref.dtype) + " (" +
+                                  std::to_string(storageBytes(ref, source)) + " bytes)");
     at::Tensor t = emptyStorage(ref);
     zip.extract(*rec, t.data_ptr());
     return t;
@@ -141,7 +147,8 @@ CheckpointReader::Result CheckpointReader::parseZip(const std::uint8_t* data, st
 }
 
 CheckpointReader::Result CheckpointReader::parseLegacy(const std::uint8_t* data, std::size_t size,
-                                                       const std::string& source, const UnpickleLimits& limits) {
+                                                       const std::string& source,
+                                                       const UnpickleLimits& limits) {
   std::size_t pos = 0;
   const PyValue magic = headerPickle(data, size, pos, source, "magic number", limits);
   if (magic.type() != PyValue::Type::BigInt || magic.bigIntBytes() != kLegacyMagic)
@@ -154,7 +161,8 @@ CheckpointReader::Result CheckpointReader::parseLegacy(const std::uint8_t* data,
   if (!little || little->type() != PyValue::Type::Bool || !little->asBool())
     throw Error::at(source, "the checkpoint was not written on a little-endian machine (not supported)");
 
-  Unpickler u(data + pos, size - pos, source + " (object pickle at byte " + std::to_string(pos) + ")", limits);
+  Unpickler u(data + pos, size - pos, source + " (object pickle at byte " + std::to_string(pos) + ")",
+              limits);
   pos += u.parse();
   const PyValue keys = headerPickle(data, size, pos, source, "storage key list", limits);
 
@@ -166,7 +174,8 @@ CheckpointReader::Result CheckpointReader::parseLegacy(const std::uint8_t* data,
   for (const PyValue& k : keys.items()) {
     if (!k.isString()) throw Error::at(source, "a storage key is a " + k.typeName());
     const auto it = declared.find(k.asString());
-    if (it == declared.end()) throw Error::at(source, "storage '" + k.asString() + "' is listed but never used");
+    if (it == declared.end())
+      throw Error::at(source, "storage '" + k.asString() + "' is listed but never used");
     if (size - pos < 8) throw Error::at(source, "truncated: storage '" + k.asString() + "' has no size");
     std::int64_t numel;
     std::memcpy(&numel, data + pos, 8);
@@ -188,7 +197,8 @@ CheckpointReader::Result CheckpointReader::parseLegacy(const std::uint8_t* data,
     const auto it = offsets.find(ref.key);
     if (it == offsets.end()) throw Error::at(source, "storage '" + ref.key + "' has no data in the file");
     at::Tensor t = emptyStorage(ref);
-    if (ref.numel > 0) std::memcpy(t.data_ptr(), data + it->second, static_cast<std::size_t>(storageBytes(ref, source)));
+    if (ref.numel > 0)
+      std::memcpy(t.data_ptr(), data + it->second, static_cast<std::size_t>(storageBytes(ref, source)));
     return t;
   });
   result.storages = u.storages().size();

@@ -18,14 +18,14 @@
 namespace lcpr {
 
 class CheckpointReader {
-public:
+ public:
   enum class Format { Zip, Legacy };
 
   struct Result {
-    PyValue root;         ///< the object torch.save was given
+    PyValue root;  ///< the object torch.save was given
     Format format = Format::Zip;
-    std::string archive;  ///< zip: the archive folder name inside the file (e.g. "archive"); legacy: ""
-    std::size_t storages = 0;         ///< storages the file holds
+    std::string archive;       ///< zip: the archive folder name inside the file (e.g. "archive"); legacy: ""
+    std::size_t storages = 0;  ///< storages the file holds
     std::uint64_t storage_bytes = 0;  ///< their total size in bytes
   };
 
@@ -37,7 +37,7 @@ public:
   /// "zip" or "legacy".
   static const char* formatName(Format f);
 
-private:
+ private:
   static Result parseZip(const std::uint8_t* data, std::size_t size, const std::string& source,
                          const UnpickleLimits& limits);
   static Result parseLegacy(const std::uint8_t* data, std::size_t size, const std::string& source,

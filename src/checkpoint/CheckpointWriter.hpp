@@ -13,7 +13,7 @@
 namespace lcpr {
 
 class CheckpointWriter {
-public:
+ public:
   /// The bytes torch.save(root, f) would write. Throws lcpr::Error for values a checkpoint cannot
   /// hold (see Pickler).
   static std::vector<std::uint8_t> serialize(const PyValue& root);

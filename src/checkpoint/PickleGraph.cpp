@@ -106,19 +106,31 @@ std::size_t PickleGraph::sideIndex(Id id, Kind k) const {
 std::string PickleGraph::describe(Id id) const {
   const Node& n = nodes_.at(id);
   switch (n.kind) {
-    case Kind::None: return "None";
-    case Kind::Bool: return "bool";
+    case Kind::None:
+      return "None";
+    case Kind::Bool:
+      return "bool";
     case Kind::Int:
-    case Kind::BigInt: return "int";
-    case Kind::Float: return "float";
-    case Kind::Str: return "str";
-    case Kind::Bytes: return "bytes";
-    case Kind::List: return "list";
-    case Kind::Tuple: return "tuple";
-    case Kind::Dict: return n.flag ? "OrderedDict" : "dict";
-    case Kind::Global: return "global " + texts_[static_cast<std::size_t>(n.i)];
-    case Kind::Storage: return "storage";
-    case Kind::Tensor: return "Tensor";
+    case Kind::BigInt:
+      return "int";
+    case Kind::Float:
+      return "float";
+    case Kind::Str:
+      return "str";
+    case Kind::Bytes:
+      return "bytes";
+    case Kind::List:
+      return "list";
+    case Kind::Tuple:
+      return "tuple";
+    case Kind::Dict:
+      return n.flag ? "OrderedDict" : "dict";
+    case Kind::Global:
+      return "global " + texts_[static_cast<std::size_t>(n.i)];
+    case Kind::Storage:
+      return "storage";
+    case Kind::Tensor:
+      return "Tensor";
   }
   return "?";
 }
@@ -144,13 +156,18 @@ const std::string& PickleGraph::text(Id id) const {
 
 const std::vector<PickleGraph::Id>& PickleGraph::items(Id id) const {
   const Node& n = nodes_.at(id);
-  if (n.kind != Kind::List && n.kind != Kind::Tuple) throw Error("expected a list or tuple, got " + describe(id));
+  if (n.kind != Kind::List && n.kind != Kind::Tuple)
+    throw Error("expected a list or tuple, got " + describe(id));
   return seqs_[static_cast<std::size_t>(n.i)];
 }
 
-bool PickleGraph::isOrderedDict(Id id) const { return kind(id) == Kind::Dict && nodes_[id].flag; }
+bool PickleGraph::isOrderedDict(Id id) const {
+  return kind(id) == Kind::Dict && nodes_[id].flag;
+}
 
-std::size_t PickleGraph::dictSize(Id id) const { return dicts_[sideIndex(id, Kind::Dict)].items.size(); }
+std::size_t PickleGraph::dictSize(Id id) const {
+  return dicts_[sideIndex(id, Kind::Dict)].items.size();
+}
 
 const std::vector<std::pair<PickleGraph::Id, PickleGraph::Id>>& PickleGraph::dictItems(Id id) const {
   return dicts_[sideIndex(id, Kind::Dict)].items;
@@ -170,7 +187,9 @@ const PickleGraph::StorageView& PickleGraph::storageView(Id id) const {
   return storages_[sideIndex(id, Kind::Storage)];
 }
 
-const PickleGraph::TensorSpec& PickleGraph::tensorSpec(Id id) const { return tensors_[sideIndex(id, Kind::Tensor)]; }
+const PickleGraph::TensorSpec& PickleGraph::tensorSpec(Id id) const {
+  return tensors_[sideIndex(id, Kind::Tensor)];
+}
 
 void PickleGraph::append(Id list, Id item) {
   if (kind(list) != Kind::List) throw Error("APPEND to a " + describe(list) + ", not a list");
@@ -178,14 +197,19 @@ void PickleGraph::append(Id list, Id item) {
 }
 
 void PickleGraph::canonicalKey(Id id, std::size_t depth, std::string& out) const {
-  if (depth > limits_.max_depth) throw Error("dict key nested deeper than " + std::to_string(limits_.max_depth));
+  if (depth > limits_.max_depth)
+    throw Error("dict key nested deeper than " + std::to_string(limits_.max_depth));
   if (out.size() > limits_.max_key_bytes)
     throw Error("dict key larger than " + std::to_string(limits_.max_key_bytes) + " bytes (limit)");
   const Node& n = nodes_.at(id);
   switch (n.kind) {
-    case Kind::None: out += 'N'; return;
+    case Kind::None:
+      out += 'N';
+      return;
     case Kind::Bool:
-    case Kind::Int: out += 'i' + std::to_string(n.i) + ';'; return;
+    case Kind::Int:
+      out += 'i' + std::to_string(n.i) + ';';
+      return;
     case Kind::Float: {
       // Python: 1.0 == 1, so an integral float is the same key as that int.
       if (std::isfinite(n.f) && std::trunc(n.f) == n.f && std::fabs(n.f) < 9.2e18) {
@@ -213,8 +237,11 @@ void PickleGraph::canonicalKey(Id id, std::size_t depth, std::string& out) const
       return;
     }
     case Kind::Global:
-    case Kind::Tensor: out += 'o' + std::to_string(id) + ';'; return;  // hashed by identity
-    default: throw Error("unhashable dict key of type " + describe(id));
+    case Kind::Tensor:
+      out += 'o' + std::to_string(id) + ';';
+      return;  // hashed by identity
+    default:
+      throw Error("unhashable dict key of type " + describe(id));
   }
 }
 
@@ -224,12 +251,15 @@ void PickleGraph::setItem(Id dict, Id key, Id value) {
   std::string canon;
   canonicalKey(key, 0, canon);
   const auto [it, inserted] = d.index.emplace(std::move(canon), d.items.size());
-  if (inserted) d.items.emplace_back(key, value);
-  else d.items[it->second].second = value;
+  if (inserted)
+    d.items.emplace_back(key, value);
+  else
+    d.items[it->second].second = value;
 }
 
 void PickleGraph::setAttribute(Id dict, std::string name, Id value) {
-  if (!isOrderedDict(dict)) throw Error("BUILD (setting attributes) on a " + describe(dict) + " is not allowed");
+  if (!isOrderedDict(dict))
+    throw Error("BUILD (setting attributes) on a " + describe(dict) + " is not allowed");
   auto& attrs = dicts_[static_cast<std::size_t>(nodes_[dict].i)].attributes;
   for (auto& a : attrs)
     if (a.first == name) {
@@ -243,7 +273,7 @@ void PickleGraph::setAttribute(Id dict, std::string name, Id value) {
 // shares them); `height_` and `weight_` of each converted node bound the depth and the size of
 // the tree as the consumer will see it, so sharing cannot hide an exponential blow-up.
 class PickleGraph::Converter {
-public:
+ public:
   Converter(const PickleGraph& g, const RootLoader& load) : g_(g), load_(load), state_(g.nodes_.size(), 0) {}
 
   PyValue convert(Id id, std::size_t depth) {
@@ -252,7 +282,8 @@ public:
       addWeight(1);
       return scalar(id);
     }
-    if (state_[id] == 1) throw Error("the pickle contains a cycle (a " + g_.describe(id) + " that contains itself)");
+    if (state_[id] == 1)
+      throw Error("the pickle contains a cycle (a " + g_.describe(id) + " that contains itself)");
     if (state_[id] == 2) {
       checkDepth(depth + height_[id]);
       addWeight(weight_[id]);
@@ -271,7 +302,7 @@ public:
     return v;
   }
 
-private:
+ private:
   void checkDepth(std::size_t depth) const {
     if (depth > g_.limits_.max_depth)
       throw Error("values nested deeper than " + std::to_string(g_.limits_.max_depth) + " levels (limit)");
@@ -280,7 +311,8 @@ private:
   void addWeight(std::size_t w) {
     weight_total_ += w;
     if (weight_total_ > g_.limits_.max_tree_values)
-      throw Error("more than " + std::to_string(g_.limits_.max_tree_values) + " values in the result (limit)");
+      throw Error("more than " + std::to_string(g_.limits_.max_tree_values) +
+                  " values in the result (limit)");
   }
 
   PyValue child(Id c, std::size_t depth, std::size_t& height) {
@@ -314,14 +346,22 @@ private:
   PyValue scalar(Id id) const {
     const Node& n = g_.nodes_[id];
     switch (n.kind) {
-      case Kind::None: return PyValue::none();
-      case Kind::Bool: return PyValue::boolean(n.flag);
-      case Kind::Int: return PyValue::integer(n.i);
-      case Kind::BigInt: return PyValue::bigInt(g_.text(id));
-      case Kind::Float: return PyValue::real(n.f);
-      case Kind::Str: return PyValue::string(g_.text(id));
-      case Kind::Bytes: return PyValue::bytes(g_.text(id));
-      default: throw Error("a " + g_.describe(id) + " cannot be part of the loaded value");
+      case Kind::None:
+        return PyValue::none();
+      case Kind::Bool:
+        return PyValue::boolean(n.flag);
+      case Kind::Int:
+        return PyValue::integer(n.i);
+      case Kind::BigInt:
+        return PyValue::bigInt(g_.text(id));
+      case Kind::Float:
+        return PyValue::real(n.f);
+      case Kind::Str:
+        return PyValue::string(g_.text(id));
+      case Kind::Bytes:
+        return PyValue::bytes(g_.text(id));
+      default:
+        throw Error("a " + g_.describe(id) + " cannot be part of the loaded value");
     }
   }
 

@@ -18,9 +18,23 @@
 namespace lcpr {
 
 class PickleGraph {
-public:
+ public:
   using Id = std::uint32_t;
-  enum class Kind : std::uint8_t { None, Bool, Int, BigInt, Float, Str, Bytes, List, Tuple, Dict, Global, Storage, Tensor };
+  enum class Kind : std::uint8_t {
+    None,
+    Bool,
+    Int,
+    BigInt,
+    Float,
+    Str,
+    Bytes,
+    List,
+    Tuple,
+    Dict,
+    Global,
+    Storage,
+    Tensor
+  };
   /// The allow-listed globals (Unpickler.cpp says what each means).
   enum class Global : std::uint8_t {
     OrderedDict,
@@ -69,9 +83,9 @@ public:
   Kind kind(Id id) const { return nodes_.at(id).kind; }
   /// "int", "str", "list", "OrderedDict", "global torch.FloatStorage", ... for messages.
   std::string describe(Id id) const;
-  std::int64_t intValue(Id id) const;  ///< Int or Bool
-  double floatValue(Id id) const;      ///< Float or Int or Bool
-  const std::string& text(Id id) const;  ///< Str, Bytes, BigInt, Global (its dotted name)
+  std::int64_t intValue(Id id) const;         ///< Int or Bool
+  double floatValue(Id id) const;             ///< Float or Int or Bool
+  const std::string& text(Id id) const;       ///< Str, Bytes, BigInt, Global (its dotted name)
   const std::vector<Id>& items(Id id) const;  ///< List or Tuple
   bool isOrderedDict(Id id) const;
   std::size_t dictSize(Id id) const;
@@ -90,7 +104,7 @@ public:
   /// deeper than limits.max_depth or more than limits.max_tree_values values.
   PyValue toValue(Id root, const RootLoader& load_root) const;
 
-private:
+ private:
   struct Node {
     Kind kind = Kind::None;
     bool flag = false;  // Bool value; Dict: ordered

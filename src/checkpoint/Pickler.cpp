@@ -29,26 +29,48 @@ std::string utf8FromLatin1(const std::string& raw) {
 }
 
 class Writer {
-public:
+ public:
   Pickler::Output out;
 
   void value(const PyValue& v) {
     switch (v.type()) {
-      case PyValue::Type::None: byte('N'); return;
-      case PyValue::Type::Bool: byte(v.asBool() ? 0x88 : 0x89); return;
-      case PyValue::Type::Int: integer(v.asInt()); return;
-      case PyValue::Type::BigInt: bigInt(v.bigIntBytes()); return;
-      case PyValue::Type::Float: real(v.asFloat()); return;
-      case PyValue::Type::String: unicode(v.asString()); return;
-      case PyValue::Type::Bytes: bytes(v.asBytes()); return;
-      case PyValue::Type::List: list(v.items()); return;
-      case PyValue::Type::Tuple: tuple(v.items()); return;
-      case PyValue::Type::Dict: dict(v.asDict()); return;
-      case PyValue::Type::Tensor: tensor(v.asTensor()); return;
+      case PyValue::Type::None:
+        byte('N');
+        return;
+      case PyValue::Type::Bool:
+        byte(v.asBool() ? 0x88 : 0x89);
+        return;
+      case PyValue::Type::Int:
+        integer(v.asInt());
+        return;
+      case PyValue::Type::BigInt:
+        bigInt(v.bigIntBytes());
+        return;
+      case PyValue::Type::Float:
+        real(v.asFloat());
+        return;
+      case PyValue::Type::String:
+        unicode(v.asString());
+        return;
+      case PyValue::Type::Bytes:
+        bytes(v.asBytes());
+        return;
+      case PyValue::Type::List:
+        list(v.items());
+        return;
+      case PyValue::Type::Tuple:
+        tuple(v.items());
+        return;
+      case PyValue::Type::Dict:
+        dict(v.asDict());
+        return;
+      case PyValue::Type::Tensor:
+        tensor(v.asTensor());
+        return;
     }
   }
 
-private:
+ private:
   void byte(int b) { out.pickle += static_cast<char>(b); }
   void le(std::uint64_t v, int n) {
     for (int i = 0; i < n; ++i) byte(static_cast<int>((v >> (8 * i)) & 0xff));
@@ -70,7 +92,8 @@ private:
       std::string b;
       for (int i = 0; i < 8; ++i) b += static_cast<char>((u >> (8 * i)) & 0xff);
       const char fill = v < 0 ? '\xff' : '\0';
-      while (b.size() > 1 && b.back() == fill && ((static_cast<std::uint8_t>(b[b.size() - 2]) & 0x80) != 0) == (v < 0))
+      while (b.size() > 1 && b.back() == fill &&
+             ((static_cast<std::uint8_t>(b[b.size() - 2]) & 0x80) != 0) == (v < 0))
         b.pop_back();
       bigInt(b);
     }
@@ -215,8 +238,9 @@ private:
     if (it != storage_index_.end()) {
       const Pickler::Storage& s = out.storages[it->second];
       if (s.dtype != t.scalar_type())
-        throw Error("two tensors view one storage with different dtypes (" + StorageTypes::dtypeName(s.dtype) + ", " +
-                    StorageTypes::dtypeName(t.scalar_type()) + "): a checkpoint cannot hold that");
+        throw Error("two tensors view one storage with different dtypes (" +
+                    StorageTypes::dtypeName(s.dtype) + ", " + StorageTypes::dtypeName(t.scalar_type()) +
+                    "): a checkpoint cannot hold that");
       return s;
     }
     Pickler::Storage s;

@@ -17,10 +17,10 @@
 namespace lcpr {
 
 class Pickler {
-public:
+ public:
   /// One storage the pickle refers to: its bytes go to the record data/<key>.
   struct Storage {
-    std::string key;   ///< "0", "1", ... in order of first use
+    std::string key;    ///< "0", "1", ... in order of first use
     c10::Storage data;  ///< the whole storage (kept alive here)
     c10::ScalarType dtype = c10::ScalarType::Float;
     std::int64_t numel = 0;  ///< elements of dtype

@@ -128,17 +128,27 @@ PyValue PyValue::tensor(at::Tensor t) {
 
 std::string PyValue::typeName() const {
   switch (type_) {
-    case Type::None: return "NoneType";
-    case Type::Bool: return "bool";
+    case Type::None:
+      return "NoneType";
+    case Type::Bool:
+      return "bool";
     case Type::Int:
-    case Type::BigInt: return "int";
-    case Type::Float: return "float";
-    case Type::String: return "str";
-    case Type::Bytes: return "bytes";
-    case Type::List: return "list";
-    case Type::Tuple: return "tuple";
-    case Type::Dict: return dict_->ordered ? "OrderedDict" : "dict";
-    case Type::Tensor: return "Tensor";
+    case Type::BigInt:
+      return "int";
+    case Type::Float:
+      return "float";
+    case Type::String:
+      return "str";
+    case Type::Bytes:
+      return "bytes";
+    case Type::List:
+      return "list";
+    case Type::Tuple:
+      return "tuple";
+    case Type::Dict:
+      return dict_->ordered ? "OrderedDict" : "dict";
+    case Type::Tensor:
+      return "Tensor";
   }
   return "?";
 }
@@ -205,37 +215,50 @@ bool PyValue::keyEquals(const PyValue& other) const {
   if (ai || bi) return ai && bi && a == b;
   if (type_ != other.type_) return false;
   switch (type_) {
-    case Type::None: return true;
-    case Type::Float: return float_ == other.float_;
+    case Type::None:
+      return true;
+    case Type::Float:
+      return float_ == other.float_;
     case Type::String:
     case Type::Bytes:
-    case Type::BigInt: return *text_ == *other.text_;
+    case Type::BigInt:
+      return *text_ == *other.text_;
     case Type::Tuple: {
       if (items_->size() != other.items_->size()) return false;
       for (std::size_t i = 0; i < items_->size(); ++i)
         if (!(*items_)[i].keyEquals((*other.items_)[i])) return false;
       return true;
     }
-    case Type::List: return items_ == other.items_;
-    case Type::Dict: return dict_ == other.dict_;
-    case Type::Tensor: return tensor_.is_same(other.tensor_);
-    default: return false;
+    case Type::List:
+      return items_ == other.items_;
+    case Type::Dict:
+      return dict_ == other.dict_;
+    case Type::Tensor:
+      return tensor_.is_same(other.tensor_);
+    default:
+      return false;
   }
 }
 
 std::string PyValue::repr() const {
   switch (type_) {
-    case Type::None: return "None";
-    case Type::Bool: return int_ ? "True" : "False";
-    case Type::Int: return std::to_string(int_);
-    case Type::BigInt: return "<int of " + std::to_string(text_->size()) + " bytes>";
+    case Type::None:
+      return "None";
+    case Type::Bool:
+      return int_ ? "True" : "False";
+    case Type::Int:
+      return std::to_string(int_);
+    case Type::BigInt:
+      return "<int of " + std::to_string(text_->size()) + " bytes>";
     case Type::Float: {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.17g", float_);
       return buf;
     }
-    case Type::String: return quoted(*text_);
-    case Type::Bytes: return "b" + quoted(*text_);
+    case Type::String:
+      return quoted(*text_);
+    case Type::Bytes:
+      return "b" + quoted(*text_);
     case Type::List:
     case Type::Tuple: {
       std::string out = type_ == Type::List ? "[" : "(";
@@ -244,10 +267,12 @@ std::string PyValue::repr() const {
       if (type_ == Type::Tuple && items_->size() == 1) out += ",";
       return out + (type_ == Type::List ? "]" : ")");
     }
-    case Type::Dict: return typeName() + " of " + std::to_string(dict_->size()) + " entries";
+    case Type::Dict:
+      return typeName() + " of " + std::to_string(dict_->size()) + " entries";
     case Type::Tensor: {
       std::string out = "Tensor[" + StorageTypes::dtypeName(tensor_.scalar_type()) + ", [";
-      for (std::int64_t d = 0; d < tensor_.dim(); ++d) out += (d ? ", " : "") + std::to_string(tensor_.size(d));
+      for (std::int64_t d = 0; d < tensor_.dim(); ++d)
+        out += (d ? ", " : "") + std::to_string(tensor_.size(d));
       return out + "]]";
     }
   }

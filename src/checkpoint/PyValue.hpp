@@ -17,7 +17,7 @@ namespace lcpr {
 /// An immutable Python value. Copies are cheap (containers are shared, never mutated after
 /// construction), so a tree can hold one sub-tree in several places without copying it.
 class PyValue {
-public:
+ public:
   enum class Type { None, Bool, Int, BigInt, Float, String, Bytes, List, Tuple, Dict, Tensor };
   struct Dict;
 
@@ -75,7 +75,7 @@ public:
   /// A one-line Python-like rendering for messages, e.g. 'net' or (1, 2) or Tensor[float32, 64x3].
   std::string repr() const;
 
-private:
+ private:
   Type type_ = Type::None;
   std::int64_t int_ = 0;  // Int, Bool
   double float_ = 0.0;
@@ -89,7 +89,7 @@ private:
 /// type: optimiser state dicts use int keys).
 struct PyValue::Dict {
   std::vector<std::pair<PyValue, PyValue>> items;  ///< (key, value) in insertion order
-  bool ordered = false;  ///< collections.OrderedDict rather than dict
+  bool ordered = false;                            ///< collections.OrderedDict rather than dict
   /// Instance attributes set by pickle's BUILD (an OrderedDict state dict's `_metadata`): name -> value.
   std::vector<std::pair<std::string, PyValue>> attributes;
 

@@ -34,7 +34,9 @@ ReferenceCheckpoint ReferenceCheckpoint::fromValue(const PyValue& root, const st
   return ck;
 }
 
-void ReferenceCheckpoint::write(const std::filesystem::path& path) const { CheckpointWriter::write(path, toValue()); }
+void ReferenceCheckpoint::write(const std::filesystem::path& path) const {
+  CheckpointWriter::write(path, toValue());
+}
 
 ReferenceCheckpoint ReferenceCheckpoint::read(const std::filesystem::path& path) {
   return fromValue(CheckpointReader::read(path).root, path.string());

@@ -19,13 +19,13 @@ class Module;
 namespace lcpr {
 
 class ResNetInit {
-public:
+ public:
   struct Report {
     std::vector<std::string> initialised;  ///< module keys set from the file, in module order
     std::vector<std::string> ignored;      ///< file keys not used (fc.weight, fc.bias)
     std::vector<std::string> defaulted;    ///< BatchNorm counters absent from an old file, set to 0
-    std::size_t image_keys = 0;  ///< of `initialised`: image branch (conv1_i, bn1_i, layer1_i..layer4_i)
-    std::size_t lidar_keys = 0;  ///< of `initialised`: LiDAR branch (layer2_l..layer4_l)
+    std::size_t image_keys = 0;      ///< of `initialised`: image branch (conv1_i, bn1_i, layer1_i..layer4_i)
+    std::size_t lidar_keys = 0;      ///< of `initialised`: LiDAR branch (layer2_l..layer4_l)
     std::size_t untouched_keys = 0;  ///< module keys outside both (fusion, NetVLAD, ...), left as they were
   };
 

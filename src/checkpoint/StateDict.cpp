@@ -19,14 +19,19 @@ std::string shapeText(at::IntArrayRef s) {
   return out + "]";
 }
 
-bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+bool startsWith(const std::string& s, const char* p) {
+  return s.rfind(p, 0) == 0;
+}
 
 // (key, tensor) of a module's parameters and buffers in state_dict order.
 std::vector<std::pair<std::string, at::Tensor>> moduleTensors(const torch::nn::Module& module) {
   std::vector<std::pair<std::string, at::Tensor>> out;
   auto own = [&](const std::string& prefix, const torch::nn::Module& m) {
-    for (const auto& p : m.named_parameters(false)) out.emplace_back(prefix + p.key(), p.value());
-    for (const auto& b : m.named_buffers(false)) out.emplace_back(prefix + b.key(), b.value());
+    // Undefined tensors (LibTorch registers an absent bias as one) are not in a state dict.
+    for (const auto& p : m.named_parameters(false))
+      if (p.value().defined()) out.emplace_back(prefix + p.key(), p.value());
+    for (const auto& b : m.named_buffers(false))
+      if (b.value().defined()) out.emplace_back(prefix + b.key(), b.value());
   };
   own("", module);
   for (const auto& sub : module.named_modules("", false)) own(sub.key() + ".", *sub.value());
@@ -44,8 +49,10 @@ std::unordered_map<std::string, std::int64_t> metadataVersions(const PyValue& sd
     if (!version || version->type() != PyValue::Type::Int) continue;
     std::string prefix = k.asString();
     if (strip) {
-      if (prefix == "module") prefix.clear();
-      else if (startsWith(prefix, kModulePrefix)) prefix.erase(0, 7);
+      if (prefix == "module")
+        prefix.clear();
+      else if (startsWith(prefix, kModulePrefix))
+        prefix.erase(0, 7);
     }
     out[prefix] = version->asInt();
   }
@@ -76,7 +83,8 @@ struct Problems {
 PyValue StateDict::of(const torch::nn::Module& module, bool ordered) {
   PyValue::Dict d;
   d.ordered = ordered;
-  for (auto& [key, t] : moduleTensors(module)) d.items.emplace_back(PyValue::string(key), PyValue::tensor(t.detach()));
+  for (auto& [key, t] : moduleTensors(module))
+    d.items.emplace_back(PyValue::string(key), PyValue::tensor(t.detach()));
   return PyValue::dict(std::move(d));
 }
 
@@ -99,13 +107,14 @@ const PyValue& StateDict::locate(const PyValue& root, const std::string& source,
   std::string keys;
   for (std::size_t i = 0; i < root.asDict().size() && i < 20; ++i)
     keys += (i ? ", " : "") + root.asDict().items[i].first.repr();
-  throw Error::at(source, "no state dict found: expected {'epoch', 'net', 'scheduler'} (the reference layout), "
-                          "a 'state_dict' or 'model' entry, or a dict of tensors; the top-level keys are: " +
-                              keys);
+  throw Error::at(source,
+                  "no state dict found: expected {'epoch', 'net', 'scheduler'} (the reference layout), "
+                  "a 'state_dict' or 'model' entry, or a dict of tensors; the top-level keys are: " +
+                      keys);
 }
 
-StateDict::LoadReport StateDict::load(torch::nn::Module& module, const PyValue& checkpoint, const std::string& source,
-                                      const LoadOptions& options) {
+StateDict::LoadReport StateDict::load(torch::nn::Module& module, const PyValue& checkpoint,
+                                      const std::string& source, const LoadOptions& options) {
   LoadReport report;
   const PyValue& sd = locate(checkpoint, source, &report.layout);
   auto targets = moduleTensors(module);
@@ -121,7 +130,8 @@ StateDict::LoadReport StateDict::load(torch::nn::Module& module, const PyValue& 
   }
   // 'module.' (DataParallel) is stripped when every key has it and the model has no such key.
   bool strip = sd.asDict().size() > 0;
-  for (const auto& kv : sd.asDict().items) strip = strip && kv.first.isString() && startsWith(kv.first.asString(), kModulePrefix);
+  for (const auto& kv : sd.asDict().items)
+    strip = strip && kv.first.isString() && startsWith(kv.first.asString(), kModulePrefix);
   for (const auto& t : targets) strip = strip && !startsWith(t.first, kModulePrefix);
   report.stripped_module_prefix = strip;
 
@@ -146,7 +156,8 @@ StateDict::LoadReport StateDict::load(torch::nn::Module& module, const PyValue& 
     if (it == entries.end()) {
       // BatchNorm before version 2 had no counter: PyTorch fills in 0 (batchnorm.py).
       const std::string suffix = ".num_batches_tracked";
-      const bool counter = key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
+      const bool counter =
+          key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
       const std::string prefix = counter ? key.substr(0, key.size() - suffix.size()) : "";
       const auto v = versions.find(prefix);
       if (counter && is_target.count(prefix + ".running_mean") && (v == versions.end() || v->second < 2)) {
@@ -174,7 +185,8 @@ StateDict::LoadReport StateDict::load(torch::nn::Module& module, const PyValue& 
     report.loaded.push_back(key);
   }
   for (const auto& [key, v] : entries)
-    if (!is_target.count(key)) problems.unexpected.push_back(key + (v->isTensor() ? " " + shapeText(v->asTensor().sizes()) : ""));
+    if (!is_target.count(key))
+      problems.unexpected.push_back(key + (v->isTensor() ? " " + shapeText(v->asTensor().sizes()) : ""));
   std::sort(problems.unexpected.begin(), problems.unexpected.end());
 
   if (!options.strict) {

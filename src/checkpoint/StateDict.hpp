@@ -16,7 +16,7 @@ class Module;
 namespace lcpr {
 
 class StateDict {
-public:
+ public:
   using LoadOptions = StateDictLoadOptions;
   using LoadReport = StateDictLoadReport;
 
@@ -26,8 +26,8 @@ public:
   static PyValue of(const torch::nn::Module& module, bool ordered = false);
 
   /// The state dict inside a loaded checkpoint: root['net'] (the reference layout), root['state_dict'],
-  /// root['model'], or root itself when it holds tensors (a bare state dict). Throws lcpr::Error naming `source`
-  /// and the top-level keys otherwise. `layout` receives where it was found.
+  /// root['model'], or root itself when it holds tensors (a bare state dict). Throws lcpr::Error naming
+  /// `source` and the top-level keys otherwise. `layout` receives where it was found.
   static const PyValue& locate(const PyValue& root, const std::string& source, std::string* layout = nullptr);
 
   /// Copies a state dict (or a checkpoint holding one, see locate) into the module's parameters

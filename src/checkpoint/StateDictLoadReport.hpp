@@ -12,9 +12,9 @@ struct StateDictLoadReport {
   std::vector<std::string> loaded;      ///< module keys copied from the state dict, in module order
   std::vector<std::string> missing;     ///< module keys the state dict lacks (left unchanged; non-strict)
   std::vector<std::string> unexpected;  ///< state-dict keys the module lacks (ignored; non-strict)
-  std::vector<std::string> converted;   ///< "key (float16 -> float32)": dtype converted on copy, as copy_ does
-  std::vector<std::string> defaulted;   ///< BatchNorm num_batches_tracked set to 0 (state dicts older than
-                                        ///< BatchNorm version 2, as PyTorch does)
+  std::vector<std::string> converted;  ///< "key (float16 -> float32)": dtype converted on copy, as copy_ does
+  std::vector<std::string> defaulted;  ///< BatchNorm num_batches_tracked set to 0 (state dicts older than
+                                       ///< BatchNorm version 2, as PyTorch does)
 };
 
 }  // namespace lcpr

@@ -16,6 +16,7 @@ using Kind = PickleGraph::Kind;
 using Global = PickleGraph::Global;
 
 // The pickle opcodes (CPython Lib/pickle.py; pickletools documents each).
+// clang-format off
 namespace op {
 constexpr std::uint8_t MARK = '(', STOP = '.', POP = '0', POP_MARK = '1', DUP = '2', FLOAT = 'F', INT = 'I',
                        BININT = 'J', BININT1 = 'K', LONG = 'L', BININT2 = 'M', NONE = 'N', PERSID = 'P',
@@ -36,6 +37,7 @@ constexpr std::uint8_t MARK = '(', STOP = '.', POP = '0', POP_MARK = '1', DUP = 
                        // protocol 5
                        BYTEARRAY8 = 0x96, NEXT_BUFFER = 0x97, READONLY_BUFFER = 0x98;
 }  // namespace op
+// clang-format on
 
 struct AllowedGlobal {
   const char* module;
@@ -51,7 +53,7 @@ constexpr AllowedGlobal kAllowed[] = {
     {"torch._utils", "_rebuild_parameter", Global::RebuildParameter},
     {"torch._utils", "_rebuild_parameter_with_state", Global::RebuildParameterWithState},
     {"torch", "Size", Global::TorchSize},
-    {"_codecs", "encode", Global::CodecsEncode},  // bytes at protocol <= 2: encode(str, 'latin1')
+    {"_codecs", "encode", Global::CodecsEncode},     // bytes at protocol <= 2: encode(str, 'latin1')
     {"__builtin__", "bytes", Global::BuiltinBytes},  // b'' at protocol <= 2: bytes()
     {"builtins", "bytes", Global::BuiltinBytes},
 };
@@ -93,7 +95,7 @@ std::string latin1FromUtf8(const std::string& s) {
 }  // namespace
 
 class Unpickler::Impl {
-public:
+ public:
   Impl(const std::uint8_t* data, std::size_t size, std::string source, UnpickleLimits limits)
       : data_(data), size_(size), source_(std::move(source)), limits_(limits), g_(limits_) {}
 
@@ -101,7 +103,7 @@ public:
   PyValue build(const StorageLoader& loader);
   const std::vector<StorageRef>& storages() const { return storages_; }
 
-private:
+ private:
   // Reading the stream: every read is bounds-checked.
   const std::uint8_t* take(std::size_t n);
   std::uint64_t readLe(std::size_t n);
@@ -149,7 +151,8 @@ private:
 
 const std::uint8_t* Unpickler::Impl::take(std::size_t n) {
   if (n > size_ - pos_)
-    throw Error("truncated: needs " + std::to_string(n) + " more bytes, " + std::to_string(size_ - pos_) + " left");
+    throw Error("truncated: needs " + std::to_string(n) + " more bytes, " + std::to_string(size_ - pos_) +
+                " left");
   const std::uint8_t* p = data_ + pos_;
   pos_ += n;
   return p;
@@ -232,8 +235,10 @@ void Unpickler::Impl::memoGet(std::uint64_t index) {
 
 void Unpickler::Impl::pushLong(std::string le) {
   std::int64_t v;
-  if (fitsInt64(le, &v)) push(g_.integer(v));
-  else push(g_.bigInt(std::move(le)));
+  if (fitsInt64(le, &v))
+    push(g_.integer(v));
+  else
+    push(g_.bigInt(std::move(le)));
 }
 
 void Unpickler::Impl::pushTextInt(const std::string& line, bool allow_bool) {
@@ -250,16 +255,36 @@ void Unpickler::Impl::pushTextInt(const std::string& line, bool allow_bool) {
 
 bool Unpickler::Impl::stepScalar(std::uint8_t code) {
   switch (code) {
-    case op::NONE: push(g_.none()); return true;
-    case op::NEWTRUE: push(g_.boolean(true)); return true;
-    case op::NEWFALSE: push(g_.boolean(false)); return true;
-    case op::BININT1: push(g_.integer(static_cast<std::int64_t>(readLe(1)))); return true;
-    case op::BININT2: push(g_.integer(static_cast<std::int64_t>(readLe(2)))); return true;
-    case op::BININT: push(g_.integer(static_cast<std::int32_t>(static_cast<std::uint32_t>(readLe(4))))); return true;
-    case op::LONG1: pushLong(readString(readLength(1))); return true;
-    case op::LONG4: pushLong(readString(readLength(4))); return true;
-    case op::INT: pushTextInt(readLine(), true); return true;
-    case op::LONG: pushTextInt(readLine(), false); return true;
+    case op::NONE:
+      push(g_.none());
+      return true;
+    case op::NEWTRUE:
+      push(g_.boolean(true));
+      return true;
+    case op::NEWFALSE:
+      push(g_.boolean(false));
+      return true;
+    case op::BININT1:
+      push(g_.integer(static_cast<std::int64_t>(readLe(1))));
+      return true;
+    case op::BININT2:
+      push(g_.integer(static_cast<std::int64_t>(readLe(2))));
+      return true;
+    case op::BININT:
+      push(g_.integer(static_cast<std::int32_t>(static_cast<std::uint32_t>(readLe(4)))));
+      return true;
+    case op::LONG1:
+      pushLong(readString(readLength(1)));
+      return true;
+    case op::LONG4:
+      pushLong(readString(readLength(4)));
+      return true;
+    case op::INT:
+      pushTextInt(readLine(), true);
+      return true;
+    case op::LONG:
+      pushTextInt(readLine(), false);
+      return true;
     case op::BINFLOAT: {
       const std::uint8_t* p = take(8);
       std::uint64_t bits = 0;
@@ -277,16 +302,33 @@ bool Unpickler::Impl::stepScalar(std::uint8_t code) {
       push(g_.real(d));
       return true;
     }
-    case op::SHORT_BINUNICODE: push(g_.str(readString(readLength(1)))); return true;
-    case op::BINUNICODE: push(g_.str(readString(readLength(4)))); return true;
-    case op::BINUNICODE8: push(g_.str(readString(readLength(8)))); return true;
+    case op::SHORT_BINUNICODE:
+      push(g_.str(readString(readLength(1))));
+      return true;
+    case op::BINUNICODE:
+      push(g_.str(readString(readLength(4))));
+      return true;
+    case op::BINUNICODE8:
+      push(g_.str(readString(readLength(8))));
+      return true;
     // Python 2 str: torch.load decodes it as text.
-    case op::SHORT_BINSTRING: push(g_.str(readString(readLength(1)))); return true;
-    case op::BINSTRING: push(g_.str(readString(readLength(4)))); return true;
-    case op::SHORT_BINBYTES: push(g_.bytes(readString(readLength(1)))); return true;
-    case op::BINBYTES: push(g_.bytes(readString(readLength(4)))); return true;
-    case op::BINBYTES8: push(g_.bytes(readString(readLength(8)))); return true;
-    default: return false;
+    case op::SHORT_BINSTRING:
+      push(g_.str(readString(readLength(1))));
+      return true;
+    case op::BINSTRING:
+      push(g_.str(readString(readLength(4))));
+      return true;
+    case op::SHORT_BINBYTES:
+      push(g_.bytes(readString(readLength(1))));
+      return true;
+    case op::BINBYTES:
+      push(g_.bytes(readString(readLength(4))));
+      return true;
+    case op::BINBYTES8:
+      push(g_.bytes(readString(readLength(8))));
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -301,10 +343,18 @@ bool Unpickler::Impl::stepContainer(std::uint8_t code) {
       if (stack_.size() + marks_.size() >= limits_.max_stack) throw Error("too many MARKs (limit)");
       marks_.push_back(stack_.size());
       return true;
-    case op::POP: pop(); return true;
-    case op::POP_MARK: popMark(); return true;
-    case op::DUP: push(top()); return true;
-    case op::EMPTY_TUPLE: push(g_.tuple({})); return true;
+    case op::POP:
+      pop();
+      return true;
+    case op::POP_MARK:
+      popMark();
+      return true;
+    case op::DUP:
+      push(top());
+      return true;
+    case op::EMPTY_TUPLE:
+      push(g_.tuple({}));
+      return true;
     case op::TUPLE1: {
       const Id a = pop();
       push(g_.tuple({a}));
@@ -320,8 +370,12 @@ bool Unpickler::Impl::stepContainer(std::uint8_t code) {
       push(g_.tuple({a, b, c}));
       return true;
     }
-    case op::TUPLE: push(g_.tuple(popMark())); return true;
-    case op::EMPTY_LIST: push(g_.list()); return true;
+    case op::TUPLE:
+      push(g_.tuple(popMark()));
+      return true;
+    case op::EMPTY_LIST:
+      push(g_.list());
+      return true;
     case op::LIST: {
       const std::vector<Id> items = popMark();
       const Id l = g_.list();
@@ -340,7 +394,9 @@ bool Unpickler::Impl::stepContainer(std::uint8_t code) {
       for (Id i : items) g_.append(l, i);
       return true;
     }
-    case op::EMPTY_DICT: push(g_.dict(false)); return true;
+    case op::EMPTY_DICT:
+      push(g_.dict(false));
+      return true;
     case op::DICT: {
       const std::vector<Id> kv = popMark();
       const Id d = g_.dict(false);
@@ -358,28 +414,43 @@ bool Unpickler::Impl::stepContainer(std::uint8_t code) {
       setItems(top(), kv);
       return true;
     }
-    default: return false;
+    default:
+      return false;
   }
 }
 
 bool Unpickler::Impl::stepMemo(std::uint8_t code) {
   switch (code) {
-    case op::BINPUT: memoPut(readLe(1)); return true;
-    case op::LONG_BINPUT: memoPut(readLe(4)); return true;
-    case op::MEMOIZE: memoPut(memo_.size()); return true;
-    case op::BINGET: memoGet(readLe(1)); return true;
-    case op::LONG_BINGET: memoGet(readLe(4)); return true;
+    case op::BINPUT:
+      memoPut(readLe(1));
+      return true;
+    case op::LONG_BINPUT:
+      memoPut(readLe(4));
+      return true;
+    case op::MEMOIZE:
+      memoPut(memo_.size());
+      return true;
+    case op::BINGET:
+      memoGet(readLe(1));
+      return true;
+    case op::LONG_BINGET:
+      memoGet(readLe(4));
+      return true;
     case op::PUT:
     case op::GET: {
       const std::string line = readLine();
       std::uint64_t index = 0;
       const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), index);
-      if (ec != std::errc() || end != line.data() + line.size()) throw Error("text memo index is not a number");
-      if (code == op::PUT) memoPut(index);
-      else memoGet(index);
+      if (ec != std::errc() || end != line.data() + line.size())
+        throw Error("text memo index is not a number");
+      if (code == op::PUT)
+        memoPut(index);
+      else
+        memoGet(index);
       return true;
     }
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -391,8 +462,10 @@ void Unpickler::Impl::global(const std::string& module, const std::string& name)
     if (auto dtype = StorageTypes::fromStorageName(name))
       return push(g_.global(Global::StorageType, *dtype, module + "." + name));
   std::string hint;
-  if (module.rfind("__torch__", 0) == 0) hint = " (a TorchScript archive from torch.jit.save? save a state_dict() with torch.save)";
-  else if (module.rfind("numpy", 0) == 0) hint = " (numpy objects are not loaded: store plain Python numbers)";
+  if (module.rfind("__torch__", 0) == 0)
+    hint = " (a TorchScript archive from torch.jit.save? save a state_dict() with torch.save)";
+  else if (module.rfind("numpy", 0) == 0)
+    hint = " (numpy objects are not loaded: store plain Python numbers)";
   throw Error("global '" + module + "." + name + "' is not on the allow-list of a checkpoint reader" + hint +
               "; refusing to load it (nothing was executed)");
 }
@@ -419,9 +492,10 @@ std::vector<std::int64_t> Unpickler::Impl::intTuple(Id id, const char* what) {
 Id Unpickler::Impl::rebuildTensor(const std::vector<Id>& a, Global kind) {
   const bool v2 = kind == Global::RebuildTensorV2;
   if (v2 ? (a.size() != 6 && a.size() != 7) : a.size() != 4)
-    throw Error(std::string(v2 ? "_rebuild_tensor_v2" : "_rebuild_tensor") + " with " + std::to_string(a.size()) +
-                " arguments");
-  if (g_.kind(a[0]) != Kind::Storage) throw Error("tensor storage is a " + g_.describe(a[0]) + ", not a storage");
+    throw Error(std::string(v2 ? "_rebuild_tensor_v2" : "_rebuild_tensor") + " with " +
+                std::to_string(a.size()) + " arguments");
+  if (g_.kind(a[0]) != Kind::Storage)
+    throw Error("tensor storage is a " + g_.describe(a[0]) + ", not a storage");
   PickleGraph::TensorSpec spec;
   spec.storage = a[0];
   spec.offset = g_.intValue(a[1]);
@@ -446,15 +520,17 @@ Id Unpickler::Impl::rebuildTensor(const std::vector<Id>& a, Global kind) {
   for (std::int64_t s : spec.sizes)
     if (__builtin_mul_overflow(count, s, &count)) throw Error("tensor element count overflows");
   if (empty ? spec.offset > numel : last >= numel)
-    throw Error("storage of " + std::to_string(numel) + " elements is too short for a tensor view of offset " +
-                std::to_string(spec.offset) + " reaching element " + std::to_string(last));
+    throw Error("storage of " + std::to_string(numel) +
+                " elements is too short for a tensor view of offset " + std::to_string(spec.offset) +
+                " reaching element " + std::to_string(last));
   return g_.tensor(std::move(spec));
 }
 
 Id Unpickler::Impl::call(Id callable, Id args) {
   if (g_.kind(callable) != Kind::Global)
     throw Error("REDUCE on a " + g_.describe(callable) + " (only allow-listed globals can be called)");
-  if (g_.kind(args) != Kind::Tuple) throw Error("REDUCE arguments are a " + g_.describe(args) + ", not a tuple");
+  if (g_.kind(args) != Kind::Tuple)
+    throw Error("REDUCE arguments are a " + g_.describe(args) + ", not a tuple");
   const std::vector<Id> a = g_.items(args);
   const std::string& name = g_.text(callable);
   switch (g_.globalKind(callable)) {
@@ -483,7 +559,8 @@ Id Unpickler::Impl::call(Id callable, Id args) {
       if (!a.empty()) throw Error("bytes() is allowed only without arguments");
       return g_.bytes("");
     case Global::RebuildTensorV2:
-    case Global::RebuildTensor: return rebuildTensor(a, g_.globalKind(callable));
+    case Global::RebuildTensor:
+      return rebuildTensor(a, g_.globalKind(callable));
     case Global::RebuildParameter:
     case Global::RebuildParameterWithState: {
       // (data, requires_grad, backward_hooks[, state]): the Python attributes in `state` have no
@@ -495,7 +572,8 @@ Id Unpickler::Impl::call(Id callable, Id args) {
       spec.requires_grad = g_.intValue(a[1]) != 0;
       return g_.tensor(std::move(spec));
     }
-    case Global::StorageType: break;
+    case Global::StorageType:
+      break;
   }
   throw Error("global '" + name + "' cannot be called");
 }
@@ -507,7 +585,8 @@ void Unpickler::Impl::persistentLoad(Id pid) {
   const std::vector<Id> f = g_.items(pid);
   if (f.empty() || (g_.kind(f[0]) != Kind::Str && g_.kind(f[0]) != Kind::Bytes) || g_.text(f[0]) != "storage")
     throw Error("persistent id is not a ('storage', ...) tuple");
-  if (f.size() != 5 && f.size() != 6) throw Error("storage persistent id with " + std::to_string(f.size()) + " fields");
+  if (f.size() != 5 && f.size() != 6)
+    throw Error("storage persistent id with " + std::to_string(f.size()) + " fields");
   if (g_.kind(f[1]) != Kind::Global || g_.globalKind(f[1]) != Global::StorageType)
     throw Error("storage type is a " + g_.describe(f[1]) + ", not a torch storage type");
   StorageRef ref;
@@ -542,7 +621,8 @@ void Unpickler::Impl::build(Id target, Id state) {
   }
   if (g_.kind(state) == Kind::None) return;
   if (g_.kind(state) != Kind::Dict) throw Error("BUILD state is a " + g_.describe(state) + ", not a dict");
-  if (!g_.isOrderedDict(target)) throw Error("BUILD (setting attributes) on a " + g_.describe(target) + " is not allowed");
+  if (!g_.isOrderedDict(target))
+    throw Error("BUILD (setting attributes) on a " + g_.describe(target) + " is not allowed");
   for (const auto& [k, v] : g_.dictItems(state)) {
     if (g_.kind(k) != Kind::Str) throw Error("BUILD attribute name is a " + g_.describe(k) + ", not a str");
     g_.setAttribute(target, g_.text(k), v);
@@ -558,7 +638,8 @@ bool Unpickler::Impl::stepObject(std::uint8_t code) {
     }
     case op::STACK_GLOBAL: {
       const Id name = pop(), module = pop();
-      if (g_.kind(name) != Kind::Str || g_.kind(module) != Kind::Str) throw Error("STACK_GLOBAL needs two str");
+      if (g_.kind(name) != Kind::Str || g_.kind(module) != Kind::Str)
+        throw Error("STACK_GLOBAL needs two str");
       global(g_.text(module), g_.text(name));
       return true;
     }
@@ -579,8 +660,11 @@ bool Unpickler::Impl::stepObject(std::uint8_t code) {
       build(top(), state);
       return true;
     }
-    case op::BINPERSID: persistentLoad(pop()); return true;
-    default: return false;
+    case op::BINPERSID:
+      persistentLoad(pop());
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -589,25 +673,39 @@ bool Unpickler::Impl::stepObject(std::uint8_t code) {
   switch (code) {
     case op::INST:
     case op::OBJ:
-    case op::NEWOBJ_EX: what = "object construction"; break;
+    case op::NEWOBJ_EX:
+      what = "object construction";
+      break;
     case op::EXT1:
     case op::EXT2:
-    case op::EXT4: what = "an extension-registry global"; break;
-    case op::PERSID: what = "a text persistent id"; break;
+    case op::EXT4:
+      what = "an extension-registry global";
+      break;
+    case op::PERSID:
+      what = "a text persistent id";
+      break;
     case op::STRING:
-    case op::UNICODE: what = "a protocol-0 text string"; break;
+    case op::UNICODE:
+      what = "a protocol-0 text string";
+      break;
     case op::EMPTY_SET:
     case op::ADDITEMS:
-    case op::FROZENSET: what = "a set"; break;
+    case op::FROZENSET:
+      what = "a set";
+      break;
     case op::BYTEARRAY8:
     case op::NEXT_BUFFER:
-    case op::READONLY_BUFFER: what = "an out-of-band buffer"; break;
-    default: break;
+    case op::READONLY_BUFFER:
+      what = "an out-of-band buffer";
+      break;
+    default:
+      break;
   }
   char hex[8];
   std::snprintf(hex, sizeof hex, "0x%02x", code);
-  throw Error(std::string("opcode ") + hex + (what ? std::string(" (") + what + ") is not allowed in a checkpoint"
-                                                   : std::string(" is not a pickle opcode")));
+  throw Error(std::string("opcode ") + hex +
+              (what ? std::string(" (") + what + ") is not allowed in a checkpoint"
+                    : std::string(" is not a pickle opcode")));
 }
 
 std::size_t Unpickler::Impl::parse() {
@@ -629,7 +727,8 @@ std::size_t Unpickler::Impl::parse() {
         readLength(8);
         continue;
       }
-      if (!stepScalar(code) && !stepContainer(code) && !stepMemo(code) && !stepObject(code)) unsupported(code);
+      if (!stepScalar(code) && !stepContainer(code) && !stepMemo(code) && !stepObject(code))
+        unsupported(code);
     }
   } catch (const Error& e) {
     throw Error::at(source_, "pickle offset " + std::to_string(pos_ == 0 ? 0 : pos_ - 1) + ": " + e.what());
@@ -663,9 +762,15 @@ PyValue Unpickler::Impl::build(const StorageLoader& loader) {
 Unpickler::Unpickler(const std::uint8_t* data, std::size_t size, std::string source, UnpickleLimits limits)
     : impl_(std::make_unique<Impl>(data, size, std::move(source), limits)) {}
 Unpickler::~Unpickler() = default;
-std::size_t Unpickler::parse() { return impl_->parse(); }
-const std::vector<Unpickler::StorageRef>& Unpickler::storages() const { return impl_->storages(); }
-PyValue Unpickler::build(const StorageLoader& loader) { return impl_->build(loader); }
+std::size_t Unpickler::parse() {
+  return impl_->parse();
+}
+const std::vector<Unpickler::StorageRef>& Unpickler::storages() const {
+  return impl_->storages();
+}
+PyValue Unpickler::build(const StorageLoader& loader) {
+  return impl_->build(loader);
+}
 
 PyValue Unpickler::load(const std::uint8_t* data, std::size_t size, const std::string& source,
                         const StorageLoader& loader, const UnpickleLimits& limits) {

@@ -28,7 +28,7 @@
 namespace lcpr {
 
 class Unpickler {
-public:
+ public:
   /// A storage the pickle refers to through a persistent id
   /// ('storage', torch.<Type>Storage, key, location, numel[, view_metadata]).
   struct StorageRef {
@@ -61,7 +61,7 @@ public:
   static PyValue load(const std::uint8_t* data, std::size_t size, const std::string& source,
                       const StorageLoader& loader, const UnpickleLimits& limits = {});
 
-private:
+ private:
   class Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -18,7 +18,7 @@ constexpr std::size_t kLocalSize = 30, kCentralSize = 46, kEndSize = 22, kLocato
 
 // Little-endian field reader over [p, p + n) that never reads outside it.
 class Fields {
-public:
+ public:
   Fields(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
   std::uint64_t le(std::size_t off, std::size_t width) const {
     if (off > n_ || width > n_ - off) throw Error("truncated record");
@@ -30,12 +30,14 @@ public:
   std::uint32_t u32(std::size_t off) const { return static_cast<std::uint32_t>(le(off, 4)); }
   std::uint64_t u64(std::size_t off) const { return le(off, 8); }
 
-private:
+ private:
   const std::uint8_t* p_;
   std::size_t n_;
 };
 
-bool inFile(std::uint64_t off, std::uint64_t len, std::size_t size) { return off <= size && len <= size - off; }
+bool inFile(std::uint64_t off, std::uint64_t len, std::size_t size) {
+  return off <= size && len <= size - off;
+}
 
 std::uint32_t crcOf(const std::uint8_t* p, std::uint64_t n) {
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -90,8 +92,8 @@ ZipReader::ZipReader(const std::uint8_t* data, std::size_t size, std::string sou
 void ZipReader::readDirectory(std::uint64_t cd_offset, std::uint64_t cd_size, std::uint64_t count) {
   if (!inFile(cd_offset, cd_size, size_)) throw Error("central directory outside the file");
   if (count > cd_size / kCentralSize)
-    throw Error("central directory of " + std::to_string(cd_size) + " bytes cannot hold " + std::to_string(count) +
-                " entries");
+    throw Error("central directory of " + std::to_string(cd_size) + " bytes cannot hold " +
+                std::to_string(count) + " entries");
   entries_.reserve(static_cast<std::size_t>(count));
   std::unordered_set<std::string> names;
   std::uint64_t pos = cd_offset;
@@ -99,7 +101,8 @@ void ZipReader::readDirectory(std::uint64_t cd_offset, std::uint64_t cd_size, st
   for (std::uint64_t i = 0; i < count; ++i) {
     const Fields c(data_ + pos, static_cast<std::size_t>(cd_end - pos));
     if (c.u32(0) != kCentralSig) throw Error("bad central directory entry signature");
-    const std::uint16_t flags = c.u16(8), name_len = c.u16(28), extra_len = c.u16(30), comment_len = c.u16(32);
+    const std::uint16_t flags = c.u16(8), name_len = c.u16(28), extra_len = c.u16(30),
+                        comment_len = c.u16(32);
     const std::uint64_t entry_len = kCentralSize + name_len + extra_len + comment_len;
     if (entry_len > cd_end - pos) throw Error("central directory entry runs past the directory");
     if (flags & 0x1) throw Error("encrypted zip entries are not supported");
@@ -133,13 +136,14 @@ void ZipReader::readDirectory(std::uint64_t cd_offset, std::uint64_t cd_size, st
 }
 
 void ZipReader::locateData(Entry& e, std::uint64_t local_offset) const {
-  if (!inFile(local_offset, kLocalSize, size_)) throw Error("entry '" + e.name + "' has its header outside the file");
+  if (!inFile(local_offset, kLocalSize, size_))
+    throw Error("entry '" + e.name + "' has its header outside the file");
   const Fields l(data_ + local_offset, kLocalSize);
   if (l.u32(0) != kLocalSig) throw Error("entry '" + e.name + "' has a bad local header signature");
   const std::uint64_t data_offset = local_offset + kLocalSize + l.u16(26) + l.u16(28);
   if (!inFile(data_offset, e.compressed_size, size_))
-    throw Error("entry '" + e.name + "' of " + std::to_string(e.compressed_size) + " bytes runs past the end of the " +
-                std::to_string(size_) + "-byte file (truncated?)");
+    throw Error("entry '" + e.name + "' of " + std::to_string(e.compressed_size) +
+                " bytes runs past the end of the " + std::to_string(size_) + "-byte file (truncated?)");
   e.data_offset = data_offset;
 }
 

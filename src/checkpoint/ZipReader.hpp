@@ -18,10 +18,10 @@
 namespace lcpr {
 
 class ZipReader {
-public:
+ public:
   struct Entry {
     std::string name;
-    std::uint16_t method = 0;  ///< 0 stored; anything else is refused when the entry is read
+    std::uint16_t method = 0;           ///< 0 stored; anything else is refused when the entry is read
     std::uint64_t compressed_size = 0;  ///< bytes in the file
     std::uint64_t size = 0;             ///< bytes when extracted
     std::uint32_t crc32 = 0;
@@ -44,7 +44,7 @@ public:
   void extract(const Entry& e, void* dst) const;
   std::vector<std::uint8_t> read(const Entry& e) const;
 
-private:
+ private:
   void readDirectory(std::uint64_t cd_offset, std::uint64_t cd_size, std::uint64_t count);
   void locateData(Entry& e, std::uint64_t local_offset) const;
 

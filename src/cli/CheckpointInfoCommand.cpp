@@ -41,12 +41,13 @@ void printStateDict(const PyValue& sd, const std::string& layout) {
   std::size_t tensors = 0, elements = 0;
   for (const auto& [k, v] : sd.asDict().items)
     if (v.isTensor()) ++tensors, elements += static_cast<std::size_t>(v.asTensor().numel());
-  std::cout << "state dict (" << (layout == "bare" ? "the file itself" : "'" + layout + "'") << "): " << tensors
-            << " tensors, " << elements << " elements\n";
+  std::cout << "state dict (" << (layout == "bare" ? "the file itself" : "'" + layout + "'")
+            << "): " << tensors << " tensors, " << elements << " elements\n";
   for (const auto& [k, v] : sd.asDict().items) {
     std::cout << "  " << std::left << std::setw(56) << (k.isString() ? k.asString() : k.repr());
     if (v.isTensor())
-      std::cout << " " << std::setw(9) << StorageTypes::dtypeName(v.asTensor().scalar_type()) << shapeText(v.asTensor());
+      std::cout << " " << std::setw(9) << StorageTypes::dtypeName(v.asTensor().scalar_type())
+                << shapeText(v.asTensor());
     else
       std::cout << " " << v.repr();
     std::cout << "\n";
@@ -56,17 +57,18 @@ void printStateDict(const PyValue& sd, const std::string& layout) {
 }  // namespace
 
 void addCheckpointInfoCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("checkpoint-info",
-                                 "Print what a PyTorch checkpoint (torch.save, zip or legacy) holds: its top-level "
-                                 "entries and the keys, dtypes and shapes of its state dict");
+  auto* cmd =
+      app.add_subcommand("checkpoint-info",
+                         "Print what a PyTorch checkpoint (torch.save, zip or legacy) holds: its top-level "
+                         "entries and the keys, dtypes and shapes of its state dict");
   auto path = std::make_shared<std::string>();
   cmd->add_option("--checkpoint", *path, "The .pth / .pt file")->required();
   cmd->callback([path] {
     const CheckpointReader::Result ck = CheckpointReader::read(*path);
     std::cout << "checkpoint: " << *path << "\n"
               << "format: " << CheckpointReader::formatName(ck.format)
-              << (ck.archive.empty() ? "" : " (archive '" + ck.archive + "')") << ", " << ck.storages << " storages, "
-              << ck.storage_bytes << " bytes\n";
+              << (ck.archive.empty() ? "" : " (archive '" + ck.archive + "')") << ", " << ck.storages
+              << " storages, " << ck.storage_bytes << " bytes\n";
     printTopLevel(ck.root);
     std::string layout;
     try {

@@ -7,8 +7,9 @@ namespace lcpr {
 namespace {
 
 TEST(CheckpointInfoCli, PrintsTheEntriesAndTheStateDict) {
-  const auto r = test::runLcpr("checkpoint-info --checkpoint " +
-                               test::shellQuote((test::pytorchFiles() / "small_reference_legacy.pth").string()));
+  const auto r =
+      test::runLcpr("checkpoint-info --checkpoint " +
+                    test::shellQuote((test::pytorchFiles() / "small_reference_legacy.pth").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("format: legacy"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("'epoch': 2"), std::string::npos) << r.output;
@@ -26,7 +27,8 @@ TEST(CheckpointInfoCli, ForgedFilesExitOneWithTheFileAndTheProblem) {
   EXPECT_NE(r.output.find("'posix.system' is not on the allow-list"), std::string::npos) << r.output;
   test::TempDir dir;
   test::writeText(dir / "empty.pth", "");
-  const auto e = test::runLcpr("checkpoint-info --checkpoint " + test::shellQuote((dir / "empty.pth").string()));
+  const auto e =
+      test::runLcpr("checkpoint-info --checkpoint " + test::shellQuote((dir / "empty.pth").string()));
   EXPECT_EQ(e.exit_code, 1) << e.output;
   EXPECT_NE(e.output.find("empty.pth: empty file"), std::string::npos) << e.output;
 }

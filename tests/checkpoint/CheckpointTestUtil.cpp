@@ -30,12 +30,15 @@ std::string hex(const std::string& bytes) {
 }
 
 std::string keyToken(const PyValue& k) {
-  if (k.type() == PyValue::Type::Int || k.type() == PyValue::Type::Bool) return "i:" + std::to_string(k.asInt());
+  if (k.type() == PyValue::Type::Int || k.type() == PyValue::Type::Bool)
+    return "i:" + std::to_string(k.asInt());
   if (k.isString()) return "s:" + k.asString();
   return "r:" + k.repr();
 }
 
-fs::path toolPath() { return sourceDir() / "tests/checkpoint/checkpoint_tool.py"; }
+fs::path toolPath() {
+  return sourceDir() / "tests/checkpoint/checkpoint_tool.py";
+}
 
 }  // namespace
 
@@ -92,10 +95,15 @@ json describe(const PyValue& root) {
         const at::Tensor& t = v.asTensor();
         const void* impl = t.storage().unsafeGetStorageImpl();
         const int group = storages.emplace(impl, static_cast<int>(storages.size())).first->second;
-        rec.update({{"type", "Tensor"}, {"dtype", StorageTypes::dtypeName(t.scalar_type())}, {"shape", t.sizes().vec()},
-                    {"stride", t.strides().vec()}, {"offset", t.storage_offset()},
+        rec.update({{"type", "Tensor"},
+                    {"dtype", StorageTypes::dtypeName(t.scalar_type())},
+                    {"shape", t.sizes().vec()},
+                    {"stride", t.strides().vec()},
+                    {"offset", t.storage_offset()},
                     {"storage_numel", static_cast<std::int64_t>(t.storage().nbytes() / t.element_size())},
-                    {"storage", group}, {"requires_grad", t.requires_grad()}, {"crc", tensorCrc(t)}});
+                    {"storage", group},
+                    {"requires_grad", t.requires_grad()},
+                    {"crc", tensorCrc(t)}});
         out.push_back(rec);
         return;
       }
@@ -113,18 +121,30 @@ json describe(const PyValue& root) {
         for (std::size_t i = 0; i < v.items().size(); ++i) walk(sub("#" + std::to_string(i)), v.items()[i]);
         return;
       }
-      case PyValue::Type::None: rec["type"] = "None"; break;
-      case PyValue::Type::Bool: rec.update({{"type", "bool"}, {"value", v.asBool()}}); break;
-      case PyValue::Type::Int: rec.update({{"type", "int"}, {"value", std::to_string(v.asInt())}}); break;
-      case PyValue::Type::BigInt: rec.update({{"type", "int"}, {"value", "big:" + hex(v.bigIntBytes())}}); break;
+      case PyValue::Type::None:
+        rec["type"] = "None";
+        break;
+      case PyValue::Type::Bool:
+        rec.update({{"type", "bool"}, {"value", v.asBool()}});
+        break;
+      case PyValue::Type::Int:
+        rec.update({{"type", "int"}, {"value", std::to_string(v.asInt())}});
+        break;
+      case PyValue::Type::BigInt:
+        rec.update({{"type", "int"}, {"value", "big:" + hex(v.bigIntBytes())}});
+        break;
       case PyValue::Type::Float: {
         const double d = v.asFloat();
         std::string b(reinterpret_cast<const char*>(&d), 8);
         rec.update({{"type", "float"}, {"value", hex(b)}});
         break;
       }
-      case PyValue::Type::String: rec.update({{"type", "str"}, {"value", v.asString()}}); break;
-      case PyValue::Type::Bytes: rec.update({{"type", "bytes"}, {"value", hex(v.asBytes())}}); break;
+      case PyValue::Type::String:
+        rec.update({{"type", "str"}, {"value", v.asString()}});
+        break;
+      case PyValue::Type::Bytes:
+        rec.update({{"type", "bytes"}, {"value", hex(v.asBytes())}});
+        break;
     }
     out.push_back(rec);
   };
@@ -136,7 +156,8 @@ std::string diffDescriptions(const json& expected, const json& actual) {
   const std::size_t n = std::min(expected.size(), actual.size());
   for (std::size_t i = 0; i < n; ++i)
     if (expected[i] != actual[i])
-      return "record " + std::to_string(i) + ": expected " + expected[i].dump() + "\n  got " + actual[i].dump();
+      return "record " + std::to_string(i) + ": expected " + expected[i].dump() + "\n  got " +
+             actual[i].dump();
   if (expected.size() != actual.size())
     return "expected " + std::to_string(expected.size()) + " records, got " + std::to_string(actual.size());
   return "";
@@ -175,9 +196,12 @@ std::shared_ptr<torch::nn::Module> keyedModule(const std::vector<KeyRow>& rows, 
       if (!child) child = m->register_module(name, std::make_shared<torch::nn::Module>());
       m = child;
     }
-    if (r.dtype == c10::ScalarType::Long) m->register_buffer(rest, torch::randint(0, 1000, r.shape, gen, torch::kLong));
-    else if (rest.rfind("running_", 0) == 0) m->register_buffer(rest, torch::rand(r.shape, gen) + 0.5);
-    else m->register_parameter(rest, torch::randn(r.shape, gen));
+    if (r.dtype == c10::ScalarType::Long)
+      m->register_buffer(rest, torch::randint(0, 1000, r.shape, gen, torch::kLong));
+    else if (rest.rfind("running_", 0) == 0)
+      m->register_buffer(rest, torch::rand(r.shape, gen) + 0.5);
+    else
+      m->register_parameter(rest, torch::randn(r.shape, gen));
   }
   return root;
 }

@@ -100,7 +100,9 @@ Bytes unicode(const std::string& s) {
   putLe(b, s.size(), 4);
   return b + s;
 }
-Bytes int1(int v) { return Bytes("K") + static_cast<char>(v); }
+Bytes int1(int v) {
+  return Bytes("K") + static_cast<char>(v);
+}
 Bytes intJ(std::int64_t v) {
   Bytes b = "J";
   putLe(b, static_cast<std::uint64_t>(v), 4);
@@ -113,10 +115,12 @@ Bytes long1(std::int64_t v) {
 }
 const Bytes kProto = Bytes("\x80\x02", 2);
 
-// _rebuild_tensor_v2(('storage', torch.FloatStorage, '0', 'cpu', numel), offset, size, stride, False, OrderedDict())
+// _rebuild_tensor_v2(('storage', torch.FloatStorage, '0', 'cpu', numel), offset, size, stride, False,
+// OrderedDict())
 Bytes tensorPickle(const Bytes& numel, const Bytes& offset, const Bytes& size, const Bytes& stride) {
-  return "ctorch._utils\n_rebuild_tensor_v2\n((" + unicode("storage") + "ctorch\nFloatStorage\n" + unicode("0") +
-         unicode("cpu") + numel + "tQ" + offset + size + stride + "\x89" + "ccollections\nOrderedDict\n)RtR";
+  return "ctorch._utils\n_rebuild_tensor_v2\n((" + unicode("storage") + "ctorch\nFloatStorage\n" +
+         unicode("0") + unicode("cpu") + numel + "tQ" + offset + size + stride + "\x89" +
+         "ccollections\nOrderedDict\n)RtR";
 }
 
 std::string errorOf(const Bytes& file, const std::string& name = "forged.pth") {
@@ -130,19 +134,20 @@ std::string errorOf(const Bytes& file, const std::string& name = "forged.pth") {
 
 std::string pickleErrorOf(const Bytes& pickle, const UnpickleLimits& limits = {}) {
   try {
-    Unpickler::load(reinterpret_cast<const std::uint8_t*>(pickle.data()), pickle.size(), "forged.pkl",
-                    [](const Unpickler::StorageRef& r) { return torch::zeros({r.numel}); }, limits);
+    Unpickler::load(
+        reinterpret_cast<const std::uint8_t*>(pickle.data()), pickle.size(), "forged.pkl",
+        [](const Unpickler::StorageRef& r) { return torch::zeros({r.numel}); }, limits);
   } catch (const Error& e) {
     return e.what();
   }
   return "";
 }
 
-#define EXPECT_ERROR(message, part)                                                 \
-  do {                                                                              \
-    const std::string m_ = (message);                                               \
-    EXPECT_NE(m_.find(part), std::string::npos) << "message: '" << m_ << "'";       \
-    EXPECT_NE(m_.find("forged."), std::string::npos) << "no file name: " << m_;     \
+#define EXPECT_ERROR(message, part)                                             \
+  do {                                                                          \
+    const std::string m_ = (message);                                           \
+    EXPECT_NE(m_.find(part), std::string::npos) << "message: '" << m_ << "'";   \
+    EXPECT_NE(m_.find("forged."), std::string::npos) << "no file name: " << m_; \
   } while (0)
 
 Bytes fileBytes(const std::string& name) {
@@ -225,18 +230,24 @@ TEST(HostileInput, GlobalsOutsideTheAllowListAreRefusedNotRun) {
   const Bytes sys = "cos\nsystem\n(X" + Bytes(1, static_cast<char>(6 + m2.string().size())) + Bytes(3, '\0') +
                     "touch " + m2.string() + "tR.";
   EXPECT_ERROR(errorOf(torchZip(kProto + sys)), "global 'os.system'");
-  EXPECT_ERROR(pickleErrorOf(kProto + unicode("builtins") + unicode("exec") + "\x93."), "global 'builtins.exec'");
+  EXPECT_ERROR(pickleErrorOf(kProto + unicode("builtins") + unicode("exec") + "\x93."),
+               "global 'builtins.exec'");
   EXPECT_ERROR(pickleErrorOf(kProto + "c__builtin__\neval\n."), "'__builtin__.eval'");
   EXPECT_ERROR(pickleErrorOf(kProto + "ctorch\nload\n."), "'torch.load'");
-  EXPECT_ERROR(pickleErrorOf(kProto + "ctorch._utils\n_rebuild_device_tensor_from_numpy\n."), "not on the allow-list");
+  EXPECT_ERROR(pickleErrorOf(kProto + "ctorch._utils\n_rebuild_device_tensor_from_numpy\n."),
+               "not on the allow-list");
   EXPECT_ERROR(pickleErrorOf(kProto + "cnumpy.core.multiarray\nscalar\n."), "numpy objects");
   EXPECT_FALSE(fs::exists(m2));
   // Allow-listed names cannot be abused either.
   EXPECT_ERROR(pickleErrorOf(kProto + "ctorch\nFloatStorage\n)R."), "cannot be called");
   EXPECT_ERROR(pickleErrorOf(kProto + "c_codecs\nencode\n" + unicode("x") + unicode("rot13") + "\x86R."),
                "only as encode(str, 'latin1')");
-  EXPECT_ERROR(pickleErrorOf(kProto + "}}" + unicode("a") + "K\x01sb."), "BUILD (setting attributes) on a dict");
-  EXPECT_ERROR(pickleErrorOf(kProto + "ccollections\nOrderedDict\n" + "]K\x01\x85" "a\x85" + "\x81."),
+  EXPECT_ERROR(pickleErrorOf(kProto + "}}" + unicode("a") + "K\x01sb."),
+               "BUILD (setting attributes) on a dict");
+  EXPECT_ERROR(pickleErrorOf(kProto + "ccollections\nOrderedDict\n" +
+                             "]K\x01\x85"
+                             "a\x85" +
+                             "\x81."),
                "OrderedDict item is not a (key, value) pair");
   EXPECT_ERROR(pickleErrorOf(kProto + "i" + "os\nsystem\n."), "object construction");
   EXPECT_ERROR(pickleErrorOf(kProto + "\x82\x01."), "extension-registry");
@@ -256,7 +267,8 @@ TEST(HostileInput, HugeDeclaredSizesAllocateNothing) {
 
   // A storage declared far larger than its record.
   const Bytes t = tensorPickle(long1(std::int64_t{1} << 40), int1(0), int1(4) + "\x85", int1(1) + "\x85");
-  EXPECT_ERROR(errorOf(torchZip(kProto + t + ".", {{"0", Bytes(16, '\0')}})), "has 16 bytes, but the pickle declares");
+  EXPECT_ERROR(errorOf(torchZip(kProto + t + ".", {{"0", Bytes(16, '\0')}})),
+               "has 16 bytes, but the pickle declares");
   const Bytes t2 = tensorPickle(long1(std::int64_t{1} << 62), int1(0), int1(4) + "\x85", int1(1) + "\x85");
   EXPECT_ERROR(errorOf(torchZip(kProto + t2 + ".", {{"0", Bytes(16, '\0')}})), "overflows");
 
@@ -299,8 +311,9 @@ TEST(HostileInput, TensorViewsMustLieInsideTheirStorage) {
   EXPECT_EQ(errorOf(file(int1(0) + "\x85", int1(1) + "\x85", int1(4))), "");
   EXPECT_ERROR(errorOf(file(int1(0) + "\x85", int1(1) + "\x85", int1(5))), "too short");
   // The record a storage names must exist.
-  EXPECT_ERROR(errorOf(torchZip(kProto + tensorPickle(int1(4), int1(0), int1(4) + "\x85", int1(1) + "\x85") + ".")),
-               "storage record 'archive/data/0' is missing");
+  EXPECT_ERROR(
+      errorOf(torchZip(kProto + tensorPickle(int1(4), int1(0), int1(4) + "\x85", int1(1) + "\x85") + ".")),
+      "storage record 'archive/data/0' is missing");
 }
 
 TEST(HostileInput, NestingCyclesAndBlowUpsAreBounded) {
@@ -312,7 +325,9 @@ TEST(HostileInput, NestingCyclesAndBlowUpsAreBounded) {
   for (int i = 0; i < 100000; ++i) tuples += "\x85";
   EXPECT_ERROR(pickleErrorOf(tuples + "."), "nested deeper than 256");
   EXPECT_ERROR(pickleErrorOf(kProto + "}" + tuples.substr(2) + "Ns."), "dict key nested deeper");
-  EXPECT_ERROR(pickleErrorOf(kProto + "]q\x00h\x00" "a."s), "cycle");
+  EXPECT_ERROR(pickleErrorOf(kProto + "]q\x00h\x00"
+                                      "a."s),
+               "cycle");
   EXPECT_ERROR(pickleErrorOf(kProto + "}q\x00"s + unicode("me") + "h\x00s."s), "cycle");
   Bytes laughs = kProto + "]";
   for (int i = 0; i < 40; ++i) laughs += "q\x00h\x00\x86"s;
@@ -335,7 +350,9 @@ TEST(HostileInput, NestingCyclesAndBlowUpsAreBounded) {
 TEST(HostileInput, MalformedOpcodeStreams) {
   EXPECT_ERROR(pickleErrorOf(kProto + "a."), "stack underflow");
   EXPECT_ERROR(pickleErrorOf(kProto + "."), "stack underflow");
-  EXPECT_ERROR(pickleErrorOf(kProto + "(N" "a."), "stack underflow");  // APPEND across a MARK
+  EXPECT_ERROR(pickleErrorOf(kProto + "(N"
+                                      "a."),
+               "stack underflow");  // APPEND across a MARK
   EXPECT_ERROR(pickleErrorOf(kProto + "h\x05."), "memo entry 5 is read before it is written");
   EXPECT_ERROR(pickleErrorOf(kProto + "N"), "truncated");
   EXPECT_ERROR(pickleErrorOf(kProto + "\xff."), "0xff is not a pickle opcode");
@@ -353,8 +370,9 @@ TEST(HostileInput, MalformedOpcodeStreams) {
 TEST(HostileInput, ZipForgeries) {
   const Zip good = makeZip({{"archive/data.pkl", "\x80\x02N."}, {"archive/version", "3\n"}});
   ASSERT_EQ(errorOf(good.bytes), "");
-  EXPECT_ERROR(errorOf(makeZip({{"archive/data.pkl", "\x80\x02N."}, {"archive/data.pkl", "\x80\x02N."}}).bytes),
-               "duplicate entry");
+  EXPECT_ERROR(
+      errorOf(makeZip({{"archive/data.pkl", "\x80\x02N."}, {"archive/data.pkl", "\x80\x02N."}}).bytes),
+      "duplicate entry");
   Bytes crc = good.bytes;
   crc[30 + 16 + 2] ^= 1;  // a byte of data.pkl ("archive/data.pkl" is 16 bytes)
   EXPECT_ERROR(errorOf(crc), "CRC-32 mismatch");

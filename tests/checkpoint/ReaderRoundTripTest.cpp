@@ -30,12 +30,13 @@ std::string testName(const ::testing::TestParamInfo<std::string>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllForms, ReadsPyTorchFile,
-                         ::testing::Values("reference.pth", "small_reference_legacy.pth", "small_reference_zip.pth",
-                                           "bare_state_dict.pth", "data_parallel.pth", "fp16_state_dict.pth",
-                                           "f64_state_dict.pth", "adam.pth", "dtypes.pth", "dtypes_legacy.pth",
-                                           "one_entry.pth", "views.pth", "views_legacy.pth", "values.pth",
-                                           "values_legacy.pth", "values_protocol4.pth", "views_protocol5.pth",
-                                           "resnet18.pth", "resnet18_old.pth", "mismatch.pth", "no_counters.pth",
+                         ::testing::Values("reference.pth", "small_reference_legacy.pth",
+                                           "small_reference_zip.pth", "bare_state_dict.pth",
+                                           "data_parallel.pth", "fp16_state_dict.pth", "f64_state_dict.pth",
+                                           "adam.pth", "dtypes.pth", "dtypes_legacy.pth", "one_entry.pth",
+                                           "views.pth", "views_legacy.pth", "values.pth", "values_legacy.pth",
+                                           "values_protocol4.pth", "views_protocol5.pth", "resnet18.pth",
+                                           "resnet18_old.pth", "mismatch.pth", "no_counters.pth",
                                            "zip64.pth"),
                          testName);
 
@@ -51,7 +52,8 @@ TEST(CheckpointReader, ReferenceLayoutHasTheReferenceEntries) {
   EXPECT_EQ(r.root.at("scheduler").at("step_size").asInt(), 1);
   EXPECT_DOUBLE_EQ(r.root.at("scheduler").at("gamma").asFloat(), 0.5);
   EXPECT_EQ(r.storages, 573u);
-  EXPECT_EQ(r.storage_bytes, 124692884u);  // the 573 entries of state_dict_keys.tsv: float32 and 81 int64 counters
+  EXPECT_EQ(r.storage_bytes,
+            124692884u);  // the 573 entries of state_dict_keys.tsv: float32 and 81 int64 counters
 }
 
 TEST(CheckpointReader, SharedStoragesStayShared) {

@@ -13,7 +13,8 @@ namespace {
 std::string resnetKeyOf(const std::string& key) {
   for (const char* head : {"conv1", "bn1", "layer1", "layer2", "layer3", "layer4"})
     for (const char* suffix : {"_i.", "_l."})
-      if (key.rfind(std::string(head) + suffix, 0) == 0) return head + key.substr(std::string(head).size() + 2);
+      if (key.rfind(std::string(head) + suffix, 0) == 0)
+        return head + key.substr(std::string(head).size() + 2);
   return "";
 }
 
@@ -36,8 +37,10 @@ TEST(ResNetInit, CopiesTheImageBranchAndStages2To4IntoTheLidarBranch) {
   for (const auto& [k, v] : after.asDict().items) {
     const std::string key = k.asString();
     const std::string src = resnetKeyOf(key);
-    if (src.empty()) EXPECT_TRUE(torch::equal(v.asTensor(), kept[key])) << key << " changed";
-    else EXPECT_TRUE(torch::equal(v.asTensor(), resnet.at(src).asTensor())) << key << " from " << src;
+    if (src.empty())
+      EXPECT_TRUE(torch::equal(v.asTensor(), kept[key])) << key << " changed";
+    else
+      EXPECT_TRUE(torch::equal(v.asTensor(), resnet.at(src).asTensor())) << key << " from " << src;
   }
 }
 
@@ -46,7 +49,9 @@ TEST(ResNetInit, OldTorchvisionFilesWithoutCountersGetZeroCounters) {
   const auto report = ResNetInit::applyFile(*net, test::pytorchFiles() / "resnet18_old.pth");
   EXPECT_EQ(report.initialised.size(), 210u);
   EXPECT_EQ(report.defaulted.size(), 20u + 15u);  // BatchNorms: 20 in the image branch, 15 in the LiDAR one
-  EXPECT_EQ(StateDict::of(*net).at("layer3_l.0.downsample.1.num_batches_tracked").asTensor().item<std::int64_t>(), 0);
+  EXPECT_EQ(
+      StateDict::of(*net).at("layer3_l.0.downsample.1.num_batches_tracked").asTensor().item<std::int64_t>(),
+      0);
 }
 
 TEST(ResNetInit, AnImageOnlyNetworkGetsOnlyTheImageBranch) {
@@ -67,7 +72,8 @@ TEST(ResNetInit, ForeignKeysAndMissingKeysAreErrors) {
   } catch (const Error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("resnet_foreign_keys.pth"), std::string::npos) << m;
-    EXPECT_NE(m.find("layer1.0.conv3.weight (no layer1_i.0.conv3.weight in the network)"), std::string::npos) << m;
+    EXPECT_NE(m.find("layer1.0.conv3.weight (no layer1_i.0.conv3.weight in the network)"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("head.bias"), std::string::npos) << m;
   }
   try {  // without layer4 the branches are not covered

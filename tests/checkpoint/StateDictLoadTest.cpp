@@ -124,8 +124,9 @@ TEST(StateDictLoad, NonStrictReportsMissingAndUnexpectedButNotShapes) {
 TEST(StateDictLoad, OldBatchNormCountersBecomeZeroAsInPyTorch) {
   auto m = test::keyedModule(smallKeys(), 10);
   const auto r = StateDict::loadFile(*m, test::pytorchFiles() / "no_counters.pth");
-  EXPECT_EQ(r.defaulted, (std::vector<std::string>{"bn1_i.num_batches_tracked", "layer1_i.0.bn1.num_batches_tracked",
-                                                   "layer1_i.0.bn2.num_batches_tracked"}));
+  EXPECT_EQ(r.defaulted,
+            (std::vector<std::string>{"bn1_i.num_batches_tracked", "layer1_i.0.bn1.num_batches_tracked",
+                                      "layer1_i.0.bn2.num_batches_tracked"}));
   EXPECT_EQ(StateDict::of(*m).at("bn1_i.num_batches_tracked").asTensor().item<std::int64_t>(), 0);
 }
 

@@ -17,8 +17,12 @@ namespace {
 
 using nlohmann::json;
 
-PyValue str(const std::string& s) { return PyValue::string(s); }
-PyValue num(std::int64_t v) { return PyValue::integer(v); }
+PyValue str(const std::string& s) {
+  return PyValue::string(s);
+}
+PyValue num(std::int64_t v) {
+  return PyValue::integer(v);
+}
 
 // StepLR(Adam(lr=1e-5), step_size=1, gamma=0.5).state_dict() after three epochs.
 PyValue stepLrState() {
@@ -72,9 +76,10 @@ TEST(CheckpointWriter, ReferenceLayoutLoadsStrictlyInPyTorch) {
 PyValue everything() {
   const at::Tensor base = torch::arange(24, torch::kFloat32).reshape({4, 6});
   PyValue::Dict tensors;
-  for (auto dtype : {torch::kFloat32, torch::kFloat64, torch::kFloat16, torch::kBFloat16, torch::kInt64, torch::kInt32,
-                     torch::kInt16, torch::kInt8, torch::kUInt8, torch::kBool})
-    tensors.set(std::string(c10::toString(dtype)), PyValue::tensor((torch::arange(-3, 9) * 37).to(dtype).reshape({3, 4})));
+  for (auto dtype : {torch::kFloat32, torch::kFloat64, torch::kFloat16, torch::kBFloat16, torch::kInt64,
+                     torch::kInt32, torch::kInt16, torch::kInt8, torch::kUInt8, torch::kBool})
+    tensors.set(std::string(c10::toString(dtype)),
+                PyValue::tensor((torch::arange(-3, 9) * 37).to(dtype).reshape({3, 4})));
   tensors.set("base", PyValue::tensor(base));
   tensors.set("t", PyValue::tensor(base.t()));
   tensors.set("slice", PyValue::tensor(base.slice(0, 1).slice(1, 0, 6, 2)));
@@ -106,7 +111,8 @@ PyValue everything() {
   PyValue::Dict root;
   root.set("tensors", PyValue::dict(std::move(tensors)));
   root.set("state", PyValue::dict(std::move(state)));
-  root.set("param_groups", PyValue::list({PyValue::tuple({PyValue::real(0.9), PyValue::real(0.999)}), PyValue::none()}));
+  root.set("param_groups",
+           PyValue::list({PyValue::tuple({PyValue::real(0.9), PyValue::real(0.999)}), PyValue::none()}));
   root.set("ints", PyValue::list({num(0), num(255), num(256), num(65535), num(65536), num(-1), num(INT32_MIN),
                                   num(std::int64_t{1} << 31), num(INT64_MAX), num(INT64_MIN)}));
   root.set("big", PyValue::bigInt(std::string("\x00\x00\x00\x00\x00\x00\x00\x00\x01", 9)));  // 2**64
@@ -129,7 +135,8 @@ TEST(CheckpointWriter, AnyValueTreeRoundTripsThroughPyTorch) {
   CheckpointWriter::write(dir / "all.pth", v);
   const json expected = test::describe(v);
   EXPECT_EQ(test::diffDescriptions(expected, pythonWalk(dir / "all.pth")), "");
-  EXPECT_EQ(test::diffDescriptions(expected, test::describe(CheckpointReader::read(dir / "all.pth").root)), "");
+  EXPECT_EQ(test::diffDescriptions(expected, test::describe(CheckpointReader::read(dir / "all.pth").root)),
+            "");
 }
 
 TEST(CheckpointWriter, WritesTheStateDictInPyTorchOrder) {
@@ -137,7 +144,8 @@ TEST(CheckpointWriter, WritesTheStateDictInPyTorchOrder) {
   auto net = test::keyedModule(rows);
   const PyValue sd = StateDict::of(*net);
   ASSERT_EQ(sd.asDict().size(), rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(sd.asDict().items[i].first.asString(), rows[i].key) << i;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    ASSERT_EQ(sd.asDict().items[i].first.asString(), rows[i].key) << i;
 }
 
 TEST(CheckpointWriter, RefusesTwoDtypesOnOneStorage) {
