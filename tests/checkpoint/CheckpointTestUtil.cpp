@@ -48,17 +48,17 @@ CommandResult runCheckpointTool(const std::vector<std::string>& args) {
 
 const fs::path& pytorchFiles() {
   static const fs::path dir = [] {
-    // Keyed by the tool's text, so an edited tool regenerates; made in a temporary folder and
+    // Keyed by the tool's text and the keys, so an edit regenerates; made in a temporary folder and
     // renamed into place, so parallel test processes never see a half-written one.
-    const std::string tool = readText(toolPath());
+    const fs::path keys = sharedDir() / "parity/state_dict_keys.tsv";
+    const std::string inputs = readText(toolPath()) + readText(keys);
     const fs::path final_dir =
-        binaryDir() / "test-data" / ("pytorch-checkpoints-" + std::to_string(std::hash<std::string>{}(tool)));
+        binaryDir() / "test-data" / ("pytorch-checkpoints-" + std::to_string(std::hash<std::string>{}(inputs)));
     if (fs::exists(final_dir / "manifest.json")) return final_dir;
     fs::create_directories(final_dir.parent_path());
     const fs::path tmp = final_dir.string() + ".tmp" + std::to_string(::getpid());
     fs::create_directories(tmp);
-    const CommandResult r =
-        runCheckpointTool({"generate", tmp.string(), (sharedDir() / "parity/state_dict_keys.tsv").string()});
+    const CommandResult r = runCheckpointTool({"generate", tmp.string(), keys.string()});
     if (r.exit_code != 0) throw std::runtime_error("checkpoint_tool.py generate failed:\n" + r.output);
     std::error_code ec;
     fs::rename(tmp, final_dir, ec);
