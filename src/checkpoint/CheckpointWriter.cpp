@@ -17,7 +17,12 @@ std::vector<std::uint8_t> CheckpointWriter::serialize(const PyValue& root) {
   // torch.save writes data.pkl, then the storages in sorted key order (as strings).
   std::sort(p.storages.begin(), p.storages.end(),
             [](const Pickler::Storage& a, const Pickler::Storage& b) { return a.key < b.key; });
+  // Reserve the archive's size (records, 64-byte alignment padding, headers) so that the writer
+  // does not regrow and copy a 125 MB buffer as it appends.
+  std::size_t estimate = p.pickle.size() + 4096;
+  for (const Pickler::Storage& s : p.storages) estimate += s.data.nbytes() + 256;
   std::vector<std::uint8_t> bytes;
+  bytes.reserve(estimate);
   try {
     caffe2::serialize::PyTorchStreamWriter zip([&](const void* data, std::size_t n) {
       const auto* b = static_cast<const std::uint8_t*>(data);
