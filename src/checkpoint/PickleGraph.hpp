@@ -45,6 +45,8 @@ class PickleGraph {
     TorchSize,
     CodecsEncode,
     BuiltinBytes,
+    JitBuildList,
+    JitRestoreTypeTag,
     StorageType,
   };
   /// A storage, or (legacy format) a view of elements [offset, offset + numel) of one.

@@ -5,8 +5,9 @@
 // torch._utils._rebuild_tensor_v2 of a persistent-id storage ('storage', torch.<Type>Storage, key,
 // 'cpu', numel). Each storage is written once: tensors that share one (views, slices) stay views of
 // it, with their offsets and strides. Why our own rather than torch::pickle_save: that one writes
-// LibTorch IValues (no OrderedDict, no attributes, typed lists as torch.jit._pickle calls), while
-// checkpoints need exactly the layout Python's own torch.save produces.
+// LibTorch IValues (no OrderedDict, no attributes, no bytes or big ints) and wraps them in calls of
+// torch.jit._pickle (restore_type_tag(dict, 'Dict[str, Any]'), build_intlist([...])), while a
+// checkpoint should hold exactly what Python's own torch.save writes for the same objects.
 #include <c10/core/Storage.h>
 
 #include <string>

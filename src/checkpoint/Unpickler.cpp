@@ -56,6 +56,12 @@ constexpr AllowedGlobal kAllowed[] = {
     {"_codecs", "encode", Global::CodecsEncode},     // bytes at protocol <= 2: encode(str, 'latin1')
     {"__builtin__", "bytes", Global::BuiltinBytes},  // b'' at protocol <= 2: bytes()
     {"builtins", "bytes", Global::BuiltinBytes},
+    // LibTorch's torch::pickle_save: typed lists and a type tag on dicts (identity functions).
+    {"torch.jit._pickle", "build_intlist", Global::JitBuildList},
+    {"torch.jit._pickle", "build_doublelist", Global::JitBuildList},
+    {"torch.jit._pickle", "build_boollist", Global::JitBuildList},
+    {"torch.jit._pickle", "build_tensorlist", Global::JitBuildList},
+    {"torch.jit._pickle", "restore_type_tag", Global::JitRestoreTypeTag},
 };
 
 // Two's complement little-endian bytes -> int64 if it fits.
@@ -558,6 +564,12 @@ Id Unpickler::Impl::call(Id callable, Id args) {
     case Global::BuiltinBytes:
       if (!a.empty()) throw Error("bytes() is allowed only without arguments");
       return g_.bytes("");
+    case Global::JitBuildList:  // build_intlist([1, 2]) is [1, 2]
+      if (a.size() != 1 || g_.kind(a[0]) != Kind::List) throw Error(name + " needs one list");
+      return a[0];
+    case Global::JitRestoreTypeTag:  // restore_type_tag(value, 'Dict[str, Tensor]') is value
+      if (a.size() != 2 || g_.kind(a[1]) != Kind::Str) throw Error(name + " needs (value, type name)");
+      return a[0];
     case Global::RebuildTensorV2:
     case Global::RebuildTensor:
       return rebuildTensor(a, g_.globalKind(callable));

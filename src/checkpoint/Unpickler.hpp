@@ -9,7 +9,8 @@
 //
 // So this unpickler runs the opcodes of protocols 0-5 that data can be built with, resolves only
 // an allow-list of globals (the torch tensor rebuild functions, the storage type names,
-// collections.OrderedDict, torch.Size, and the two builtins protocol 2 uses for bytes) and calls
+// collections.OrderedDict, torch.Size, the two builtins protocol 2 uses for bytes, and the
+// identity functions of torch.jit._pickle that torch::pickle_save writes) and calls
 // none of them: each allow-listed name is interpreted here. Any other GLOBAL / STACK_GLOBAL, any
 // REDUCE / NEWOBJ / BUILD outside those, INST, OBJ and EXT* are errors naming the global. Every
 // length is checked against the bytes left before anything is allocated, and UnpickleLimits

@@ -52,8 +52,8 @@ const fs::path& pytorchFiles() {
     // renamed into place, so parallel test processes never see a half-written one.
     const fs::path keys = sharedDir() / "parity/state_dict_keys.tsv";
     const std::string inputs = readText(toolPath()) + readText(keys);
-    const fs::path final_dir =
-        binaryDir() / "test-data" / ("pytorch-checkpoints-" + std::to_string(std::hash<std::string>{}(inputs)));
+    const fs::path final_dir = binaryDir() / "test-data" /
+                               ("pytorch-checkpoints-" + std::to_string(std::hash<std::string>{}(inputs)));
     if (fs::exists(final_dir / "manifest.json")) return final_dir;
     fs::create_directories(final_dir.parent_path());
     const fs::path tmp = final_dir.string() + ".tmp" + std::to_string(::getpid());
