@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "checkpoint/StorageTypes.hpp"
+#include "checkpoint/Utf8.hpp"
 #include "core/Error.hpp"
 
 namespace lcpr {
@@ -120,6 +121,8 @@ class Writer {
 
   void unicode(const std::string& s) {
     if (s.size() > UINT32_MAX) throw Error("a str of more than 4 GiB cannot be pickled at protocol 2");
+    if (!Utf8::valid(s))
+      throw Error("a str that is not valid UTF-8 cannot be pickled (Python could not load it)");
     byte('X');
     le(s.size(), 4);
     out.pickle += s;

@@ -6,6 +6,7 @@
 
 #include "checkpoint/PickleGraph.hpp"
 #include "checkpoint/StorageTypes.hpp"
+#include "checkpoint/Utf8.hpp"
 #include "core/Error.hpp"
 
 namespace lcpr {
@@ -88,7 +89,8 @@ std::string latin1FromUtf8(const std::string& s) {
     if (c < 0x80) {
       out += static_cast<char>(c);
       ++i;
-    } else if ((c & 0xe0) == 0xc0 && i + 1 < s.size() && c <= 0xc3) {
+    } else if (c >= 0xc2 && c <= 0xc3 && i + 1 < s.size() &&
+               (static_cast<std::uint8_t>(s[i + 1]) & 0xc0) == 0x80) {
       out += static_cast<char>(((c & 0x1f) << 6) | (static_cast<std::uint8_t>(s[i + 1]) & 0x3f));
       i += 2;
     } else {
@@ -114,6 +116,7 @@ class Unpickler::Impl {
   const std::uint8_t* take(std::size_t n);
   std::uint64_t readLe(std::size_t n);
   std::string readString(std::size_t n);
+  std::string readText(std::size_t n);
   std::string readLine();
   std::size_t readLength(std::size_t width);
 
@@ -182,6 +185,12 @@ std::size_t Unpickler::Impl::readLength(std::size_t width) {
 std::string Unpickler::Impl::readString(std::size_t n) {
   const std::uint8_t* p = take(n);
   return std::string(reinterpret_cast<const char*>(p), n);
+}
+
+std::string Unpickler::Impl::readText(std::size_t n) {
+  std::string s = readString(n);
+  if (!Utf8::valid(s)) throw Error("a str that is not valid UTF-8");
+  return s;
 }
 
 std::string Unpickler::Impl::readLine() {
@@ -309,20 +318,20 @@ bool Unpickler::Impl::stepScalar(std::uint8_t code) {
       return true;
     }
     case op::SHORT_BINUNICODE:
-      push(g_.str(readString(readLength(1))));
+      push(g_.str(readText(readLength(1))));
       return true;
     case op::BINUNICODE:
-      push(g_.str(readString(readLength(4))));
+      push(g_.str(readText(readLength(4))));
       return true;
     case op::BINUNICODE8:
-      push(g_.str(readString(readLength(8))));
+      push(g_.str(readText(readLength(8))));
       return true;
     // Python 2 str: torch.load decodes it as text.
     case op::SHORT_BINSTRING:
-      push(g_.str(readString(readLength(1))));
+      push(g_.str(readText(readLength(1))));
       return true;
     case op::BINSTRING:
-      push(g_.str(readString(readLength(4))));
+      push(g_.str(readText(readLength(4))));
       return true;
     case op::SHORT_BINBYTES:
       push(g_.bytes(readString(readLength(1))));

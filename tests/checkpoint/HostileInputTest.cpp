@@ -297,3 +297,17 @@ TEST(HostileInput, ZipForgeries) {
 
 }  // namespace
 }  // namespace lcpr
+
+namespace lcpr {
+namespace {
+
+TEST(HostileInput, TextMustBeUtf8AsInPython) {
+  using test::crafted::kProto;
+  EXPECT_EQ(pickleErrorOf(kProto + "X\x02\x00\x00\x00\xc3\xa9."s), "");  // é
+  EXPECT_NE(pickleErrorOf(kProto + "X\x01\x00\x00\x00\xff."s).find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(pickleErrorOf(kProto + "X\x02\x00\x00\x00\xc0\xaf."s).find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(pickleErrorOf(kProto + "U\x02\xe2\x82."s).find("not valid UTF-8"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lcpr

@@ -176,3 +176,20 @@ TEST(CheckpointWriter, ReplacesAnExistingFileAtomically) {
 
 }  // namespace
 }  // namespace lcpr
+
+namespace lcpr {
+namespace {
+
+TEST(CheckpointWriter, RefusesTextPythonCouldNotLoad) {
+  PyValue::Dict d;
+  d.set("name", PyValue::string("\xff\xfe"));
+  try {
+    CheckpointWriter::serialize(PyValue::dict(d));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not valid UTF-8"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lcpr
