@@ -27,3 +27,7 @@ set_target_properties(bench_camera_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY 
 add_executable(bench_synth_stages synth_stages.cpp)
 target_compile_options(bench_synth_stages PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_synth_stages PRIVATE lcpr_synth lcpr_data)
+add_executable(bench_checkpoint_io checkpoint_io.cpp)
+target_link_libraries(bench_checkpoint_io PRIVATE lcpr_checkpoint benchmark::benchmark)
+target_compile_definitions(bench_checkpoint_io PRIVATE LCPR_DEFAULT_SHARED_DIR="${LCPR_SHARED_DIR}")
+target_compile_options(bench_checkpoint_io PRIVATE ${LCPR_WARNINGS})

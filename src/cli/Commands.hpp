@@ -12,5 +12,6 @@ void addPrepareCommand(CLI::App& app);
 void addProjectCommand(CLI::App& app);
 void addImagesCommand(CLI::App& app);
 void addSynthCommand(CLI::App& app);
+void addCheckpointInfoCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

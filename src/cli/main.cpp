@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   lcpr::cli::addProjectCommand(app);
   lcpr::cli::addImagesCommand(app);
   lcpr::cli::addSynthCommand(app);
+  lcpr::cli::addCheckpointInfoCommand(app);
 
   try {
     app.parse(argc, argv);
