@@ -34,6 +34,7 @@ endif()
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)          # must precede faiss (TOOLCHAIN.md)
 find_package(faiss REQUIRED)
+find_package(ZLIB REQUIRED)           # crc32 of the place database file
 find_package(Torch REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

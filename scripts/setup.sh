@@ -9,7 +9,7 @@ PACKAGES=(
   # network and tensors
   libtorch-dev libopenblas0-openmp libopenblas-dev libgloo-dev
   # retrieval
-  libfaiss-dev
+  libfaiss-dev zlib1g-dev
   # data layer
   libturbojpeg0-dev nlohmann-json3-dev libyaml-cpp-dev
   # CLI and logging
