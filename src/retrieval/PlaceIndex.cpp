@@ -3,6 +3,8 @@
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>
 #include <faiss/IndexIVF.h>
+#include <faiss/IndexIVFPQ.h>
+#include <faiss/IndexPQ.h>
 #include <faiss/impl/io.h>
 #include <faiss/index_factory.h>
 #include <faiss/index_io.h>
@@ -63,6 +65,11 @@ PlaceIndex::PlaceIndex(int dim, PlaceIndexSettings settings) : dim_(dim), settin
   family_ = familyOf(*index_);
   if (auto* hnsw = dynamic_cast<faiss::IndexHNSW*>(index_.get())) hnsw->hnsw.efConstruction = settings_.hnsw_ef_construction;
   if (family_ == Family::HnswFlat) useFastStorage(static_cast<faiss::IndexHNSWFlat&>(*index_));
+  // Polysemous training (a simulated-annealing reordering of the PQ codebooks for Hamming
+  // filtering, which lcpr never uses) is on by default in the factory and took minutes for 3000
+  // descriptors here.
+  if (auto* ivfpq = dynamic_cast<faiss::IndexIVFPQ*>(index_.get())) ivfpq->do_polysemous_training = false;
+  if (auto* pq = dynamic_cast<faiss::IndexPQ*>(index_.get())) pq->do_polysemous_training = false;
   applySearchSettings();
 }
 
@@ -112,8 +119,19 @@ void PlaceIndex::train(const float* descriptors, std::size_t n) {
     throw Error::at("index '" + settings_.factory + "'", "needs at least " + std::to_string(ivf->nlist) +
                                                              " descriptors to train, got " + std::to_string(n));
   }
-  faissCall("training index '" + settings_.factory + "'",
-            [&] { index_->train(static_cast<faiss::Index::idx_t>(n), descriptors); });
+  // FAISS's k-means runs many short parallel regions; on small training sets a second thread
+  // costs more than it brings, and on a loaded machine (ctest -j2) spinning OpenMP threads made
+  // training a 3000-descriptor IVF-PQ take 12 s instead of 0.8 s.
+  const int threads = omp_get_max_threads();
+  if (n < 50000) omp_set_num_threads(1);
+  try {
+    faissCall("training index '" + settings_.factory + "'",
+              [&] { index_->train(static_cast<faiss::Index::idx_t>(n), descriptors); });
+  } catch (...) {
+    omp_set_num_threads(threads);
+    throw;
+  }
+  omp_set_num_threads(threads);
 }
 
 void PlaceIndex::add(const float* descriptors, std::size_t n) {

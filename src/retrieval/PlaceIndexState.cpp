@@ -125,13 +125,13 @@ void validateHnsw(const faiss::HNSW& h, std::size_t n, ByteReader& in) {
 }
 
 std::unique_ptr<faiss::Index> decodeHnsw(int dim, const FactorySpec& spec, const std::string& factory,
-                                         const float* x, std::size_t n, ByteReader& in) {
+                                         const float* x, std::size_t n, ByteReader& in, const std::string& where) {
   const auto m = in.get<std::int32_t>("HNSW M");
   if (m != spec.hnsw_m) in.fail("HNSW M " + std::to_string(m) + " differs from the factory's " + std::to_string(spec.hnsw_m));
   const auto entry = in.get<std::int32_t>("HNSW entry point");
   const auto max_level = in.get<std::int32_t>("HNSW max level");
   std::vector<int> levels = in.getArray<std::int32_t>(n, "HNSW levels");
-  auto index = makeIndex(dim, factory, "HNSW state");
+  auto index = makeIndex(dim, factory, where);
   auto* hnsw = dynamic_cast<faiss::IndexHNSWFlat*>(index.get());
   if (!hnsw) in.fail("factory '" + factory + "' is not an HNSW index");
   faiss::HNSW& h = hnsw->hnsw;
@@ -189,7 +189,7 @@ void encodeIvf(const faiss::IndexIVF& ivf, ByteWriter& out) {
 }
 
 std::unique_ptr<faiss::Index> decodeIvf(int dim, const FactorySpec& spec, const std::string& factory,
-                                        std::size_t n, ByteReader& in) {
+                                        std::size_t n, ByteReader& in, const std::string& where) {
   const auto nlist = in.get<std::uint64_t>("IVF nlist");
   const auto code_size = in.get<std::uint64_t>("IVF code size");
   if (nlist != spec.nlist) in.fail("IVF nlist " + std::to_string(nlist) + " differs from the factory's");
@@ -208,7 +208,7 @@ std::unique_ptr<faiss::Index> decodeIvf(int dim, const FactorySpec& spec, const 
     pq_centroids = in.getArray<float>((std::uint64_t{1} << nbits) * static_cast<std::uint64_t>(dim), "PQ centroids");
     checkFiniteArray(pq_centroids, in, "PQ centroids");
   }
-  auto index = makeIndex(dim, factory, "IVF state");
+  auto index = makeIndex(dim, factory, where);
   auto* ivf = dynamic_cast<faiss::IndexIVF*>(index.get());
   if (!ivf || ivf->nlist != nlist || ivf->code_size != code_size) in.fail("IVF code size differs from the factory's");
   ivf->quantizer->add(static_cast<faiss::Index::idx_t>(nlist), centroids.data());
@@ -263,7 +263,12 @@ std::vector<std::uint8_t> PlaceIndexState::encode(const PlaceIndex& index) {
 
 PlaceIndex PlaceIndexState::decode(int dim, const PlaceIndexSettings& settings, const float* descriptors, std::size_t n,
                                    const std::uint8_t* state, std::size_t size, const std::string& where) {
-  const FactorySpec spec = parseFactory(settings.factory, dim);
+  FactorySpec spec;
+  try {
+    spec = parseFactory(settings.factory, dim);
+  } catch (const Error& e) {
+    throw Error::at(where, e.what());
+  }
   ByteReader in(state, size, where + ": index state");
   const auto tag = in.get<std::uint32_t>("index kind");
   if (tag != spec.tag) in.fail("index kind " + std::to_string(tag) + " does not match '" + settings.factory + "'");
@@ -276,10 +281,10 @@ PlaceIndex PlaceIndexState::decode(int dim, const PlaceIndexSettings& settings, 
   std::unique_ptr<faiss::Index> f;
   std::vector<float> raw;
   if (tag == kTagHnsw) {
-    f = decodeHnsw(dim, spec, settings.factory, descriptors, n, in);
+    f = decodeHnsw(dim, spec, settings.factory, descriptors, n, in, where);
     if (auto* h = dynamic_cast<faiss::IndexHNSW*>(f.get())) h->hnsw.efConstruction = settings.hnsw_ef_construction;
   } else {
-    f = decodeIvf(dim, spec, settings.factory, n, in);
+    f = decodeIvf(dim, spec, settings.factory, n, in, where);
     raw.assign(descriptors, descriptors + n * static_cast<std::size_t>(dim));
   }
   in.expectEnd("index state");
