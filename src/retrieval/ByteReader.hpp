@@ -38,7 +38,7 @@ public:
                                   std::to_string(remaining()) + " bytes left");
     }
     std::vector<T> v(static_cast<std::size_t>(count));
-    std::memcpy(v.data(), data_ + pos_, v.size() * sizeof(T));
+    if (!v.empty()) std::memcpy(v.data(), data_ + pos_, v.size() * sizeof(T));
     pos_ += v.size() * sizeof(T);
     return v;
   }

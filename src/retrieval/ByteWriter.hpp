@@ -24,6 +24,7 @@ public:
     putBytes(values, count * sizeof(T));
   }
   void putBytes(const void* data, std::size_t size) {
+    if (size == 0) return;
     const auto* p = static_cast<const std::uint8_t*>(data);
     bytes_.insert(bytes_.end(), p, p + size);
   }
