@@ -8,5 +8,7 @@ class App;
 namespace lcpr::cli {
 
 void addVersionCommand(CLI::App& app);
+void addIndexCommand(CLI::App& app);
+void addQueryCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("lcpr ") + LCPR_VERSION);
   lcpr::cli::addVersionCommand(app);
+  lcpr::cli::addIndexCommand(app);
+  lcpr::cli::addQueryCommand(app);
 
   try {
     app.parse(argc, argv);

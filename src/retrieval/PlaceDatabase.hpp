@@ -41,6 +41,9 @@ public:
   const nlohmann::json& modelSettings() const { return model_settings_; }
   void setModelSettings(nlohmann::json settings);
 
+  /// Search-time knobs (see PlaceIndex::setSearchParameters); saved with the file.
+  void setSearchParameters(int hnsw_ef_search, int ivf_nprobe) { index_.setSearchParameters(hnsw_ef_search, ivf_nprobe); }
+
   /// The k nearest entries of each of n query descriptors (n x dim), ids and squared L2 distances.
   TopK search(const float* queries, std::size_t n, std::size_t k) const { return index_.search(queries, n, k); }
   /// The k nearest places of one descriptor, nearest first (fewer if the database is smaller).

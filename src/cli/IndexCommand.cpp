@@ -1,0 +1,71 @@
+// lcpr index: builds (or extends) a place database file from descriptors and sample metadata.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/Commands.hpp"
+#include "cli/PlaceInputs.hpp"
+#include "core/Error.hpp"
+#include "retrieval/PlaceDatabase.hpp"
+#include "retrieval/PlaceIndexState.hpp"
+
+namespace lcpr::cli {
+namespace {
+
+struct IndexOptions {
+  std::string descriptors, tokens, positions, timestamps, settings, out;
+  std::string factory = "Flat";
+  int ef_search = 0, ef_construction = 0, nprobe = 0;
+  bool append = false;
+};
+
+PlaceIndexSettings indexSettings(const IndexOptions& o) {
+  PlaceIndexSettings s;
+  s.factory = o.factory;
+  if (o.ef_search > 0) s.hnsw_ef_search = o.ef_search;
+  if (o.ef_construction > 0) s.hnsw_ef_construction = o.ef_construction;
+  if (o.nprobe > 0) s.ivf_nprobe = o.nprobe;
+  return s;
+}
+
+void runIndex(const IndexOptions& o) {
+  PlaceInputs in = placeInputsFromFiles(o.descriptors, o.tokens, o.positions, o.timestamps, o.settings);
+  PlaceDatabase db = [&] {
+    if (!o.append) return PlaceDatabase(in.dim, indexSettings(o), in.model_settings);
+    PlaceDatabase existing = PlaceDatabase::load(o.out);
+    if (existing.dim() != in.dim) {
+      throw Error::at(o.descriptors, "descriptors have dim " + std::to_string(in.dim) + ", the database " +
+                                         std::to_string(existing.dim()));
+    }
+    return existing;
+  }();
+  PlaceIndexState::checkSavableFactory(db.index().settings().factory, db.dim());
+  try {
+    db.add(in.descriptors.data(), in.records);
+  } catch (const Error& e) {
+    throw Error::at(o.descriptors, e.what());
+  }
+  db.save(o.out);
+  std::cout << "lcpr index: " << db.size() << " places (dim " << db.dim() << ", index " << db.index().settings().factory
+            << ") -> " << o.out << "\n";
+}
+
+}  // namespace
+
+void addIndexCommand(CLI::App& app) {
+  auto o = std::make_shared<IndexOptions>();
+  auto* cmd = app.add_subcommand("index", "Build a place database from descriptors and sample metadata");
+  cmd->add_option("--descriptors", o->descriptors, "N x dim descriptors (.npy, float32)")->required();
+  cmd->add_option("--tokens", o->tokens, "N sample tokens: one per line, or a .json array")->required();
+  cmd->add_option("--positions", o->positions, "N x 2 positions x, y in metres (.npy)")->required();
+  cmd->add_option("--timestamps", o->timestamps, "N timestamps in microseconds (.npy, int64)");
+  cmd->add_option("--settings", o->settings, "JSON object describing the model and preprocessing");
+  cmd->add_option("--out", o->out, "the database file to write")->required();
+  cmd->add_option("--index-factory", o->factory, "FAISS index: Flat (exact), HNSW32, IVF1024,Flat, IVF1024,PQ32 ...");
+  cmd->add_option("--ef-search", o->ef_search, "HNSW search candidates (default 64)");
+  cmd->add_option("--ef-construction", o->ef_construction, "HNSW build candidates (default 40)");
+  cmd->add_option("--nprobe", o->nprobe, "IVF lists scanned per query (default 32)");
+  cmd->add_flag("--append", o->append, "add to the existing database --out instead of starting a new one");
+  cmd->callback([o] { runIndex(*o); });
+}
+
+}  // namespace lcpr::cli
