@@ -116,8 +116,10 @@ void exactSearchOne(const float* database, std::size_t n, std::size_t dim, const
                     std::int64_t* ids, float* distances) {
   if (k == 0) return;
   std::vector<Entry> best;
-  // Below about 4 MB of descriptors one core is faster than waking a second one.
-  constexpr std::size_t kParallelFloats = std::size_t{1} << 20;
+  // Below 32 MB of descriptors (32k at 256-D) one core does it in about 0.5 ms and a second
+  // thread gains little; on a loaded machine a descheduled helper thread made a 10k query take
+  // milliseconds.
+  constexpr std::size_t kParallelFloats = std::size_t{1} << 23;
   const int threads = n * dim >= kParallelFloats && !omp_in_parallel() ? omp_get_max_threads() : 1;
   if (threads <= 1) {
     BoundedHeap heap(k);

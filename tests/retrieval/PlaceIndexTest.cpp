@@ -66,7 +66,7 @@ void expectScanEqualsFaiss(std::size_t n, std::size_t d, std::size_t k) {
 TEST(ExactScan, EqualsFaissSingleQuery) {
   std::printf("exact scan kernel: %s\n", exactScanUsesAvx2() ? "AVX2+FMA" : "generic");
   expectScanEqualsFaiss(3000, 256, 20);   // one thread
-  expectScanEqualsFaiss(6000, 256, 20);   // split over the OpenMP threads
+  expectScanEqualsFaiss(33000, 256, 20);  // split over the OpenMP threads
   expectScanEqualsFaiss(500, 37, 5);      // a dimension that is no multiple of 8
   expectScanEqualsFaiss(7, 256, 20);      // fewer entries than k: -1 / +inf tail
 }
