@@ -24,7 +24,9 @@ using Clock = std::chrono::steady_clock;
 using lcpr::PlaceIndex;
 using lcpr::TopK;
 
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 struct Latency {
   double mean_us = 0, p50_us = 0, p99_us = 0;
@@ -52,19 +54,21 @@ Latency singleQueries(std::size_t nq, F&& search_one) {
 }
 
 /// Per-query time of batches of `batch` queries.
-double batchedPerQueryUs(const PlaceIndex& index, const std::vector<float>& qs, std::size_t nq, std::size_t batch,
-                         std::size_t k) {
+double batchedPerQueryUs(const PlaceIndex& index, const std::vector<float>& qs, std::size_t nq,
+                         std::size_t batch, std::size_t k) {
   const std::size_t d = static_cast<std::size_t>(index.dim());
   const auto t0 = Clock::now();
   std::size_t done = 0;
-  for (std::size_t q = 0; q + batch <= nq; q += batch, done += batch) index.search(qs.data() + q * d, batch, k);
+  for (std::size_t q = 0; q + batch <= nq; q += batch, done += batch)
+    index.search(qs.data() + q * d, batch, k);
   return 1e6 * seconds(t0, Clock::now()) / double(done);
 }
 
 double top1Agreement(const TopK& approx, const TopK& exact) {
   std::size_t agree = 0;
   for (std::size_t q = 0; q < exact.num_queries; ++q) {
-    agree += approx.id(q, 0) == exact.id(q, 0) || std::abs(approx.distance(q, 0) - exact.distance(q, 0)) <= 1e-6f;
+    agree +=
+        approx.id(q, 0) == exact.id(q, 0) || std::abs(approx.distance(q, 0) - exact.distance(q, 0)) <= 1e-6f;
   }
   return 100.0 * double(agree) / double(exact.num_queries);
 }
@@ -81,10 +85,11 @@ double overlapAtK(const TopK& approx, const TopK& exact) {
 
 void row(std::size_t n, const std::string& index, const std::string& knob, double build_s, const Latency& one,
          double batched_us, double agreement, double overlap, double index_bytes, double file_bytes) {
-  std::printf("| %zu | %s | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %s | %s | %.0f | %.0f |\n", n, index.c_str(), knob.c_str(),
-              build_s, one.mean_us, one.p50_us, one.p99_us, batched_us,
+  std::printf("| %zu | %s | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %s | %s | %.0f | %.0f |\n", n,
+              index.c_str(), knob.c_str(), build_s, one.mean_us, one.p50_us, one.p99_us, batched_us,
               agreement < 0 ? "exact" : (std::to_string(agreement).substr(0, 5) + " %").c_str(),
-              overlap < 0 ? "exact" : (std::to_string(overlap).substr(0, 5) + " %").c_str(), index_bytes, file_bytes);
+              overlap < 0 ? "exact" : (std::to_string(overlap).substr(0, 5) + " %").c_str(), index_bytes,
+              file_bytes);
   std::fflush(stdout);
 }
 
@@ -116,7 +121,8 @@ void benchSize(const Options& o, std::size_t n) {
   exact.add(db.data(), n);
   const double exact_build = seconds(t0, Clock::now());
   const TopK truth = exact.search(qs.data(), o.queries, o.k);
-  const Latency one = singleQueries(o.queries, [&](std::size_t q) { exact.searchOne(qs.data() + q * d, o.k); });
+  const Latency one =
+      singleQueries(o.queries, [&](std::size_t q) { exact.searchOne(qs.data() + q * d, o.k); });
   row(n, "Flat (lcpr)", "-", exact_build, one, batchedPerQueryUs(exact, qs, o.queries, o.batch, o.k), -1, -1,
       double(exact.indexBytes()) / double(n), fileBytesPerDescriptor(exact));
   {  // FAISS's own single-query path, the baseline the issue names.
@@ -127,7 +133,8 @@ void benchSize(const Options& o, std::size_t n) {
     const Latency f = singleQueries(nq, [&](std::size_t q) {
       flat.search(1, qs.data() + q * d, static_cast<faiss::Index::idx_t>(o.k), dist.data(), ids.data());
     });
-    row(n, "Flat (FAISS single-query path)", "-", exact_build, f, 0.0, -1, -1, double(exact.indexBytes()) / double(n), 0);
+    row(n, "Flat (FAISS single-query path)", "-", exact_build, f, 0.0, -1, -1,
+        double(exact.indexBytes()) / double(n), 0);
   }
 
   for (const std::string& factory : o.indexes) {
@@ -145,10 +152,11 @@ void benchSize(const Options& o, std::size_t n) {
     for (int knob : knobs) {
       index.setSearchParameters(hnsw ? knob : 0, hnsw ? 0 : knob);
       const TopK approx = index.search(qs.data(), o.queries, o.k);
-      const Latency l = singleQueries(o.queries, [&](std::size_t q) { index.searchOne(qs.data() + q * d, o.k); });
+      const Latency l =
+          singleQueries(o.queries, [&](std::size_t q) { index.searchOne(qs.data() + q * d, o.k); });
       row(n, factory, (hnsw ? "efSearch " : "nprobe ") + std::to_string(knob), build, l,
-          batchedPerQueryUs(index, qs, o.queries, o.batch, o.k), top1Agreement(approx, truth), overlapAtK(approx, truth),
-          bytes, file);
+          batchedPerQueryUs(index, qs, o.queries, o.batch, o.k), top1Agreement(approx, truth),
+          overlapAtK(approx, truth), bytes, file);
     }
   }
 }
@@ -161,8 +169,10 @@ std::vector<T> parseList(const std::string& s) {
     const std::size_t end = std::min(s.find(';', start), s.size());
     const std::string item = s.substr(start, end - start);
     if (!item.empty()) {
-      if constexpr (std::is_same_v<T, std::string>) v.push_back(item);
-      else v.push_back(static_cast<T>(std::stoll(item)));
+      if constexpr (std::is_same_v<T, std::string>)
+        v.push_back(item);
+      else
+        v.push_back(static_cast<T>(std::stoll(item)));
     }
     start = end + 1;
   }
@@ -189,11 +199,13 @@ int main(int argc, char** argv) {
   o.ef_search = parseList<int>(ef);
   o.nprobe = parseList<int>(nprobe);
 
-  std::printf("threads %d, exact-scan kernel %s, %zu queries, top-%zu, batches of %zu\n\n", omp_get_max_threads(),
-              lcpr::exactScanUsesAvx2() ? "AVX2+FMA" : "generic", o.queries, o.k, o.batch);
-  std::printf("| N | index | knob | build s | single mean us | single p50 us | single p99 us | batched us/query | "
-              "top-1 agreement | top-%zu overlap | index B/descr | db file B/descr |\n",
-              o.k);
+  std::printf("threads %d, exact-scan kernel %s, %zu queries, top-%zu, batches of %zu\n\n",
+              omp_get_max_threads(), lcpr::exactScanUsesAvx2() ? "AVX2+FMA" : "generic", o.queries, o.k,
+              o.batch);
+  std::printf(
+      "| N | index | knob | build s | single mean us | single p50 us | single p99 us | batched us/query | "
+      "top-1 agreement | top-%zu overlap | index B/descr | db file B/descr |\n",
+      o.k);
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t n : o.sizes) benchSize(o, n);
   return 0;

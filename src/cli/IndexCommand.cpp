@@ -45,8 +45,8 @@ void runIndex(const IndexOptions& o) {
     throw Error::at(o.descriptors, e.what());
   }
   db.save(o.out);
-  std::cout << "lcpr index: " << db.size() << " places (dim " << db.dim() << ", index " << db.index().settings().factory
-            << ") -> " << o.out << "\n";
+  std::cout << "lcpr index: " << db.size() << " places (dim " << db.dim() << ", index "
+            << db.index().settings().factory << ") -> " << o.out << "\n";
 }
 
 }  // namespace
@@ -60,7 +60,8 @@ void addIndexCommand(CLI::App& app) {
   cmd->add_option("--timestamps", o->timestamps, "N timestamps in microseconds (.npy, int64)");
   cmd->add_option("--settings", o->settings, "JSON object describing the model and preprocessing");
   cmd->add_option("--out", o->out, "the database file to write")->required();
-  cmd->add_option("--index-factory", o->factory, "FAISS index: Flat (exact), HNSW32, IVF1024,Flat, IVF1024,PQ32 ...");
+  cmd->add_option("--index-factory", o->factory,
+                  "FAISS index: Flat (exact), HNSW32, IVF1024,Flat, IVF1024,PQ32 ...");
   cmd->add_option("--ef-search", o->ef_search, "HNSW search candidates (default 64)");
   cmd->add_option("--ef-construction", o->ef_construction, "HNSW build candidates (default 40)");
   cmd->add_option("--nprobe", o->nprobe, "IVF lists scanned per query (default 32)");

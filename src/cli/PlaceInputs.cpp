@@ -12,7 +12,8 @@ namespace {
 
 void checkRows(std::size_t got, std::size_t want, const std::filesystem::path& path, const char* what) {
   if (got != want) {
-    throw Error::at(path.string(), std::to_string(got) + " " + what + ", the descriptors have " + std::to_string(want) + " rows");
+    throw Error::at(path.string(), std::to_string(got) + " " + what + ", the descriptors have " +
+                                       std::to_string(want) + " rows");
   }
 }
 
@@ -71,7 +72,8 @@ std::vector<std::string> readTokens(const std::filesystem::path& path) {
   std::string line;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) throw Error::at(path.string(), "line " + std::to_string(tokens.size() + 1) + " is empty");
+    if (line.empty())
+      throw Error::at(path.string(), "line " + std::to_string(tokens.size() + 1) + " is empty");
     tokens.push_back(line);
   }
   return tokens;
@@ -89,8 +91,9 @@ nlohmann::json readJsonObject(const std::filesystem::path& path) {
   return j;
 }
 
-PlaceInputs placeInputsFromFiles(const std::filesystem::path& descriptors, const std::filesystem::path& tokens,
-                                 const std::filesystem::path& positions, const std::filesystem::path& timestamps,
+PlaceInputs placeInputsFromFiles(const std::filesystem::path& descriptors,
+                                 const std::filesystem::path& tokens, const std::filesystem::path& positions,
+                                 const std::filesystem::path& timestamps,
                                  const std::filesystem::path& model_settings) {
   PlaceInputs in;
   std::size_t rows = 0;

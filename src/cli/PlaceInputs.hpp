@@ -13,9 +13,9 @@
 namespace lcpr::cli {
 
 struct PlaceInputs {
-  int dim = 0;                            ///< descriptor size
-  std::vector<float> descriptors;         ///< records.size() x dim
-  std::vector<PlaceRecord> records;       ///< token, position and timestamp of each row
+  int dim = 0;                                               ///< descriptor size
+  std::vector<float> descriptors;                            ///< records.size() x dim
+  std::vector<PlaceRecord> records;                          ///< token, position and timestamp of each row
   nlohmann::json model_settings = nlohmann::json::object();  ///< how the descriptors were made
 };
 
@@ -32,8 +32,9 @@ nlohmann::json readJsonObject(const std::filesystem::path& path);
 
 /// Puts descriptors, tokens, positions and (optional, else 0) timestamps together, checking that
 /// every file has the same number of rows.
-PlaceInputs placeInputsFromFiles(const std::filesystem::path& descriptors, const std::filesystem::path& tokens,
-                                 const std::filesystem::path& positions, const std::filesystem::path& timestamps,
+PlaceInputs placeInputsFromFiles(const std::filesystem::path& descriptors,
+                                 const std::filesystem::path& tokens, const std::filesystem::path& positions,
+                                 const std::filesystem::path& timestamps,
                                  const std::filesystem::path& model_settings);
 
 }  // namespace lcpr::cli

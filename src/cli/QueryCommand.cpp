@@ -36,7 +36,8 @@ nlohmann::json matchesJson(const TopK& r, std::size_t q, const PlaceDatabase& db
 
 nlohmann::json metricsJson(const PlaceMetrics& m) {
   nlohmann::json recall = nlohmann::json::object();
-  for (std::size_t i = 0; i < m.recall.ns.size(); ++i) recall[std::to_string(m.recall.ns[i])] = 100.0 * m.recall.recall[i];
+  for (std::size_t i = 0; i < m.recall.ns.size(); ++i)
+    recall[std::to_string(m.recall.ns[i])] = 100.0 * m.recall.recall[i];
   return {{"recall_at_n_percent", recall},
           {"queries_evaluated", m.recall.num_evaluated},
           {"queries_without_positive", m.recall.num_without_positive},
@@ -52,12 +53,15 @@ void runQuery(const QueryOptions& o) {
   std::size_t n = 0;
   const std::vector<float> q = readDescriptors(o.descriptors, &dim, &n);
   if (dim != db.dim()) {
-    throw Error::at(o.descriptors, "descriptors have dim " + std::to_string(dim) + ", the database " + std::to_string(db.dim()));
+    throw Error::at(o.descriptors, "descriptors have dim " + std::to_string(dim) + ", the database " +
+                                       std::to_string(db.dim()));
   }
   std::vector<std::string> tokens;
   if (!o.tokens.empty()) {
     tokens = readTokens(o.tokens);
-    if (tokens.size() != n) throw Error::at(o.tokens, std::to_string(tokens.size()) + " tokens for " + std::to_string(n) + " queries");
+    if (tokens.size() != n)
+      throw Error::at(o.tokens,
+                      std::to_string(tokens.size()) + " tokens for " + std::to_string(n) + " queries");
   }
   TopK r;
   try {
@@ -65,7 +69,8 @@ void runQuery(const QueryOptions& o) {
   } catch (const Error& e) {
     throw Error::at(o.descriptors, e.what());
   }
-  nlohmann::json out = {{"database", o.db}, {"k", o.k}, {"distance", "squared L2"}, {"queries", nlohmann::json::array()}};
+  nlohmann::json out = {
+      {"database", o.db}, {"k", o.k}, {"distance", "squared L2"}, {"queries", nlohmann::json::array()}};
   for (std::size_t i = 0; i < n; ++i) {
     nlohmann::json entry = {{"query", i}, {"matches", matchesJson(r, i, db)}};
     if (!tokens.empty()) entry["token"] = tokens[i];
@@ -73,7 +78,9 @@ void runQuery(const QueryOptions& o) {
   }
   if (!o.positions.empty()) {
     const std::vector<PlaceXY> xy = readPositions(o.positions);
-    if (xy.size() != n) throw Error::at(o.positions, std::to_string(xy.size()) + " positions for " + std::to_string(n) + " queries");
+    if (xy.size() != n)
+      throw Error::at(o.positions,
+                      std::to_string(xy.size()) + " positions for " + std::to_string(n) + " queries");
     PlaceMetricsSettings ms;
     ms.recall_ns.clear();
     for (int v : {1, 5, 10, 20}) {
@@ -84,8 +91,9 @@ void runQuery(const QueryOptions& o) {
     for (std::size_t i = 0; i < m.recall.ns.size(); ++i) {
       std::cout << "Recall@" << m.recall.ns[i] << " " << 100.0 * m.recall.recall[i] << " %  ";
     }
-    std::cout << "max F1 " << m.max_f1_sweep << " (exact " << m.max_f1_exact << "), " << m.recall.num_evaluated
-              << " queries evaluated, " << m.recall.num_without_positive << " without a database sample within 9 m\n";
+    std::cout << "max F1 " << m.max_f1_sweep << " (exact " << m.max_f1_exact << "), "
+              << m.recall.num_evaluated << " queries evaluated, " << m.recall.num_without_positive
+              << " without a database sample within 9 m\n";
   }
   const std::string text = out.dump(1);
   if (o.out.empty()) {
@@ -104,8 +112,10 @@ void addQueryCommand(CLI::App& app) {
   cmd->add_option("--db", o->db, "the place database (lcpr index --out)")->required();
   cmd->add_option("--descriptors", o->descriptors, "N x dim query descriptors (.npy)")->required();
   cmd->add_option("-k", o->k, "places per query (default 20)")->check(CLI::Range(1, 100000));
-  cmd->add_option("--query-tokens", o->tokens, "N query tokens (one per line or a .json array), copied to the output");
-  cmd->add_option("--query-positions", o->positions, "N x 2 query positions: also report Recall@N and max F1");
+  cmd->add_option("--query-tokens", o->tokens,
+                  "N query tokens (one per line or a .json array), copied to the output");
+  cmd->add_option("--query-positions", o->positions,
+                  "N x 2 query positions: also report Recall@N and max F1");
   cmd->add_option("--out", o->out, "results JSON (default: stdout)");
   cmd->add_option("--ef-search", o->ef_search, "HNSW search candidates for this run");
   cmd->add_option("--nprobe", o->nprobe, "IVF lists scanned for this run");

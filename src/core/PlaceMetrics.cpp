@@ -3,7 +3,8 @@
 namespace lcpr {
 
 PlaceMetrics evaluatePlaceRecognition(const TopK& results, const std::vector<PlaceXY>& queries,
-                                      const std::vector<PlaceXY>& database, const PlaceMetricsSettings& settings) {
+                                      const std::vector<PlaceXY>& database,
+                                      const PlaceMetricsSettings& settings) {
   const RetrievalMatches matches = matchRetrievals(results, queries, database, settings.positive_radius_m);
   PlaceMetrics m;
   m.recall = computeRecallAtN(matches, settings.recall_ns, settings.no_positive);

@@ -12,16 +12,16 @@ namespace lcpr {
 /// How place recognition is scored (defaults: the reference protocol, LCPR_SPEC.md "Evaluation").
 struct PlaceMetricsSettings {
   std::vector<int> recall_ns{1, 5, 10, 20};  ///< the N of Recall@N; the search must return >= max of them
-  double positive_radius_m = 9.0;            ///< a database entry within this distance of the query is a match, metres
+  double positive_radius_m = 9.0;  ///< a database entry within this distance of the query is a match, metres
   NoPositivePolicy no_positive = NoPositivePolicy::Exclude;  ///< queries without any match in the database
-  int sweep_thresholds = 1000;               ///< thresholds of the reference's F1 sweep
+  int sweep_thresholds = 1000;                               ///< thresholds of the reference's F1 sweep
 };
 
 /// Every number the reference reports for one query set, and the curves to plot.
 struct PlaceMetrics {
-  RecallAtN recall;    ///< Recall@N for each N
-  PrCurve pr_sweep;    ///< the reference's 1000-threshold curve
-  PrCurve pr_exact;    ///< one point per distinct top-1 distance
+  RecallAtN recall;           ///< Recall@N for each N
+  PrCurve pr_sweep;           ///< the reference's 1000-threshold curve
+  PrCurve pr_exact;           ///< one point per distinct top-1 distance
   double max_f1_sweep = 0.0;  ///< the reference's max F1
   double max_f1_exact = 0.0;  ///< max F1 over every possible threshold (>= max_f1_sweep)
 };

@@ -95,8 +95,10 @@ PrCurve prCurveSweep(const Top1Outcomes& o, int num_thresholds) {
   // per-threshold loop, computed in O(n log n + thresholds).
   std::vector<std::size_t> order(o.distance.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return o.distance[a] < o.distance[b]; });
-  const std::size_t total_correct = static_cast<std::size_t>(std::count(o.correct.begin(), o.correct.end(), 1));
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return o.distance[a] < o.distance[b]; });
+  const std::size_t total_correct =
+      static_cast<std::size_t>(std::count(o.correct.begin(), o.correct.end(), 1));
   std::size_t accepted = 0, tp = 0;
   for (int i = 0; i < num_thresholds; ++i) {
     double th = step == 0.0 ? i / div * delta + lo : i * step + lo;
@@ -120,8 +122,10 @@ PrCurve prCurveExact(const Top1Outcomes& o) {
   curve.inclusive = true;
   std::vector<std::size_t> order(o.distance.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return o.distance[a] < o.distance[b]; });
-  const std::size_t total_correct = static_cast<std::size_t>(std::count(o.correct.begin(), o.correct.end(), 1));
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return o.distance[a] < o.distance[b]; });
+  const std::size_t total_correct =
+      static_cast<std::size_t>(std::count(o.correct.begin(), o.correct.end(), 1));
   std::size_t accepted = 0, tp = 0;
   while (accepted < order.size()) {
     const float t = o.distance[order[accepted]];

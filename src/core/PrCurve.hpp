@@ -25,14 +25,15 @@ struct PrPoint {
   std::size_t tp = 0, fp = 0, fn = 0, tn = 0;
   double precision = 0.0;  ///< TP / (TP + FP)
   double recall = 0.0;     ///< TP / (TP + FN)
-  double f1 = 0.0;         ///< 2 P R / (P + R); 0 where TP = 0 (the reference gets NaN there, see PrCurve.cpp)
+  double f1 = 0.0;  ///< 2 P R / (P + R); 0 where TP = 0 (the reference gets NaN there, see PrCurve.cpp)
 };
 
 /// A precision-recall curve, points by ascending threshold. Points where TP + FP = 0 or TP + FN = 0
 /// are left out, as the reference does.
 struct PrCurve {
   std::vector<PrPoint> points;
-  bool inclusive = false;  ///< false: accepted if distance < threshold (the sweep); true: distance <= threshold (exact)
+  bool inclusive =
+      false;  ///< false: accepted if distance < threshold (the sweep); true: distance <= threshold (exact)
 
   /// The largest F1 over the points; 0 for an empty curve.
   double maxF1() const;

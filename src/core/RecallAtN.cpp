@@ -14,7 +14,8 @@ double RecallAtN::at(int n) const {
   throw Error::at("Recall@" + std::to_string(n), "was not computed");
 }
 
-RecallAtN computeRecallAtN(const RetrievalMatches& matches, const std::vector<int>& ns, NoPositivePolicy policy) {
+RecallAtN computeRecallAtN(const RetrievalMatches& matches, const std::vector<int>& ns,
+                           NoPositivePolicy policy) {
   if (ns.empty()) throw Error::at("Recall@N", "no N given");
   RecallAtN r;
   r.ns = ns;
@@ -22,14 +23,15 @@ RecallAtN computeRecallAtN(const RetrievalMatches& matches, const std::vector<in
   r.ns.erase(std::unique(r.ns.begin(), r.ns.end()), r.ns.end());
   if (r.ns.front() < 1) throw Error::at("Recall@" + std::to_string(r.ns.front()), "N must be at least 1");
   if (static_cast<std::size_t>(r.ns.back()) > matches.k) {
-    throw Error::at("Recall@" + std::to_string(r.ns.back()),
-                    "needs the top " + std::to_string(r.ns.back()) + " results, the search returned " +
-                        std::to_string(matches.k));
+    throw Error::at("Recall@" + std::to_string(r.ns.back()), "needs the top " + std::to_string(r.ns.back()) +
+                                                                 " results, the search returned " +
+                                                                 std::to_string(matches.k));
   }
   r.policy = policy;
   r.num_queries = matches.num_queries;
   r.num_without_positive = matches.numWithoutPositive();
-  r.num_evaluated = policy == NoPositivePolicy::Exclude ? r.num_queries - r.num_without_positive : r.num_queries;
+  r.num_evaluated =
+      policy == NoPositivePolicy::Exclude ? r.num_queries - r.num_without_positive : r.num_queries;
   r.correct.assign(r.ns.size(), 0);
   for (std::size_t q = 0; q < matches.num_queries; ++q) {
     if (!matches.has_positive[q]) continue;  // never correct; excluded or a miss, as the policy says

@@ -9,12 +9,13 @@ namespace lcpr {
 /// Recall@N (LCPR_SPEC.md "Evaluation"): a query is correct at N if any of its N nearest database
 /// entries lies within the positive radius of it; Recall@N = correct / evaluated queries.
 struct RecallAtN {
-  std::vector<int> ns;                   ///< the N values, ascending, e.g. 1, 5, 10, 20
-  std::vector<double> recall;            ///< per N: fraction of evaluated queries correct at N, in [0, 1] (the reference prints it x 100)
-  std::vector<std::size_t> correct;      ///< per N: number of queries correct at N
-  std::size_t num_queries = 0;           ///< all queries of the search
-  std::size_t num_evaluated = 0;         ///< the denominator: all queries, less those excluded by the policy
-  std::size_t num_without_positive = 0;  ///< queries with no database sample within the radius
+  std::vector<int> ns;               ///< the N values, ascending, e.g. 1, 5, 10, 20
+  std::vector<double> recall;        ///< per N: fraction of evaluated queries correct at N, in [0, 1] (the
+                                     ///< reference prints it x 100)
+  std::vector<std::size_t> correct;  ///< per N: number of queries correct at N
+  std::size_t num_queries = 0;       ///< all queries of the search
+  std::size_t num_evaluated = 0;     ///< the denominator: all queries, less those excluded by the policy
+  std::size_t num_without_positive = 0;                 ///< queries with no database sample within the radius
   NoPositivePolicy policy = NoPositivePolicy::Exclude;  ///< how those were treated
 
   /// Recall at one of `ns`; throws lcpr::Error if n is not among them.

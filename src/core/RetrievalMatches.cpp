@@ -25,9 +25,10 @@ void checkFinite(const std::vector<PlaceXY>& xy, const char* what) {
 
 /// Uniform grid with cells of the radius, so a radius query looks at 3 x 3 cells.
 class PositionGrid {
-public:
+ public:
   PositionGrid(const std::vector<PlaceXY>& points, double cell) : points_(points), cell_(cell) {
-    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(cellOf(points[i].x), cellOf(points[i].y))].push_back(i);
+    for (std::size_t i = 0; i < points.size(); ++i)
+      cells_[key(cellOf(points[i].x), cellOf(points[i].y))].push_back(i);
   }
 
   bool anyWithin(const PlaceXY& q, double radius2) const {
@@ -44,7 +45,7 @@ public:
     return false;
   }
 
-private:
+ private:
   std::int64_t cellOf(double v) const {
     // Positions are metres on Earth-sized maps; clamp so absurd values cannot overflow the key.
     return static_cast<std::int64_t>(std::floor(std::clamp(v / cell_, -1e9, 1e9)));
@@ -69,7 +70,8 @@ RetrievalMatches matchRetrievals(const TopK& results, const std::vector<PlaceXY>
   }
   if (results.ids.size() != results.num_queries * results.k) {
     throw Error::at("search result", "holds " + std::to_string(results.ids.size()) + " ids, expected " +
-                                         std::to_string(results.num_queries) + " x " + std::to_string(results.k));
+                                         std::to_string(results.num_queries) + " x " +
+                                         std::to_string(results.k));
   }
   if (queries.size() != results.num_queries) {
     throw Error::at("query positions", std::to_string(queries.size()) + " positions for " +
@@ -92,8 +94,8 @@ RetrievalMatches matchRetrievals(const TopK& results, const std::vector<PlaceXY>
       const std::int64_t id = results.id(q, j);
       if (id < 0) continue;
       if (static_cast<std::uint64_t>(id) >= database.size()) {
-        throw Error::at("search result", "query " + std::to_string(q) + " names database entry " + std::to_string(id) +
-                                             " of " + std::to_string(database.size()));
+        throw Error::at("search result", "query " + std::to_string(q) + " names database entry " +
+                                             std::to_string(id) + " of " + std::to_string(database.size()));
       }
       m.is_match[q * m.k + j] = within(queries[q], database[static_cast<std::size_t>(id)], radius2) ? 1 : 0;
     }

@@ -28,9 +28,10 @@ enum class NoPositivePolicy {
 struct RetrievalMatches {
   std::size_t num_queries = 0;
   std::size_t k = 0;
-  double radius_m = 9.0;                   ///< the positive radius used, metres
-  std::vector<std::uint8_t> is_match;      ///< num_queries x k: 1 where the rank-j result lies within the radius
-  std::vector<std::uint8_t> has_positive;  ///< num_queries: 1 where any database sample lies within the radius
+  double radius_m = 9.0;               ///< the positive radius used, metres
+  std::vector<std::uint8_t> is_match;  ///< num_queries x k: 1 where the rank-j result lies within the radius
+  std::vector<std::uint8_t>
+      has_positive;  ///< num_queries: 1 where any database sample lies within the radius
 
   bool match(std::size_t query, std::size_t rank) const { return is_match[query * k + rank] != 0; }
   std::size_t numWithoutPositive() const;

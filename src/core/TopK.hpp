@@ -13,8 +13,9 @@ namespace lcpr {
 struct TopK {
   std::size_t num_queries = 0;
   std::size_t k = 0;
-  std::vector<std::int64_t> ids;  ///< num_queries x k, row-major, nearest first; -1 where the database has fewer than k entries
-  std::vector<float> distances;   ///< num_queries x k, squared L2, ascending per row; +inf where the id is -1
+  std::vector<std::int64_t>
+      ids;  ///< num_queries x k, row-major, nearest first; -1 where the database has fewer than k entries
+  std::vector<float> distances;  ///< num_queries x k, squared L2, ascending per row; +inf where the id is -1
 
   TopK() = default;
   TopK(std::size_t queries, std::size_t neighbours)

@@ -16,9 +16,12 @@ constexpr std::size_t kMaxHeader = 1 << 16;  // NumPy itself refuses headers ove
 
 const char* descrOf(NpyDtype t) {
   switch (t) {
-    case NpyDtype::Float32: return "<f4";
-    case NpyDtype::Float64: return "<f8";
-    case NpyDtype::Int64: return "<i8";
+    case NpyDtype::Float32:
+      return "<f4";
+    case NpyDtype::Float64:
+      return "<f8";
+    case NpyDtype::Int64:
+      return "<i8";
   }
   return "";
 }
@@ -26,7 +29,7 @@ const char* descrOf(NpyDtype t) {
 /// A strict parser for the Python dict literal NumPy writes:
 /// {'descr': '<f4', 'fortran_order': False, 'shape': (3, 256), }
 class HeaderParser {
-public:
+ public:
   HeaderParser(const std::string& text, const std::string& name) : s_(text), name_(name) {}
 
   void parse(NpyArray& a) {
@@ -39,11 +42,16 @@ public:
       expect(':');
       if (key == "descr") {
         const std::string d = quoted();
-        if (d == "<f4") a.dtype = NpyDtype::Float32;
-        else if (d == "<f8") a.dtype = NpyDtype::Float64;
-        else if (d == "<i8") a.dtype = NpyDtype::Int64;
-        else if (!d.empty() && d[0] == '>') fail("big-endian data ('" + d + "') is not supported");
-        else fail("dtype '" + d + "' is not supported (float32, float64 or int64, little-endian)");
+        if (d == "<f4")
+          a.dtype = NpyDtype::Float32;
+        else if (d == "<f8")
+          a.dtype = NpyDtype::Float64;
+        else if (d == "<i8")
+          a.dtype = NpyDtype::Int64;
+        else if (!d.empty() && d[0] == '>')
+          fail("big-endian data ('" + d + "') is not supported");
+        else
+          fail("dtype '" + d + "' is not supported (float32, float64 or int64, little-endian)");
         have_descr = true;
       } else if (key == "fortran_order") {
         if (word() != "False") fail("Fortran-order arrays are not supported (save with C order)");
@@ -67,8 +75,10 @@ public:
     if (!have_descr || !have_order || !have_shape) fail("header lacks descr, fortran_order or shape");
   }
 
-private:
-  [[noreturn]] void fail(const std::string& problem) const { throw Error::at(name_, ".npy header: " + problem); }
+ private:
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw Error::at(name_, ".npy header: " + problem);
+  }
   char peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
   void skipSpace() {
     while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\n' || s_[pos_] == '\t')) ++pos_;
@@ -100,7 +110,8 @@ private:
     for (;;) {
       skipSpace();
       if (peek() == ')') break;
-      if (!std::isdigit(static_cast<unsigned char>(peek()))) fail("shape entries must be non-negative integers");
+      if (!std::isdigit(static_cast<unsigned char>(peek())))
+        fail("shape entries must be non-negative integers");
       std::uint64_t v = 0;
       while (std::isdigit(static_cast<unsigned char>(peek()))) {
         if (v > (~std::uint64_t{0} - 9) / 10) fail("shape entry too large");
@@ -168,7 +179,9 @@ std::uint64_t NpyArray::count() const {
   return n;
 }
 
-std::size_t NpyArray::itemSize() const { return dtype == NpyDtype::Float32 ? 4 : 8; }
+std::size_t NpyArray::itemSize() const {
+  return dtype == NpyDtype::Float32 ? 4 : 8;
+}
 
 std::vector<float> NpyArray::toFloat32() const {
   if (dtype == NpyDtype::Float32) {
@@ -179,15 +192,19 @@ std::vector<float> NpyArray::toFloat32() const {
   return convert<float>(*this);
 }
 
-std::vector<double> NpyArray::toFloat64() const { return convert<double>(*this); }
+std::vector<double> NpyArray::toFloat64() const {
+  return convert<double>(*this);
+}
 
 std::vector<std::int64_t> NpyArray::toInt64() const {
-  if (dtype != NpyDtype::Int64) throw Error::at(".npy array", "holds floating-point values where int64 is needed");
+  if (dtype != NpyDtype::Int64)
+    throw Error::at(".npy array", "holds floating-point values where int64 is needed");
   return convert<std::int64_t>(*this);
 }
 
 NpyArray parseNpy(const std::uint8_t* bytes, std::size_t size, const std::string& name) {
-  if (size < 10 || std::memcmp(bytes, kMagic, sizeof kMagic) != 0) throw Error::at(name, "not a .npy file (bad magic)");
+  if (size < 10 || std::memcmp(bytes, kMagic, sizeof kMagic) != 0)
+    throw Error::at(name, "not a .npy file (bad magic)");
   const int major = bytes[6];
   std::size_t header_len = 0, header_start = 0;
   if (major == 1) {
@@ -200,9 +217,11 @@ NpyArray parseNpy(const std::uint8_t* bytes, std::size_t size, const std::string
     header_len = len;
     header_start = 12;
   } else {
-    throw Error::at(name, ".npy version " + std::to_string(major) + "." + std::to_string(bytes[7]) + " is not supported");
+    throw Error::at(
+        name, ".npy version " + std::to_string(major) + "." + std::to_string(bytes[7]) + " is not supported");
   }
-  if (header_len > kMaxHeader) throw Error::at(name, ".npy header of " + std::to_string(header_len) + " bytes is absurd");
+  if (header_len > kMaxHeader)
+    throw Error::at(name, ".npy header of " + std::to_string(header_len) + " bytes is absurd");
   if (header_len > size - header_start) throw Error::at(name, "truncated .npy header");
   const std::string text(reinterpret_cast<const char*>(bytes + header_start), header_len);
   NpyArray a;
@@ -216,8 +235,8 @@ NpyArray parseNpy(const std::uint8_t* bytes, std::size_t size, const std::string
     want *= d;
   }
   if (want != have) {
-    throw Error::at(name, ".npy shape needs " + std::to_string(want) + " data bytes, the file has " + std::to_string(have) +
-                              (want > have ? " (truncated)" : ""));
+    throw Error::at(name, ".npy shape needs " + std::to_string(want) + " data bytes, the file has " +
+                              std::to_string(have) + (want > have ? " (truncated)" : ""));
   }
   a.data.assign(bytes + data_start, bytes + size);
   return a;
@@ -228,7 +247,8 @@ NpyArray readNpy(const std::filesystem::path& path) {
   return parseNpy(bytes.data(), bytes.size(), path.string());
 }
 
-std::vector<std::uint8_t> encodeNpy(NpyDtype dtype, const std::vector<std::uint64_t>& shape, const void* values) {
+std::vector<std::uint8_t> encodeNpy(NpyDtype dtype, const std::vector<std::uint64_t>& shape,
+                                    const void* values) {
   std::string header = headerText(dtype, shape);
   // Pad with spaces and end with '\n' so the data starts on a multiple of 64 (NumPy's alignment).
   const bool v2 = header.size() + 11 > 65535;
@@ -256,7 +276,8 @@ std::vector<std::uint8_t> encodeNpy(NpyDtype dtype, const std::vector<std::uint6
   return out;
 }
 
-void writeNpy(const std::filesystem::path& path, NpyDtype dtype, const std::vector<std::uint64_t>& shape, const void* values) {
+void writeNpy(const std::filesystem::path& path, NpyDtype dtype, const std::vector<std::uint64_t>& shape,
+              const void* values) {
   const std::vector<std::uint8_t> bytes = encodeNpy(dtype, shape, values);
   writeFileAtomic(path, bytes.data(), bytes.size());
 }

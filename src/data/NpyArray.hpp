@@ -40,14 +40,17 @@ NpyArray readNpy(const std::filesystem::path& path);
 
 /// The .npy bytes (version 1.0, or 2.0 when the header needs it) of an array of `shape` whose
 /// elements are at `values` (count x item size bytes, C order).
-std::vector<std::uint8_t> encodeNpy(NpyDtype dtype, const std::vector<std::uint64_t>& shape, const void* values);
+std::vector<std::uint8_t> encodeNpy(NpyDtype dtype, const std::vector<std::uint64_t>& shape,
+                                    const void* values);
 /// Writes a .npy file atomically. Throws lcpr::Error.
 void writeNpy(const std::filesystem::path& path, NpyDtype dtype, const std::vector<std::uint64_t>& shape,
               const void* values);
-inline void writeNpy(const std::filesystem::path& path, const std::vector<float>& v, const std::vector<std::uint64_t>& shape) {
+inline void writeNpy(const std::filesystem::path& path, const std::vector<float>& v,
+                     const std::vector<std::uint64_t>& shape) {
   writeNpy(path, NpyDtype::Float32, shape, v.data());
 }
-inline void writeNpy(const std::filesystem::path& path, const std::vector<double>& v, const std::vector<std::uint64_t>& shape) {
+inline void writeNpy(const std::filesystem::path& path, const std::vector<double>& v,
+                     const std::vector<std::uint64_t>& shape) {
   writeNpy(path, NpyDtype::Float64, shape, v.data());
 }
 inline void writeNpy(const std::filesystem::path& path, const std::vector<std::int64_t>& v,

@@ -13,7 +13,7 @@ namespace lcpr {
 /// what is left, and counts are checked before anything is allocated, so a forged size is an
 /// lcpr::Error naming `where`, never an overrun or a huge allocation.
 class ByteReader {
-public:
+ public:
   ByteReader(const std::uint8_t* data, std::size_t size, std::string where)
       : data_(data), size_(size), where_(std::move(where)) {}
 
@@ -54,13 +54,14 @@ public:
   /// Throws unless every byte was consumed.
   void expectEnd(const char* what) const {
     if (remaining() != 0) {
-      throw Error::at(where_, std::string(what) + ": " + std::to_string(remaining()) + " unexpected trailing bytes");
+      throw Error::at(where_,
+                      std::string(what) + ": " + std::to_string(remaining()) + " unexpected trailing bytes");
     }
   }
 
   [[noreturn]] void fail(const std::string& problem) const { throw Error::at(where_, problem); }
 
-private:
+ private:
   void need(std::uint64_t n, const char* field) const {
     if (n > remaining()) {
       throw Error::at(where_, std::string(field) + ": needs " + std::to_string(n) + " bytes, only " +

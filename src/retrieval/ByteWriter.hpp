@@ -1,18 +1,19 @@
 #pragma once
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace lcpr {
 
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "lcpr's binary files are little-endian; add byte swaps for this host");
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "lcpr's binary files are little-endian; add byte swaps for this host");
 
 /// Appends little-endian scalars and raw arrays to a byte buffer (the host is little-endian,
 /// asserted above, so values are copied as they are).
 class ByteWriter {
-public:
+ public:
   template <typename T>
   void put(T value) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -30,7 +31,7 @@ public:
   }
   std::vector<std::uint8_t>& bytes() { return bytes_; }
 
-private:
+ private:
   std::vector<std::uint8_t> bytes_;
 };
 

@@ -18,7 +18,8 @@ float l2Generic(const float* a, const float* b, std::size_t dim) {
   float s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   std::size_t j = 0;
   for (; j + 4 <= dim; j += 4) {
-    const float d0 = a[j] - b[j], d1 = a[j + 1] - b[j + 1], d2 = a[j + 2] - b[j + 2], d3 = a[j + 3] - b[j + 3];
+    const float d0 = a[j] - b[j], d1 = a[j + 1] - b[j + 1], d2 = a[j + 2] - b[j + 2],
+                d3 = a[j + 3] - b[j + 3];
     s0 += d0 * d0;
     s1 += d1 * d1;
     s2 += d2 * d2;
@@ -72,7 +73,7 @@ using Entry = std::pair<float, std::int64_t>;  // (distance, id): lexicographic 
 
 /// The k best (smallest) entries seen so far, as a max-heap on (distance, id).
 class BoundedHeap {
-public:
+ public:
   explicit BoundedHeap(std::size_t k) : k_(k) { heap_.reserve(k); }
 
   void push(float d, std::int64_t id) {
@@ -86,15 +87,18 @@ public:
     }
   }
   /// Distance an entry must beat to get in (+inf until full): the scan's cheap early test.
-  float bound() const { return heap_.size() < k_ ? std::numeric_limits<float>::infinity() : heap_.front().first; }
+  float bound() const {
+    return heap_.size() < k_ ? std::numeric_limits<float>::infinity() : heap_.front().first;
+  }
   std::vector<Entry>& entries() { return heap_; }
 
-private:
+ private:
   std::size_t k_;
   std::vector<Entry> heap_;
 };
 
-void scanRange(const float* db, std::size_t begin, std::size_t end, std::size_t dim, const float* q, BoundedHeap& heap) {
+void scanRange(const float* db, std::size_t begin, std::size_t end, std::size_t dim, const float* q,
+               BoundedHeap& heap) {
   const Kernel l2 = kKernel;
   float bound = heap.bound();
   for (std::size_t i = begin; i < end; ++i) {
@@ -108,9 +112,13 @@ void scanRange(const float* db, std::size_t begin, std::size_t end, std::size_t 
 
 }  // namespace
 
-float squaredL2(const float* a, const float* b, std::size_t dim) { return kKernel(a, b, dim); }
+float squaredL2(const float* a, const float* b, std::size_t dim) {
+  return kKernel(a, b, dim);
+}
 
-bool exactScanUsesAvx2() { return kKernel == l2Avx2; }
+bool exactScanUsesAvx2() {
+  return kKernel == l2Avx2;
+}
 
 void exactSearchOne(const float* database, std::size_t n, std::size_t dim, const float* query, std::size_t k,
                     std::int64_t* ids, float* distances) {

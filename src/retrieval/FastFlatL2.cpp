@@ -8,7 +8,8 @@ namespace {
 
 struct FastL2Computer : faiss::FlatCodesDistanceComputer {
   FastL2Computer(const FastFlatL2& index)
-      : faiss::FlatCodesDistanceComputer(index.codes.data(), index.code_size), d(static_cast<std::size_t>(index.d)) {}
+      : faiss::FlatCodesDistanceComputer(index.codes.data(), index.code_size),
+        d(static_cast<std::size_t>(index.d)) {}
 
   void set_query(const float* x) override { q = x; }
   float distance_to_code(const std::uint8_t* code) override {
@@ -25,7 +26,9 @@ struct FastL2Computer : faiss::FlatCodesDistanceComputer {
 
 }  // namespace
 
-faiss::FlatCodesDistanceComputer* FastFlatL2::get_FlatCodesDistanceComputer() const { return new FastL2Computer(*this); }
+faiss::FlatCodesDistanceComputer* FastFlatL2::get_FlatCodesDistanceComputer() const {
+  return new FastL2Computer(*this);
+}
 
 void useFastStorage(faiss::IndexHNSWFlat& index) {
   if (index.storage == nullptr || index.storage->ntotal != 0 || !index.own_fields) {

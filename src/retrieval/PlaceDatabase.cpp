@@ -70,9 +70,12 @@ nlohmann::json indexSettingsJson(const PlaceIndexSettings& s) {
 
 int intField(const nlohmann::json& j, const char* key, int lo, int hi, const std::string& where) {
   const auto it = j.find(key);
-  if (it == j.end() || !it->is_number_integer()) throw Error::at(where, std::string("settings: index.") + key + " missing or not an integer");
+  if (it == j.end() || !it->is_number_integer())
+    throw Error::at(where, std::string("settings: index.") + key + " missing or not an integer");
   const auto v = it->get<std::int64_t>();
-  if (v < lo || v > hi) throw Error::at(where, std::string("settings: index.") + key + " = " + std::to_string(v) + " out of range");
+  if (v < lo || v > hi)
+    throw Error::at(where,
+                    std::string("settings: index.") + key + " = " + std::to_string(v) + " out of range");
   return static_cast<int>(v);
 }
 
@@ -91,8 +94,10 @@ PlaceIndexSettings indexSettingsFrom(const nlohmann::json& j, const std::string&
 
 nlohmann::json parseJson(const std::uint8_t* text, std::size_t size, const std::string& where) {
   // nlohmann parses iteratively, but a depth bound keeps hostile nesting from costing anything.
-  const nlohmann::json::parser_callback_t limit = [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
-    if (depth > kMaxJsonDepth) throw Error::at(where, "settings JSON nested deeper than " + std::to_string(kMaxJsonDepth));
+  const nlohmann::json::parser_callback_t limit = [&](int depth, nlohmann::json::parse_event_t,
+                                                      nlohmann::json&) {
+    if (depth > kMaxJsonDepth)
+      throw Error::at(where, "settings JSON nested deeper than " + std::to_string(kMaxJsonDepth));
     return true;
   };
   try {
@@ -104,7 +109,8 @@ nlohmann::json parseJson(const std::uint8_t* text, std::size_t size, const std::
 
 void checkRecord(const PlaceRecord& r, std::size_t i, const std::string& where) {
   if (r.token.empty() || r.token.size() > kMaxTokenBytes) {
-    throw Error::at(where, "entry " + std::to_string(i) + ": token must be 1.." + std::to_string(kMaxTokenBytes) + " bytes");
+    throw Error::at(where, "entry " + std::to_string(i) + ": token must be 1.." +
+                               std::to_string(kMaxTokenBytes) + " bytes");
   }
   if (!std::isfinite(r.xy.x) || !std::isfinite(r.xy.y)) {
     throw Error::at(where, "entry " + std::to_string(i) + ": position is not finite");
@@ -129,7 +135,8 @@ PlaceDatabase::PlaceDatabase(int dim, PlaceIndexSettings index, nlohmann::json m
   setModelSettings(std::move(model_settings));
 }
 
-PlaceDatabase::PlaceDatabase(PlaceIndex index, std::vector<PlaceRecord> records, nlohmann::json model_settings)
+PlaceDatabase::PlaceDatabase(PlaceIndex index, std::vector<PlaceRecord> records,
+                             nlohmann::json model_settings)
     : index_(std::move(index)), records_(std::move(records)), model_settings_(std::move(model_settings)) {}
 
 void PlaceDatabase::setModelSettings(nlohmann::json settings) {
@@ -139,7 +146,8 @@ void PlaceDatabase::setModelSettings(nlohmann::json settings) {
 
 void PlaceDatabase::add(const float* descriptors, const std::vector<PlaceRecord>& records) {
   for (std::size_t i = 0; i < records.size(); ++i) checkRecord(records[i], size() + i, "place database");
-  if (size() + records.size() >= (std::size_t{1} << 31)) throw Error::at("place database", "more than 2^31 entries");
+  if (size() + records.size() >= (std::size_t{1} << 31))
+    throw Error::at("place database", "more than 2^31 entries");
   index_.add(descriptors, records.size());  // validates the descriptors before changing anything
   records_.insert(records_.end(), records.begin(), records.end());
 }
@@ -151,7 +159,8 @@ std::vector<PlaceXY> PlaceDatabase::positions() const {
   return xy;
 }
 
-PlaceMatch PlaceDatabase::makeMatch(const TopK& r, std::size_t q, std::size_t j, const std::vector<PlaceRecord>& records) {
+PlaceMatch PlaceDatabase::makeMatch(const TopK& r, std::size_t q, std::size_t j,
+                                    const std::vector<PlaceRecord>& records) {
   PlaceMatch m;
   m.id = r.id(q, j);
   m.record = records[static_cast<std::size_t>(m.id)];
@@ -163,7 +172,8 @@ std::vector<PlaceMatch> PlaceDatabase::query(const float* descriptor, std::size_
   return std::move(query(descriptor, 1, k).front());
 }
 
-std::vector<std::vector<PlaceMatch>> PlaceDatabase::query(const float* descriptors, std::size_t n, std::size_t k) const {
+std::vector<std::vector<PlaceMatch>> PlaceDatabase::query(const float* descriptors, std::size_t n,
+                                                          std::size_t k) const {
   const TopK r = index_.search(descriptors, n, k);
   std::vector<std::vector<PlaceMatch>> out(n);
   for (std::size_t q = 0; q < n; ++q) {
@@ -176,8 +186,9 @@ std::vector<std::uint8_t> PlaceDatabase::serialize() const {
   const std::size_t n = size();
   const std::size_t d = static_cast<std::size_t>(dim());
   const std::vector<std::uint8_t> state = PlaceIndexState::encode(index_);
-  const nlohmann::json settings = {
-      {"format", "lcpr place database"}, {"index", indexSettingsJson(index_.settings())}, {"model", model_settings_}};
+  const nlohmann::json settings = {{"format", "lcpr place database"},
+                                   {"index", indexSettingsJson(index_.settings())},
+                                   {"model", model_settings_}};
   const std::string json = settings.dump();
   ByteWriter tokens;
   for (const auto& r : records_) {
@@ -234,20 +245,24 @@ PlaceDatabase PlaceDatabase::load(const std::filesystem::path& path) {
 }
 
 PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, const std::string& name) {
-  if (size == 0 || std::memcmp(bytes, kMagic, std::min(size, sizeof kMagic)) != 0) throw Error::at(name, "not an lcpr place database (bad magic)");
+  if (size == 0 || std::memcmp(bytes, kMagic, std::min(size, sizeof kMagic)) != 0)
+    throw Error::at(name, "not an lcpr place database (bad magic)");
   if (size < kHeaderBytes) {
-    throw Error::at(name, "truncated: " + std::to_string(size) + " bytes, the header alone is " + std::to_string(kHeaderBytes));
+    throw Error::at(name, "truncated: " + std::to_string(size) + " bytes, the header alone is " +
+                              std::to_string(kHeaderBytes));
   }
   ByteReader head(bytes, kHeaderBytes, name);
   head.getBytes(sizeof kMagic, "magic");
   const auto version = head.get<std::uint32_t>("version");
   if (version != kFormatVersion) {
-    throw Error::at(name, "place database format version " + std::to_string(version) + " is not supported (this lcpr reads version " +
-                              std::to_string(kFormatVersion) + ")");
+    throw Error::at(name, "place database format version " + std::to_string(version) +
+                              " is not supported (this lcpr reads version " + std::to_string(kFormatVersion) +
+                              ")");
   }
   std::uint32_t header_crc;
   std::memcpy(&header_crc, bytes + 60, 4);
-  if (crc32Of(bytes, 60) != header_crc) throw Error::at(name, "header checksum mismatch: the file is corrupt");
+  if (crc32Of(bytes, 60) != header_crc)
+    throw Error::at(name, "header checksum mismatch: the file is corrupt");
   if (head.get<std::uint32_t>("header size") != kHeaderBytes) throw Error::at(name, "unexpected header size");
   const auto n = head.get<std::uint64_t>("entries");
   const auto dim = head.get<std::uint32_t>("dim");
@@ -256,17 +271,21 @@ PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, 
   const auto json_bytes = head.get<std::uint64_t>("JSON bytes");
   const auto state_bytes = head.get<std::uint64_t>("index state bytes");
   const auto payload_crc = head.get<std::uint32_t>("payload checksum");
-  if (dim < 1 || dim > static_cast<std::uint32_t>(kMaxDim)) throw Error::at(name, "descriptor dimension " + std::to_string(dim) + " is absurd");
+  if (dim < 1 || dim > static_cast<std::uint32_t>(kMaxDim))
+    throw Error::at(name, "descriptor dimension " + std::to_string(dim) + " is absurd");
   if (flags != 0) throw Error::at(name, "unknown flags " + std::to_string(flags));
-  if (n >= (std::uint64_t{1} << 31)) throw Error::at(name, std::to_string(n) + " entries is more than lcpr supports");
+  if (n >= (std::uint64_t{1} << 31))
+    throw Error::at(name, std::to_string(n) + " entries is more than lcpr supports");
 
   // The declared sizes must add up to the file, exactly.
   std::uint64_t expected = kHeaderBytes;
   expected = addChecked(expected, mulChecked(mulChecked(n, dim, name), 4, name), name);
   expected = addChecked(expected, mulChecked(n, 24, name), name);  // positions (16) + timestamps (8)
-  expected = addChecked(addChecked(addChecked(expected, token_bytes, name), json_bytes, name), state_bytes, name);
+  expected =
+      addChecked(addChecked(addChecked(expected, token_bytes, name), json_bytes, name), state_bytes, name);
   if (expected > size) {
-    throw Error::at(name, "truncated: the header declares " + std::to_string(expected) + " bytes, the file has " + std::to_string(size));
+    throw Error::at(name, "truncated: the header declares " + std::to_string(expected) +
+                              " bytes, the file has " + std::to_string(size));
   }
   if (expected < size) {
     throw Error::at(name, std::to_string(size - expected) + " bytes beyond the declared end of the database");
@@ -278,12 +297,14 @@ PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, 
   ByteReader in(bytes + kHeaderBytes, size - kHeaderBytes, name);
   const std::vector<float> descriptors = in.getArray<float>(n * dim, "descriptors");
   for (std::size_t i = 0; i < descriptors.size(); ++i) {
-    if (!std::isfinite(descriptors[i])) throw Error::at(name, "descriptor " + std::to_string(i / dim) + " holds a non-finite value");
+    if (!std::isfinite(descriptors[i]))
+      throw Error::at(name, "descriptor " + std::to_string(i / dim) + " holds a non-finite value");
   }
   const std::vector<double> xy = in.getArray<double>(2 * n, "positions");
   const std::vector<std::int64_t> stamps = in.getArray<std::int64_t>(n, "timestamps");
   std::vector<PlaceRecord> records(static_cast<std::size_t>(n));
-  ByteReader tokens(in.getBytes(token_bytes, "tokens"), static_cast<std::size_t>(token_bytes), name + ": tokens");
+  ByteReader tokens(in.getBytes(token_bytes, "tokens"), static_cast<std::size_t>(token_bytes),
+                    name + ": tokens");
   for (std::size_t i = 0; i < records.size(); ++i) {
     const auto len = tokens.get<std::uint32_t>("token length");
     const std::uint8_t* t = tokens.getBytes(len, "token");
@@ -293,16 +314,18 @@ PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, 
     checkRecord(records[i], i, name);
   }
   tokens.expectEnd("tokens");
-  const nlohmann::json settings = parseJson(in.getBytes(json_bytes, "settings"), static_cast<std::size_t>(json_bytes), name);
-  if (!settings.is_object() || settings.value("format", "") != "lcpr place database" || !settings.contains("index") ||
-      !settings.contains("model") || !settings["model"].is_object()) {
+  const nlohmann::json settings =
+      parseJson(in.getBytes(json_bytes, "settings"), static_cast<std::size_t>(json_bytes), name);
+  if (!settings.is_object() || settings.value("format", "") != "lcpr place database" ||
+      !settings.contains("index") || !settings.contains("model") || !settings["model"].is_object()) {
     throw Error::at(name, "settings JSON lacks format/index/model");
   }
   const PlaceIndexSettings index_settings = indexSettingsFrom(settings["index"], name);
   const std::uint8_t* state = in.getBytes(state_bytes, "index state");
   in.expectEnd("payload");
   PlaceIndex index = PlaceIndexState::decode(static_cast<int>(dim), index_settings, descriptors.data(),
-                                             static_cast<std::size_t>(n), state, static_cast<std::size_t>(state_bytes), name);
+                                             static_cast<std::size_t>(n), state,
+                                             static_cast<std::size_t>(state_bytes), name);
   return PlaceDatabase(std::move(index), std::move(records), settings["model"]);
 }
 

@@ -19,7 +19,7 @@ namespace lcpr {
 /// producer fills: checkpoint identity, variant, image size, range image size, ...), saved
 /// together in one versioned, checksummed file (format in PlaceDatabase.cpp).
 class PlaceDatabase {
-public:
+ public:
   /// An empty database of dim-dimensional descriptors. Throws lcpr::Error for a bad factory or
   /// settings that are not a JSON object.
   explicit PlaceDatabase(int dim = 256, PlaceIndexSettings index = {},
@@ -42,10 +42,14 @@ public:
   void setModelSettings(nlohmann::json settings);
 
   /// Search-time knobs (see PlaceIndex::setSearchParameters); saved with the file.
-  void setSearchParameters(int hnsw_ef_search, int ivf_nprobe) { index_.setSearchParameters(hnsw_ef_search, ivf_nprobe); }
+  void setSearchParameters(int hnsw_ef_search, int ivf_nprobe) {
+    index_.setSearchParameters(hnsw_ef_search, ivf_nprobe);
+  }
 
   /// The k nearest entries of each of n query descriptors (n x dim), ids and squared L2 distances.
-  TopK search(const float* queries, std::size_t n, std::size_t k) const { return index_.search(queries, n, k); }
+  TopK search(const float* queries, std::size_t n, std::size_t k) const {
+    return index_.search(queries, n, k);
+  }
   /// The k nearest places of one descriptor, nearest first (fewer if the database is smaller).
   std::vector<PlaceMatch> query(const float* descriptor, std::size_t k) const;
   /// The k nearest places of each of n descriptors.
@@ -68,9 +72,10 @@ public:
 
   static constexpr std::uint32_t kFormatVersion = 1;
 
-private:
+ private:
   PlaceDatabase(PlaceIndex index, std::vector<PlaceRecord> records, nlohmann::json model_settings);
-  static PlaceMatch makeMatch(const TopK& r, std::size_t q, std::size_t j, const std::vector<PlaceRecord>& records);
+  static PlaceMatch makeMatch(const TopK& r, std::size_t q, std::size_t j,
+                              const std::vector<PlaceRecord>& records);
 
   PlaceIndex index_;
   std::vector<PlaceRecord> records_;

@@ -60,10 +60,12 @@ PlaceIndex::Family familyOf(const faiss::Index& index) {
 
 PlaceIndex::PlaceIndex(int dim, PlaceIndexSettings settings) : dim_(dim), settings_(std::move(settings)) {
   if (dim < 1) throw Error::at("place index", "dimension " + std::to_string(dim) + " must be at least 1");
-  index_.reset(faissCall("index factory '" + settings_.factory + "'",
-                         [&] { return faiss::index_factory(dim, settings_.factory.c_str(), faiss::METRIC_L2); }));
+  index_.reset(faissCall("index factory '" + settings_.factory + "'", [&] {
+    return faiss::index_factory(dim, settings_.factory.c_str(), faiss::METRIC_L2);
+  }));
   family_ = familyOf(*index_);
-  if (auto* hnsw = dynamic_cast<faiss::IndexHNSW*>(index_.get())) hnsw->hnsw.efConstruction = settings_.hnsw_ef_construction;
+  if (auto* hnsw = dynamic_cast<faiss::IndexHNSW*>(index_.get()))
+    hnsw->hnsw.efConstruction = settings_.hnsw_ef_construction;
   if (family_ == Family::HnswFlat) useFastStorage(static_cast<faiss::IndexHNSWFlat&>(*index_));
   // Polysemous training (a simulated-annealing reordering of the PQ codebooks for Hamming
   // filtering, which lcpr never uses) is on by default in the factory and took minutes for 3000
@@ -73,8 +75,12 @@ PlaceIndex::PlaceIndex(int dim, PlaceIndexSettings settings) : dim_(dim), settin
   applySearchSettings();
 }
 
-PlaceIndex::PlaceIndex(std::unique_ptr<faiss::Index> index, PlaceIndexSettings settings, std::vector<float> raw)
-    : dim_(index ? index->d : 0), settings_(std::move(settings)), index_(std::move(index)), raw_(std::move(raw)) {
+PlaceIndex::PlaceIndex(std::unique_ptr<faiss::Index> index, PlaceIndexSettings settings,
+                       std::vector<float> raw)
+    : dim_(index ? index->d : 0),
+      settings_(std::move(settings)),
+      index_(std::move(index)),
+      raw_(std::move(raw)) {
   if (!index_) throw Error::at("place index", "no FAISS index given");
   family_ = familyOf(*index_);
   applySearchSettings();
@@ -85,7 +91,8 @@ PlaceIndex::PlaceIndex(PlaceIndex&&) noexcept = default;
 PlaceIndex& PlaceIndex::operator=(PlaceIndex&&) noexcept = default;
 
 void PlaceIndex::applySearchSettings() {
-  if (auto* hnsw = dynamic_cast<faiss::IndexHNSW*>(index_.get())) hnsw->hnsw.efSearch = settings_.hnsw_ef_search;
+  if (auto* hnsw = dynamic_cast<faiss::IndexHNSW*>(index_.get()))
+    hnsw->hnsw.efSearch = settings_.hnsw_ef_search;
   if (auto* ivf = dynamic_cast<faiss::IndexIVF*>(index_.get())) {
     ivf->nprobe = static_cast<std::size_t>(std::max(1, settings_.ivf_nprobe));
   }
@@ -97,16 +104,21 @@ void PlaceIndex::setSearchParameters(int hnsw_ef_search, int ivf_nprobe) {
   applySearchSettings();
 }
 
-std::size_t PlaceIndex::size() const { return static_cast<std::size_t>(index_->ntotal); }
+std::size_t PlaceIndex::size() const {
+  return static_cast<std::size_t>(index_->ntotal);
+}
 
-bool PlaceIndex::isTrained() const { return index_->is_trained; }
+bool PlaceIndex::isTrained() const {
+  return index_->is_trained;
+}
 
 void PlaceIndex::checkFinite(const float* x, std::size_t n, const char* what) const {
   const std::size_t d = static_cast<std::size_t>(dim_);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < d; ++j) {
       if (!std::isfinite(x[i * d + j])) {
-        throw Error::at(std::string(what) + " " + std::to_string(i), "value " + std::to_string(j) + " is not finite");
+        throw Error::at(std::string(what) + " " + std::to_string(i),
+                        "value " + std::to_string(j) + " is not finite");
       }
     }
   }
@@ -116,8 +128,9 @@ void PlaceIndex::train(const float* descriptors, std::size_t n) {
   if (index_->is_trained) return;
   checkFinite(descriptors, n, "training descriptor");
   if (const auto* ivf = dynamic_cast<const faiss::IndexIVF*>(index_.get()); ivf && n < ivf->nlist) {
-    throw Error::at("index '" + settings_.factory + "'", "needs at least " + std::to_string(ivf->nlist) +
-                                                             " descriptors to train, got " + std::to_string(n));
+    throw Error::at(
+        "index '" + settings_.factory + "'",
+        "needs at least " + std::to_string(ivf->nlist) + " descriptors to train, got " + std::to_string(n));
   }
   // FAISS's k-means runs many short parallel regions; on small training sets a second thread
   // costs more than it brings, and on a loaded machine (ctest -j2) spinning OpenMP threads made
@@ -140,7 +153,8 @@ void PlaceIndex::add(const float* descriptors, std::size_t n) {
   if (!index_->is_trained) train(descriptors, n);
   faissCall("adding to index '" + settings_.factory + "'",
             [&] { index_->add(static_cast<faiss::Index::idx_t>(n), descriptors); });
-  if (!flatOf(*index_)) raw_.insert(raw_.end(), descriptors, descriptors + n * static_cast<std::size_t>(dim_));
+  if (!flatOf(*index_))
+    raw_.insert(raw_.end(), descriptors, descriptors + n * static_cast<std::size_t>(dim_));
 }
 
 TopK PlaceIndex::search(const float* queries, std::size_t n, std::size_t k) const {
@@ -169,7 +183,8 @@ TopK PlaceIndex::search(const float* queries, std::size_t n, std::size_t k) cons
     // their barriers costs milliseconds on a loaded machine (measured: 4 ms a query instead of
     // 0.05). One region here, FAISS running single-threaded inside it on a share of the queries.
     const std::size_t min_chunk = std::max<std::size_t>(settings_.exact_blas_min_batch, 1);
-    const int threads = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(omp_get_max_threads(), n / min_chunk)));
+    const int threads = static_cast<int>(
+        std::max<std::size_t>(1, std::min<std::size_t>(omp_get_max_threads(), n / min_chunk)));
     std::exception_ptr error;
 #pragma omp parallel num_threads(threads)
     {
@@ -178,7 +193,8 @@ TopK PlaceIndex::search(const float* queries, std::size_t n, std::size_t k) cons
       const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
       try {
         index_->search(static_cast<faiss::Index::idx_t>(end - begin), queries + begin * d,
-                       static_cast<faiss::Index::idx_t>(k), out.distances.data() + begin * k, out.ids.data() + begin * k);
+                       static_cast<faiss::Index::idx_t>(k), out.distances.data() + begin * k,
+                       out.ids.data() + begin * k);
       } catch (...) {
 #pragma omp critical
         error = std::current_exception();
@@ -199,7 +215,8 @@ const float* PlaceIndex::descriptorData() const {
 
 std::size_t PlaceIndex::indexBytes() const {
   faiss::VectorIOWriter writer;
-  faissCall("measuring index '" + settings_.factory + "'", [&] { faiss::write_index(index_.get(), &writer); });
+  faissCall("measuring index '" + settings_.factory + "'",
+            [&] { faiss::write_index(index_.get(), &writer); });
   return writer.data.size();
 }
 

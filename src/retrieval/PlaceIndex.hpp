@@ -26,7 +26,7 @@ namespace lcpr {
 ///
 /// Thread safety: const methods may run concurrently; add/train need exclusive access.
 class PlaceIndex {
-public:
+ public:
   /// The index families lcpr knows how to save (PlaceIndexState) and tune.
   enum class Family { Flat, HnswFlat, Ivf, Other };
 
@@ -76,7 +76,7 @@ public:
   /// The FAISS index itself, for PlaceIndexState and for tuning beyond the settings.
   const faiss::Index& faissIndex() const { return *index_; }
 
-private:
+ private:
   void applySearchSettings();
   void checkFinite(const float* x, std::size_t n, const char* what) const;
 

@@ -60,8 +60,9 @@ FactorySpec parseFactory(const std::string& factory, int dim) {
     }
     return s;
   }
-  throw Error::at(where, "cannot be saved in a place database (savable: Flat, HNSW<M>[,Flat], IVF<n>,Flat, "
-                         "IVF<n>,PQ<M>[x<bits>])");
+  throw Error::at(where,
+                  "cannot be saved in a place database (savable: Flat, HNSW<M>[,Flat], IVF<n>,Flat, "
+                  "IVF<n>,PQ<M>[x<bits>])");
 }
 
 std::unique_ptr<faiss::Index> makeIndex(int dim, const std::string& factory, const std::string& where) {
@@ -119,15 +120,17 @@ void validateHnsw(const faiss::HNSW& h, std::size_t n, ByteReader& in) {
   }
   if (h.max_level != highest - 1 || h.entry_point < 0 || h.entry_point >= count ||
       h.levels[static_cast<std::size_t>(h.entry_point)] != highest) {
-    in.fail("HNSW entry point " + std::to_string(h.entry_point) + " / top level " + std::to_string(h.max_level) +
-            " inconsistent with the levels");
+    in.fail("HNSW entry point " + std::to_string(h.entry_point) + " / top level " +
+            std::to_string(h.max_level) + " inconsistent with the levels");
   }
 }
 
 std::unique_ptr<faiss::Index> decodeHnsw(int dim, const FactorySpec& spec, const std::string& factory,
-                                         const float* x, std::size_t n, ByteReader& in, const std::string& where) {
+                                         const float* x, std::size_t n, ByteReader& in,
+                                         const std::string& where) {
   const auto m = in.get<std::int32_t>("HNSW M");
-  if (m != spec.hnsw_m) in.fail("HNSW M " + std::to_string(m) + " differs from the factory's " + std::to_string(spec.hnsw_m));
+  if (m != spec.hnsw_m)
+    in.fail("HNSW M " + std::to_string(m) + " differs from the factory's " + std::to_string(spec.hnsw_m));
   const auto entry = in.get<std::int32_t>("HNSW entry point");
   const auto max_level = in.get<std::int32_t>("HNSW max level");
   std::vector<int> levels = in.getArray<std::int32_t>(n, "HNSW levels");
@@ -194,7 +197,8 @@ std::unique_ptr<faiss::Index> decodeIvf(int dim, const FactorySpec& spec, const 
   const auto code_size = in.get<std::uint64_t>("IVF code size");
   if (nlist != spec.nlist) in.fail("IVF nlist " + std::to_string(nlist) + " differs from the factory's");
   // Read (and so bound) the trained tables before FAISS allocates anything.
-  const std::vector<float> centroids = in.getArray<float>(nlist * static_cast<std::uint64_t>(dim), "IVF centroids");
+  const std::vector<float> centroids =
+      in.getArray<float>(nlist * static_cast<std::uint64_t>(dim), "IVF centroids");
   checkFiniteArray(centroids, in, "IVF centroids");
   const auto codes_kind = in.get<std::uint32_t>("IVF code kind");
   if (codes_kind != spec.ivf_codes) in.fail("IVF code kind differs from the factory's");
@@ -205,12 +209,14 @@ std::unique_ptr<faiss::Index> decodeIvf(int dim, const FactorySpec& spec, const 
     if (m != static_cast<std::uint64_t>(spec.pq_m) || nbits != static_cast<std::uint64_t>(spec.pq_nbits)) {
       in.fail("PQ shape differs from the factory's");
     }
-    pq_centroids = in.getArray<float>((std::uint64_t{1} << nbits) * static_cast<std::uint64_t>(dim), "PQ centroids");
+    pq_centroids =
+        in.getArray<float>((std::uint64_t{1} << nbits) * static_cast<std::uint64_t>(dim), "PQ centroids");
     checkFiniteArray(pq_centroids, in, "PQ centroids");
   }
   auto index = makeIndex(dim, factory, where);
   auto* ivf = dynamic_cast<faiss::IndexIVF*>(index.get());
-  if (!ivf || ivf->nlist != nlist || ivf->code_size != code_size) in.fail("IVF code size differs from the factory's");
+  if (!ivf || ivf->nlist != nlist || ivf->code_size != code_size)
+    in.fail("IVF code size differs from the factory's");
   ivf->quantizer->add(static_cast<faiss::Index::idx_t>(nlist), centroids.data());
   if (auto* pq = dynamic_cast<faiss::IndexIVFPQ*>(ivf)) {
     pq->pq.centroids = std::move(pq_centroids);
@@ -226,7 +232,8 @@ std::unique_ptr<faiss::Index> decodeIvf(int dim, const FactorySpec& spec, const 
     const std::vector<faiss::Index::idx_t> ids = in.getArray<faiss::Index::idx_t>(size, "IVF list ids");
     for (faiss::Index::idx_t id : ids) {
       if (id < 0 || static_cast<std::uint64_t>(id) >= n || seen[static_cast<std::size_t>(id)]) {
-        in.fail("IVF list " + std::to_string(l) + " holds id " + std::to_string(id) + " twice or out of range");
+        in.fail("IVF list " + std::to_string(l) + " holds id " + std::to_string(id) +
+                " twice or out of range");
       }
       seen[static_cast<std::size_t>(id)] = 1;
     }
@@ -234,14 +241,17 @@ std::unique_ptr<faiss::Index> decodeIvf(int dim, const FactorySpec& spec, const 
     if (size > 0) ivf->invlists->add_entries(l, size, ids.data(), codes);
     total += size;
   }
-  if (total != n) in.fail("IVF lists hold " + std::to_string(total) + " entries, the database " + std::to_string(n));
+  if (total != n)
+    in.fail("IVF lists hold " + std::to_string(total) + " entries, the database " + std::to_string(n));
   ivf->ntotal = static_cast<faiss::Index::idx_t>(n);
   return index;
 }
 
 }  // namespace
 
-void PlaceIndexState::checkSavableFactory(const std::string& factory, int dim) { parseFactory(factory, dim); }
+void PlaceIndexState::checkSavableFactory(const std::string& factory, int dim) {
+  parseFactory(factory, dim);
+}
 
 std::vector<std::uint8_t> PlaceIndexState::encode(const PlaceIndex& index) {
   const FactorySpec spec = parseFactory(index.settings().factory, index.dim());
@@ -261,8 +271,9 @@ std::vector<std::uint8_t> PlaceIndexState::encode(const PlaceIndex& index) {
   return std::move(out.bytes());
 }
 
-PlaceIndex PlaceIndexState::decode(int dim, const PlaceIndexSettings& settings, const float* descriptors, std::size_t n,
-                                   const std::uint8_t* state, std::size_t size, const std::string& where) {
+PlaceIndex PlaceIndexState::decode(int dim, const PlaceIndexSettings& settings, const float* descriptors,
+                                   std::size_t n, const std::uint8_t* state, std::size_t size,
+                                   const std::string& where) {
   FactorySpec spec;
   try {
     spec = parseFactory(settings.factory, dim);
@@ -271,7 +282,8 @@ PlaceIndex PlaceIndexState::decode(int dim, const PlaceIndexSettings& settings, 
   }
   ByteReader in(state, size, where + ": index state");
   const auto tag = in.get<std::uint32_t>("index kind");
-  if (tag != spec.tag) in.fail("index kind " + std::to_string(tag) + " does not match '" + settings.factory + "'");
+  if (tag != spec.tag)
+    in.fail("index kind " + std::to_string(tag) + " does not match '" + settings.factory + "'");
   if (tag == kTagFlat) {
     in.expectEnd("flat index state");
     PlaceIndex index(dim, settings);
@@ -282,7 +294,8 @@ PlaceIndex PlaceIndexState::decode(int dim, const PlaceIndexSettings& settings, 
   std::vector<float> raw;
   if (tag == kTagHnsw) {
     f = decodeHnsw(dim, spec, settings.factory, descriptors, n, in, where);
-    if (auto* h = dynamic_cast<faiss::IndexHNSW*>(f.get())) h->hnsw.efConstruction = settings.hnsw_ef_construction;
+    if (auto* h = dynamic_cast<faiss::IndexHNSW*>(f.get()))
+      h->hnsw.efConstruction = settings.hnsw_ef_construction;
   } else {
     f = decodeIvf(dim, spec, settings.factory, n, in, where);
     raw.assign(descriptors, descriptors + n * static_cast<std::size_t>(dim));

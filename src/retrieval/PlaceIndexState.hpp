@@ -27,15 +27,16 @@ namespace lcpr {
 /// The factory description itself is parsed and bounded by lcpr before FAISS sees it (so a forged
 /// "IVF999999999,Flat" cannot make FAISS allocate a billion lists).
 class PlaceIndexState {
-public:
+ public:
   /// The state of `index`. Throws lcpr::Error if its family cannot be saved.
   static std::vector<std::uint8_t> encode(const PlaceIndex& index);
 
   /// Rebuilds an index from settings (settings.factory must be a savable family), n x dim
   /// descriptors (bit-exact, as saved) and the state bytes. Throws lcpr::Error naming `where`
   /// for anything inconsistent.
-  static PlaceIndex decode(int dim, const PlaceIndexSettings& settings, const float* descriptors, std::size_t n,
-                           const std::uint8_t* state, std::size_t size, const std::string& where);
+  static PlaceIndex decode(int dim, const PlaceIndexSettings& settings, const float* descriptors,
+                           std::size_t n, const std::uint8_t* state, std::size_t size,
+                           const std::string& where);
 
   /// Throws lcpr::Error unless `factory` is one of the savable families with sane numbers for dim.
   static void checkSavableFactory(const std::string& factory, int dim);

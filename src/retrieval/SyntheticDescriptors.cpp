@@ -18,7 +18,8 @@ void normalise(float* v, std::size_t d) {
 }  // namespace
 
 SyntheticDescriptors::SyntheticDescriptors(SyntheticDescriptorSettings settings) : settings_(settings) {
-  if (settings_.num_centres == 0 || settings_.dim < 1) throw Error::at("synthetic descriptors", "need centres and dim >= 1");
+  if (settings_.num_centres == 0 || settings_.dim < 1)
+    throw Error::at("synthetic descriptors", "need centres and dim >= 1");
   const std::size_t d = static_cast<std::size_t>(settings_.dim);
   centres_.resize(settings_.num_centres * d);
   std::mt19937_64 rng(settings_.seed);

@@ -19,14 +19,14 @@ struct SyntheticDescriptorSettings {
 /// Draws descriptors around a fixed set of centres: draw(n, s) gives n x dim float32, each row
 /// unit-norm, around centres picked uniformly; the same seed gives the same centres and draws.
 class SyntheticDescriptors {
-public:
+ public:
   explicit SyntheticDescriptors(SyntheticDescriptorSettings settings = {});
 
   /// n x dim descriptors; `stream` selects an independent sequence of draws (database vs queries).
   std::vector<float> draw(std::size_t n, std::uint64_t stream) const;
   const SyntheticDescriptorSettings& settings() const { return settings_; }
 
-private:
+ private:
   SyntheticDescriptorSettings settings_;
   std::vector<float> centres_;  ///< num_centres x dim, unit rows
 };

@@ -18,8 +18,8 @@ namespace {
 // ---- brute force, transcribed from the reference -------------------------------------------
 
 /// gt[q]: every database index within the radius (sklearn radius_neighbors, boundary included).
-std::vector<std::vector<std::int64_t>> bruteForcePositives(const std::vector<PlaceXY>& q, const std::vector<PlaceXY>& db,
-                                                           double r) {
+std::vector<std::vector<std::int64_t>> bruteForcePositives(const std::vector<PlaceXY>& q,
+                                                           const std::vector<PlaceXY>& db, double r) {
   std::vector<std::vector<std::int64_t>> gt(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) {
     for (std::size_t j = 0; j < db.size(); ++j) {
@@ -30,7 +30,9 @@ std::vector<std::vector<std::int64_t>> bruteForcePositives(const std::vector<Pla
   return gt;
 }
 
-bool in(const std::vector<std::int64_t>& v, std::int64_t x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool in(const std::vector<std::int64_t>& v, std::int64_t x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 /// The reference's loop: for n in n_values, if any(in1d(pred[:n], gt)) count it (Exclude drops
 /// queries with empty gt from the denominator).
@@ -58,7 +60,8 @@ double f1Of(std::size_t tp, std::size_t fp, std::size_t fn) {
 }
 
 /// The reference's get_pr + get_f1score: every threshold counted from scratch.
-double bruteForceSweepF1(const std::vector<float>& d, const std::vector<std::uint8_t>& ok, int n, std::size_t* points) {
+double bruteForceSweepF1(const std::vector<float>& d, const std::vector<std::uint8_t>& ok, int n,
+                         std::size_t* points) {
   double lo = *std::min_element(d.begin(), d.end());
   const double hi = double(*std::max_element(d.begin(), d.end())) + 0.1;
   if (lo - 0.1 > 0) lo -= 0.1;
@@ -68,8 +71,10 @@ double bruteForceSweepF1(const std::vector<float>& d, const std::vector<std::uin
     const double th = i == n - 1 ? hi : i * ((hi - lo) / (n - 1)) + lo;
     std::size_t tp = 0, fp = 0, fn = 0;
     for (std::size_t q = 0; q < d.size(); ++q) {
-      if (d[q] < th) (ok[q] ? tp : fp)++;
-      else if (ok[q]) fn++;
+      if (d[q] < th)
+        (ok[q] ? tp : fp)++;
+      else if (ok[q])
+        fn++;
     }
     if (tp + fn == 0 || tp + fp == 0) continue;
     ++*points;
@@ -84,15 +89,18 @@ double bruteForceExactF1(const std::vector<float>& d, const std::vector<std::uin
   for (float t : d) {
     std::size_t tp = 0, fp = 0, fn = 0;
     for (std::size_t q = 0; q < d.size(); ++q) {
-      if (d[q] <= t) (ok[q] ? tp : fp)++;
-      else if (ok[q]) fn++;
+      if (d[q] <= t)
+        (ok[q] ? tp : fp)++;
+      else if (ok[q])
+        fn++;
     }
     if (tp + fp > 0 && tp + fn > 0) best = std::max(best, f1Of(tp, fp, fn));
   }
   return best;
 }
 
-TopK makeTopK(std::size_t nq, std::size_t k, const std::vector<std::int64_t>& ids, const std::vector<float>& dist) {
+TopK makeTopK(std::size_t nq, std::size_t k, const std::vector<std::int64_t>& ids,
+              const std::vector<float>& dist) {
   TopK r(nq, k);
   r.ids = ids;
   r.distances = dist;
@@ -132,7 +140,8 @@ TEST(RecallAtN, CorrectAtLaterRanksCountsForLargerN) {
   const std::vector<PlaceXY> db{{0, 0}, {100, 0}, {200, 0}, {300, 0}, {400, 0}};
   const std::vector<PlaceXY> q{{1, 0}, {201, 0}, {401, 0}, {1000, 0}};
   // q0 right at rank 0; q1 right at rank 2; q2 never in the top 3; q3 has no positive.
-  const TopK r = makeTopK(4, 3, {0, 1, 2, 3, 4, 2, 0, 1, 3, 0, 1, 2}, {.1f, .2f, .3f, .1f, .2f, .3f, .1f, .2f, .3f, .1f, .2f, .3f});
+  const TopK r = makeTopK(4, 3, {0, 1, 2, 3, 4, 2, 0, 1, 3, 0, 1, 2},
+                          {.1f, .2f, .3f, .1f, .2f, .3f, .1f, .2f, .3f, .1f, .2f, .3f});
   const RecallAtN rec = computeRecallAtN(matchRetrievals(r, q, db), {1, 2, 3});
   EXPECT_EQ(rec.correct, (std::vector<std::size_t>{1, 1, 2}));
   EXPECT_EQ(rec.num_evaluated, 3u);
@@ -281,7 +290,8 @@ TEST(PrCurve, SweepEqualsTheReferenceNumpyCode) {
   test::TempDir tmp;
   std::ostringstream csv;
   csv.precision(9);
-  for (std::size_t i = 0; i < o.distance.size(); ++i) csv << o.distance[i] << " " << int(o.correct[i]) << "\n";
+  for (std::size_t i = 0; i < o.distance.size(); ++i)
+    csv << o.distance[i] << " " << int(o.correct[i]) << "\n";
   test::writeText(tmp / "outcomes.txt", csv.str());
   // tools/runner.py get_pr / get_f1score, with the counting loop vectorised; F1 NaN -> skipped.
   const std::string script = R"PY(

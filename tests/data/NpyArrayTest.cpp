@@ -110,24 +110,35 @@ TEST(NpyArray, MalformedFilesAreErrors) {
   EXPECT_NE(parseError("").find("bad magic"), std::string::npos);
   EXPECT_NE(parseError("PK\x03\x04 not npy at all").find("bad magic"), std::string::npos);
   EXPECT_NE(parseError(std::string("\x93NUMPY\x07\x00\x10\x00", 10)).find("version 7"), std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", 0).substr(0, 30)).find("truncated"),
-            std::string::npos);
+  EXPECT_NE(
+      parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", 0).substr(0, 30))
+          .find("truncated"),
+      std::string::npos);
   const std::string ok = "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }\n";
-  EXPECT_NO_THROW(parseNpy(reinterpret_cast<const std::uint8_t*>(npyWithHeader(ok, 24).data()), 10 + ok.size() + 24, "x"));
+  EXPECT_NO_THROW(parseNpy(reinterpret_cast<const std::uint8_t*>(npyWithHeader(ok, 24).data()),
+                           10 + ok.size() + 24, "x"));
   EXPECT_NE(parseError(npyWithHeader(ok, 23)).find("truncated"), std::string::npos);
   EXPECT_NE(parseError(npyWithHeader(ok, 25)).find("needs 24"), std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'shape': (2,), }", 8)).find("lacks"), std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (-2,), }", 8)).find("non-negative"),
+  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'shape': (2,), }", 8)).find("lacks"),
             std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296, 16), }", 0))
-                .find("overflow"),
+  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (-2,), }", 8))
+                .find("non-negative"),
             std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), 'extra': 1}", 8)).find("unexpected"),
-            std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (2,) 'x'", 8)).find("expected"),
+  EXPECT_NE(
+      parseError(npyWithHeader(
+                     "{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296, 16), }", 0))
+          .find("overflow"),
+      std::string::npos);
+  EXPECT_NE(
+      parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), 'extra': 1}", 8))
+          .find("unexpected"),
+      std::string::npos);
+  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (2,) 'x'", 8))
+                .find("expected"),
             std::string::npos);
   EXPECT_NE(parseError(npyWithHeader("{'descr: '<f4'", 8)).find("header"), std::string::npos);
-  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (1,)} trailing", 4)).find("after"),
+  EXPECT_NE(parseError(npyWithHeader("{'descr': '<f4', 'fortran_order': False, 'shape': (1,)} trailing", 4))
+                .find("after"),
             std::string::npos);
 }
 

@@ -26,7 +26,8 @@ struct CliFixture {
     db = gen.draw(n, 0);
     // Queries: database entries 0, 5, 10, ... slightly moved, so the answer is known.
     for (std::size_t i = 0; i < nq; ++i) {
-      for (std::size_t j = 0; j < 256; ++j) queries.push_back(db[(5 * i) * 256 + j] + (j == 0 ? 1e-3f : 0.0f));
+      for (std::size_t j = 0; j < 256; ++j)
+        queries.push_back(db[(5 * i) * 256 + j] + (j == 0 ? 1e-3f : 0.0f));
     }
     std::vector<double> xy, qxy;
     std::vector<std::int64_t> ts;
@@ -51,8 +52,9 @@ struct CliFixture {
   }
   std::string p(const std::string& f) const { return shellQuote((tmp / f).string()); }
   std::string indexArgs(const std::string& out) const {
-    return "index --descriptors " + p("db.npy") + " --tokens " + p("tokens.txt") + " --positions " + p("xy.npy") +
-           " --timestamps " + p("ts.npy") + " --settings " + p("settings.json") + " --out " + p(out);
+    return "index --descriptors " + p("db.npy") + " --tokens " + p("tokens.txt") + " --positions " +
+           p("xy.npy") + " --timestamps " + p("ts.npy") + " --settings " + p("settings.json") + " --out " +
+           p(out);
   }
 };
 
@@ -67,8 +69,9 @@ TEST(IndexQueryCli, BuildsQueriesAndScores) {
     EXPECT_EQ(db.modelSettings()["checkpoint"], "LCPR.pth.tar");
     EXPECT_EQ(db.record(7).timestamp_us, 1007);
 
-    const test::CommandResult q = test::runLcpr("query --db " + f.p(out) + " --descriptors " + f.p("q.npy") +
-                                                " -k 20 --query-positions " + f.p("qxy.npy") + " --out " + f.p("r.json"));
+    const test::CommandResult q =
+        test::runLcpr("query --db " + f.p(out) + " --descriptors " + f.p("q.npy") +
+                      " -k 20 --query-positions " + f.p("qxy.npy") + " --out " + f.p("r.json"));
     ASSERT_EQ(q.exit_code, 0) << q.output;
     EXPECT_NE(q.output.find("Recall@1 100 %"), std::string::npos) << q.output;
     const nlohmann::json r = nlohmann::json::parse(test::readText(f.tmp / "r.json"));
@@ -101,13 +104,15 @@ TEST(IndexQueryCli, BadInputsExitOneWithTheFile) {
   expectError(test::runLcpr("index --descriptors " + f.p("missing.npy") + " --tokens " + f.p("tokens.txt") +
                             " --positions " + f.p("xy.npy") + " --out " + f.p("o.lcprdb")),
               "missing.npy");
-  expectError(test::runLcpr("index --descriptors " + f.p("db.npy") + " --tokens " + f.p("tokens.txt") + " --positions " +
-                            f.p("short.npy") + " --out " + f.p("o.lcprdb")),
+  expectError(test::runLcpr("index --descriptors " + f.p("db.npy") + " --tokens " + f.p("tokens.txt") +
+                            " --positions " + f.p("short.npy") + " --out " + f.p("o.lcprdb")),
               "short.npy: 1 positions");
   expectError(test::runLcpr(f.indexArgs("o.lcprdb") + " --index-factory NoSuch"), "NoSuch");
   expectError(test::runLcpr(f.indexArgs("o.lcprdb") + " --index-factory PQ32"), "cannot be saved");
-  expectError(test::runLcpr("query --db " + f.p("broken.lcprdb") + " --descriptors " + f.p("q.npy")), "broken.lcprdb: truncated");
-  expectError(test::runLcpr("query --db " + f.p("tokens.txt") + " --descriptors " + f.p("q.npy")), "bad magic");
+  expectError(test::runLcpr("query --db " + f.p("broken.lcprdb") + " --descriptors " + f.p("q.npy")),
+              "broken.lcprdb: truncated");
+  expectError(test::runLcpr("query --db " + f.p("tokens.txt") + " --descriptors " + f.p("q.npy")),
+              "bad magic");
   ASSERT_EQ(test::runLcpr(f.indexArgs("ok.lcprdb")).exit_code, 0);
   expectError(test::runLcpr("query --db " + f.p("ok.lcprdb") + " --descriptors " + f.p("xy.npy")), "dim 2");
 }

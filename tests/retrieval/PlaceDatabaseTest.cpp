@@ -25,7 +25,9 @@ std::vector<PlaceRecord> makeRecords(std::size_t n, std::size_t first) {
 }
 
 nlohmann::json modelSettings() {
-  return {{"checkpoint", {{"path", "LCPR.pth.tar"}, {"sha256", "00ff"}}}, {"variant", "LCPR"}, {"image_size", {256, 704}},
+  return {{"checkpoint", {{"path", "LCPR.pth.tar"}, {"sha256", "00ff"}}},
+          {"variant", "LCPR"},
+          {"image_size", {256, 704}},
           {"range_size", {32, 1056}}};
 }
 
@@ -41,7 +43,8 @@ PlaceDatabase makeDatabase(const std::string& factory, std::size_t n, int dim = 
   return db;
 }
 
-void expectSameSearch(const PlaceDatabase& a, const PlaceDatabase& b, const std::vector<float>& q, std::size_t nq) {
+void expectSameSearch(const PlaceDatabase& a, const PlaceDatabase& b, const std::vector<float>& q,
+                      std::size_t nq) {
   for (std::size_t batch : {std::size_t{1}, nq}) {  // the single-query path and the batched one
     const TopK ra = a.search(q.data(), batch, 10);
     const TopK rb = b.search(q.data(), batch, 10);
@@ -99,7 +102,8 @@ TEST_P(DatabaseRoundTrip, SaveLoadIsExact) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, DatabaseRoundTrip,
-                         ::testing::Values("Flat", "HNSW16", "HNSW32,Flat", "IVF32,Flat", "IVF32,PQ8", "IVF16,PQ16x4"),
+                         ::testing::Values("Flat", "HNSW16", "HNSW32,Flat", "IVF32,Flat", "IVF32,PQ8",
+                                           "IVF16,PQ16x4"),
                          [](const auto& param_info) {
                            std::string name = param_info.param;
                            for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -163,7 +167,9 @@ std::string loadError(const std::vector<std::uint8_t>& bytes) {
   return {};
 }
 
-std::vector<std::uint8_t> smallImage(const std::string& factory) { return makeDatabase(factory, 40, 8).serialize(); }
+std::vector<std::uint8_t> smallImage(const std::string& factory) {
+  return makeDatabase(factory, 40, 8).serialize();
+}
 
 TEST(PlaceDatabaseFile, EveryFlippedByteIsAnError) {
   for (const char* factory : {"Flat", "HNSW8", "IVF4,PQ2x4"}) {
@@ -221,8 +227,9 @@ std::size_t stateOffset(const std::vector<std::uint8_t>& bytes) {
 
 TEST(PlaceDatabaseFile, ForgedSizesAreCaughtBeforeAllocating) {
   const std::vector<std::uint8_t> good = smallImage("Flat");
-  EXPECT_NE(loadError(forge<std::uint64_t>(good, 16, 1ull << 30)).find("truncated"), std::string::npos);   // n
-  EXPECT_NE(loadError(forge<std::uint64_t>(good, 16, ~0ull)).find("more than lcpr supports"), std::string::npos);
+  EXPECT_NE(loadError(forge<std::uint64_t>(good, 16, 1ull << 30)).find("truncated"), std::string::npos);  // n
+  EXPECT_NE(loadError(forge<std::uint64_t>(good, 16, ~0ull)).find("more than lcpr supports"),
+            std::string::npos);
   EXPECT_NE(loadError(forge<std::uint32_t>(good, 24, 0)).find("dimension"), std::string::npos);
   EXPECT_NE(loadError(forge<std::uint64_t>(good, 32, ~0ull - 100)).find("overflow"), std::string::npos);
   EXPECT_NE(loadError(forge<std::uint64_t>(good, 40, 1ull << 40)).find("truncated"), std::string::npos);
@@ -239,8 +246,10 @@ TEST(PlaceDatabaseFile, ForgedIndexStatesAreCaught) {
   const std::size_t table = stateOffset(hnsw) + 4 * 4 + 40 * 4 + 8;
   EXPECT_NE(loadError(forge<std::int32_t>(hnsw, table, 40)).find("does not exist"), std::string::npos);
   EXPECT_NE(loadError(forge<std::int32_t>(hnsw, table, -7)).find("does not exist"), std::string::npos);
-  EXPECT_NE(loadError(forge<std::int32_t>(hnsw, stateOffset(hnsw) + 8, 39)).find("entry point"), std::string::npos);
-  EXPECT_NE(loadError(forge<std::int32_t>(hnsw, stateOffset(hnsw) + 16, 99)).find("level"), std::string::npos);
+  EXPECT_NE(loadError(forge<std::int32_t>(hnsw, stateOffset(hnsw) + 8, 39)).find("entry point"),
+            std::string::npos);
+  EXPECT_NE(loadError(forge<std::int32_t>(hnsw, stateOffset(hnsw) + 16, 99)).find("level"),
+            std::string::npos);
   EXPECT_FALSE(loadError(forge<std::uint64_t>(hnsw, table - 8, 1ull << 50)).empty());
   // IVF: after tag, nlist, code size, 4 x 8 centroids, code kind, PQ M, bits and codebooks,
   // the first list's size and ids.
@@ -265,24 +274,32 @@ TEST(PlaceDatabaseFile, ForgedSettingsAreCaught) {
     std::memcpy(&tokens_bytes, b.data() + 32, 8);
     std::memcpy(&json_bytes, b.data() + 40, 8);
     const std::size_t at = 64 + 40 * 8 * 4 + 40 * 24 + tokens_bytes;
-    b.erase(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(at + json_bytes));
+    b.erase(b.begin() + static_cast<std::ptrdiff_t>(at),
+            b.begin() + static_cast<std::ptrdiff_t>(at + json_bytes));
     b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), json.begin(), json.end());
     return forge<std::uint64_t>(b, 40, json.size());
   };
-  const std::string index = R"("hnsw_ef_construction":40,"hnsw_ef_search":64,"ivf_nprobe":8,"exact_blas_min_batch":20)";
+  const std::string index =
+      R"("hnsw_ef_construction":40,"hnsw_ef_search":64,"ivf_nprobe":8,"exact_blas_min_batch":20)";
   EXPECT_NE(loadError(withJson("{nope")).find("JSON"), std::string::npos);
-  EXPECT_NE(loadError(withJson(std::string(100, '[') + std::string(100, ']'))).find("nested"), std::string::npos);
-  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"IVF999999999,Flat",)" +
-                               index + "}}"))
-                .find("nlist"),
+  EXPECT_NE(loadError(withJson(std::string(100, '[') + std::string(100, ']'))).find("nested"),
             std::string::npos);
-  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"HNSW32",)" + index + "}}"))
+  EXPECT_NE(
+      loadError(
+          withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"IVF999999999,Flat",)" +
+                   index + "}}"))
+          .find("nlist"),
+      std::string::npos);
+  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"HNSW32",)" +
+                               index + "}}"))
                 .find("index kind"),
             std::string::npos);
-  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"LSH",)" + index + "}}"))
+  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"LSH",)" +
+                               index + "}}"))
                 .find("cannot be saved"),
             std::string::npos);
-  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"Flat"}})")).find("missing"),
+  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"Flat"}})"))
+                .find("missing"),
             std::string::npos);
   // The untouched JSON loads (the helper itself is sound).
   std::vector<std::uint8_t> b = smallImage("Flat");

@@ -26,7 +26,8 @@ std::vector<float> randomRows(std::size_t n, std::size_t d, unsigned seed) {
 }
 
 /// Brute force: every distance in double, full sort by (distance, id).
-std::vector<std::int64_t> bruteForceIds(const std::vector<float>& db, std::size_t d, const float* q, std::size_t k) {
+std::vector<std::int64_t> bruteForceIds(const std::vector<float>& db, std::size_t d, const float* q,
+                                        std::size_t k) {
   const std::size_t n = db.size() / d;
   std::vector<std::pair<double, std::int64_t>> all;
   for (std::size_t i = 0; i < n; ++i) {
@@ -129,7 +130,8 @@ TEST(PlaceIndex, BadInputIsAnError) {
 }
 
 /// Fraction of queries whose approximate top-1 is the exact top-1 (or ties with it).
-double top1Agreement(const PlaceIndex& approx, const PlaceIndex& exact, const std::vector<float>& qs, std::size_t nq) {
+double top1Agreement(const PlaceIndex& approx, const PlaceIndex& exact, const std::vector<float>& qs,
+                     std::size_t nq) {
   const TopK a = approx.search(qs.data(), nq, 1);
   const TopK e = exact.search(qs.data(), nq, 1);
   std::size_t agree = 0;
