@@ -106,11 +106,13 @@ struct Options {
   std::vector<int> ef_search{64};
   std::vector<int> nprobe{32};
   std::size_t queries = 1000, batch = 100, k = 20, train = 100000, faiss_single = 100;
+  int latent_dim = 0;
 };
 
 void benchSize(const Options& o, std::size_t n) {
   lcpr::SyntheticDescriptorSettings s;
   s.num_centres = std::max<std::size_t>(1, n / 10);
+  s.latent_dim = o.latent_dim;
   const lcpr::SyntheticDescriptors gen(s);
   const std::vector<float> db = gen.draw(n, 0);
   const std::vector<float> qs = gen.draw(o.queries, 1);
@@ -193,6 +195,7 @@ int main(int argc, char** argv) {
   app.add_option("--batch", o.batch, "batch size of the batched timing");
   app.add_option("-k", o.k, "neighbours per query");
   app.add_option("--train", o.train, "training descriptors for IVF/PQ (the first ones)");
+  app.add_option("--latent-dim", o.latent_dim, "place centres in a random subspace of this size (0: whole sphere)");
   CLI11_PARSE(app, argc, argv);
   o.sizes = parseList<std::size_t>(sizes);
   o.indexes = parseList<std::string>(indexes);

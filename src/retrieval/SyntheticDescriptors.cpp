@@ -24,7 +24,22 @@ SyntheticDescriptors::SyntheticDescriptors(SyntheticDescriptorSettings settings)
   centres_.resize(settings_.num_centres * d);
   std::mt19937_64 rng(settings_.seed);
   std::normal_distribution<float> normal;
-  for (float& v : centres_) v = normal(rng);
+  if (settings_.latent_dim > 0) {
+    // centre = P z, P a random dim x m matrix, z ~ N(0, I_m).
+    const std::size_t m = static_cast<std::size_t>(settings_.latent_dim);
+    std::vector<float> basis(d * m), z(m);
+    for (float& v : basis) v = normal(rng);
+    for (std::size_t i = 0; i < settings_.num_centres; ++i) {
+      for (float& v : z) v = normal(rng);
+      for (std::size_t j = 0; j < d; ++j) {
+        float s = 0;
+        for (std::size_t l = 0; l < m; ++l) s += basis[j * m + l] * z[l];
+        centres_[i * d + j] = s;
+      }
+    }
+  } else {
+    for (float& v : centres_) v = normal(rng);
+  }
   for (std::size_t i = 0; i < settings_.num_centres; ++i) normalise(centres_.data() + i * d, d);
 }
 

@@ -13,6 +13,11 @@ struct SyntheticDescriptorSettings {
   int dim = 256;                   ///< descriptor size
   double spread = 0.6;             ///< noise norm relative to the centre before re-normalising; 0.6
                                    ///< puts revisits at squared L2 ~0.5, other places at ~2
+  /// 0: centres uniform on the whole sphere (every place equally far from every other, the hard
+  /// case for graph and inverted-file indexes in 256-D). m > 0: centres drawn in a random
+  /// m-dimensional subspace, so places have near and far neighbours, as real global descriptors do
+  /// (their intrinsic dimension is far below 256).
+  int latent_dim = 0;
   std::uint64_t seed = 1;          ///< for the centres
 };
 
