@@ -174,15 +174,13 @@ TopK PlaceIndex::search(const float* queries, std::size_t n, std::size_t k) cons
     return out;
   }
   faissCall("search in index '" + settings_.factory + "'", [&] {
-    if (family_ != Family::Flat) {
-      index_->search(static_cast<faiss::Index::idx_t>(n), queries, static_cast<faiss::Index::idx_t>(k),
-                     out.distances.data(), out.ids.data());
-      return;
-    }
-    // FAISS's BLAS path opens a parallel region per 1024-entry block of the database; each of
-    // their barriers costs milliseconds on a loaded machine (measured: 4 ms a query instead of
-    // 0.05). One region here, FAISS running single-threaded inside it on a share of the queries.
-    const std::size_t min_chunk = std::max<std::size_t>(settings_.exact_blas_min_batch, 1);
+    // One parallel region here, FAISS running single-threaded inside it on a share of the queries.
+    // FAISS opens its own regions instead: for exact search one per 1024-entry block of the
+    // database, for HNSW one per call even for a single query (a second thread woken to do
+    // nothing); on a loaded machine each of their barriers cost milliseconds (measured: 4 ms a
+    // query of a batch instead of 0.05).
+    const std::size_t min_chunk =
+        family_ == Family::Flat ? std::max<std::size_t>(settings_.exact_blas_min_batch, 1) : 1;
     const int threads = static_cast<int>(
         std::max<std::size_t>(1, std::min<std::size_t>(omp_get_max_threads(), n / min_chunk)));
     std::exception_ptr error;
@@ -192,9 +190,11 @@ TopK PlaceIndex::search(const float* queries, std::size_t n, std::size_t k) cons
       const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
       const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
       try {
-        index_->search(static_cast<faiss::Index::idx_t>(end - begin), queries + begin * d,
-                       static_cast<faiss::Index::idx_t>(k), out.distances.data() + begin * k,
-                       out.ids.data() + begin * k);
+        if (end > begin) {
+          index_->search(static_cast<faiss::Index::idx_t>(end - begin), queries + begin * d,
+                         static_cast<faiss::Index::idx_t>(k), out.distances.data() + begin * k,
+                         out.ids.data() + begin * k);
+        }
       } catch (...) {
 #pragma omp critical
         error = std::current_exception();
