@@ -107,6 +107,7 @@ struct Options {
   std::vector<int> nprobe{32};
   std::size_t queries = 1000, batch = 100, k = 20, train = 100000, faiss_single = 100;
   int latent_dim = 0;
+  std::size_t exact_blas_min_batch = lcpr::PlaceIndexSettings{}.exact_blas_min_batch;
 };
 
 void benchSize(const Options& o, std::size_t n) {
@@ -119,7 +120,9 @@ void benchSize(const Options& o, std::size_t n) {
   const std::size_t d = 256;
 
   auto t0 = Clock::now();
-  PlaceIndex exact(256);
+  lcpr::PlaceIndexSettings exact_settings;
+  exact_settings.exact_blas_min_batch = o.exact_blas_min_batch;
+  PlaceIndex exact(256, exact_settings);
   exact.add(db.data(), n);
   const double exact_build = seconds(t0, Clock::now());
   const TopK truth = exact.search(qs.data(), o.queries, o.k);
@@ -195,6 +198,7 @@ int main(int argc, char** argv) {
   app.add_option("--batch", o.batch, "batch size of the batched timing");
   app.add_option("-k", o.k, "neighbours per query");
   app.add_option("--train", o.train, "training descriptors for IVF/PQ (the first ones)");
+  app.add_option("--exact-blas-min-batch", o.exact_blas_min_batch, "exact batches from this size use FAISS's BLAS path");
   app.add_option("--latent-dim", o.latent_dim, "place centres in a random subspace of this size (0: whole sphere)");
   CLI11_PARSE(app, argc, argv);
   o.sizes = parseList<std::size_t>(sizes);
