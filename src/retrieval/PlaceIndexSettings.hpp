@@ -15,9 +15,11 @@ struct PlaceIndexSettings {
   std::string factory = "Flat";
   /// HNSW: neighbours explored while inserting (FAISS's default).
   int hnsw_ef_construction = 40;
-  /// HNSW: candidate list size at search time. FAISS's default 16 gave 98.6 % top-1 agreement
-  /// with exact search on 20k clustered descriptors, 32 gave 99.9 %, 64 100 % (tests/retrieval,
-  /// BENCHMARKS.md): 64 leaves a margin for larger databases.
+  /// HNSW: candidate list size at search time. On 20k clustered descriptors (2k places, the
+  /// test) FAISS's default 16 gave 98.6 % top-1 agreement with exact search, 32 gave 99.9 %, 64
+  /// 100 %; on 1M with places in a 16-D subspace 16 gave 99.6 %, 32 and 64 100 % (BENCHMARKS.md).
+  /// Places spread uniformly over the whole 256-D sphere are far harder (1M: 70 % at 64, 89 % at
+  /// 256): raise it, or efConstruction, for such data.
   int hnsw_ef_search = 64;
   /// IVF: inverted lists scanned per query.
   int ivf_nprobe = 32;
