@@ -13,5 +13,7 @@ void addProjectCommand(CLI::App& app);
 void addImagesCommand(CLI::App& app);
 void addSynthCommand(CLI::App& app);
 void addCheckpointInfoCommand(CLI::App& app);
+void addIndexCommand(CLI::App& app);
+void addQueryCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

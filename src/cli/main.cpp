@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   lcpr::cli::addImagesCommand(app);
   lcpr::cli::addSynthCommand(app);
   lcpr::cli::addCheckpointInfoCommand(app);
+  lcpr::cli::addIndexCommand(app);
+  lcpr::cli::addQueryCommand(app);
 
   try {
     app.parse(argc, argv);
