@@ -8,6 +8,15 @@ target_compile_definitions(lcpr_testsupport PRIVATE
   LCPR_DEFAULT_SHARED_DIR="${LCPR_SHARED_DIR}" LCPR_DEFAULT_BINARY_DIR="${CMAKE_BINARY_DIR}"
   LCPR_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# Torch test support: the parity fixtures (weights from init_plan.tsv, cases.json inputs). Link it
+# (add it to DEPS below) from every test executable that compares the network with the reference.
+add_library(lcpr_testsupport_model STATIC support/ParityFixtures.cpp)
+target_compile_options(lcpr_testsupport_model PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(lcpr_testsupport_model PUBLIC lcpr_testsupport lcpr_model nlohmann_json::nlohmann_json)
+if(LCPR_USE_PCH)
+  target_precompile_headers(lcpr_testsupport_model PRIVATE <torch/torch.h>)
+endif()
+
 # One test executable per layer: every tests/<layer>/*.cpp becomes part of test_<layer>.
 # TORCH layers get the precompiled torch header.
 function(lcpr_layer_tests layer)
@@ -27,7 +36,7 @@ endfunction()
 
 lcpr_layer_tests(core DEPS lcpr_core)
 lcpr_layer_tests(data DEPS lcpr_data)
-lcpr_layer_tests(model DEPS lcpr_model TORCH)
+lcpr_layer_tests(model DEPS lcpr_model lcpr_testsupport_model TORCH)
 lcpr_layer_tests(checkpoint DEPS lcpr_checkpoint TORCH)
 lcpr_layer_tests(retrieval DEPS lcpr_retrieval)
 lcpr_layer_tests(synth DEPS lcpr_synth lcpr_data)

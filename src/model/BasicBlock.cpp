@@ -1,0 +1,53 @@
+#include "model/BasicBlock.hpp"
+
+#include "model/WidthPadding.hpp"
+
+namespace lcpr {
+
+namespace {
+
+torch::nn::Conv2d makeConv3x3(int64_t in, int64_t out, int64_t stride, bool circular_width) {
+  // With circular padding the width is padded by padWidthCircular before the convolution.
+  const int64_t pad_w = circular_width ? 0 : 1;
+  return torch::nn::Conv2d(
+      torch::nn::Conv2dOptions(in, out, 3).stride(stride).padding({1, pad_w}).bias(false));
+}
+
+}  // namespace
+
+BasicBlockImpl::BasicBlockImpl(int64_t in_channels, int64_t out_channels, int64_t stride,
+                               bool circular_width)
+    : circular_width_(circular_width) {
+  conv1 = register_module("conv1", makeConv3x3(in_channels, out_channels, stride, circular_width));
+  bn1 = register_module("bn1", torch::nn::BatchNorm2d(out_channels));
+  conv2 = register_module("conv2", makeConv3x3(out_channels, out_channels, 1, circular_width));
+  bn2 = register_module("bn2", torch::nn::BatchNorm2d(out_channels));
+  if (stride != 1 || in_channels != out_channels) {
+    downsample = register_module(
+        "downsample",
+        torch::nn::Sequential(
+            torch::nn::Conv2d(torch::nn::Conv2dOptions(in_channels, out_channels, 1).stride(stride).bias(false)),
+            torch::nn::BatchNorm2d(out_channels)));
+  }
+}
+
+torch::Tensor BasicBlockImpl::conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const {
+  return conv->forward(circular_width_ ? padWidthCircular(x, 1) : x);
+}
+
+torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
+  // In place as torchvision (out += identity; ReLU(inplace=True)): BatchNorm's backward does not
+  // need its output, so this is safe with gradients on too.
+  torch::Tensor out = bn1->forward(conv3x3(conv1, x)).relu_();
+  out = bn2->forward(conv3x3(conv2, out));
+  out.add_(downsample ? downsample->forward(x) : x);
+  return out.relu_();
+}
+
+torch::nn::Sequential makeResNetLayer(int64_t in_channels, int64_t out_channels, int64_t stride,
+                                      bool circular_width) {
+  return torch::nn::Sequential(BasicBlock(in_channels, out_channels, stride, circular_width),
+                               BasicBlock(out_channels, out_channels, 1, circular_width));
+}
+
+}  // namespace lcpr

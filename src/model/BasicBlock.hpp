@@ -1,0 +1,33 @@
+#pragma once
+#include <torch/torch.h>
+
+namespace lcpr {
+
+/// torchvision's ResNet-18 BasicBlock: conv1 (3x3, stride) -> bn1 -> relu -> conv2 (3x3) -> bn2,
+/// plus the identity or downsample (1x1 conv with stride -> BN), then relu. State-dict names as
+/// torchvision's: conv1, bn1, conv2, bn2, downsample.0, downsample.1.
+///
+/// With circular_width the 3x3 convolutions pad the width axis circularly (the LiDAR panorama)
+/// and the height axis with zeros; the parameters are the same.
+struct BasicBlockImpl : torch::nn::Module {
+  BasicBlockImpl(int64_t in_channels, int64_t out_channels, int64_t stride, bool circular_width);
+
+  /// x: N x in_channels x H x W float32 -> N x out_channels x ceil(H / stride) x ceil(W / stride).
+  torch::Tensor forward(const torch::Tensor& x);
+
+  torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
+  torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};
+  torch::nn::Sequential downsample{nullptr};  ///< empty (nullptr) when the identity fits
+
+private:
+  torch::Tensor conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const;
+  bool circular_width_ = false;
+};
+TORCH_MODULE(BasicBlock);
+
+/// A ResNet-18 stage as torchvision builds it: a Sequential of two BasicBlocks named "0" and "1",
+/// the first with the stride (and a downsample when the stride or the channel count changes).
+torch::nn::Sequential makeResNetLayer(int64_t in_channels, int64_t out_channels, int64_t stride,
+                                      bool circular_width);
+
+}  // namespace lcpr

@@ -1,0 +1,31 @@
+#include "model/FusionBlock.hpp"
+
+#include "model/InPlace.hpp"
+#include "model/Panorama.hpp"
+
+namespace lcpr {
+
+FusionBlockImpl::FusionBlockImpl(int64_t channels, int64_t num_cameras, int64_t num_heads, bool circular_width)
+    : num_cameras_(num_cameras) {
+  v_conv_i = register_module("v_conv_i", VertConv(channels, channels / 2, channels, circular_width));
+  v_conv_l = register_module("v_conv_l", VertConv(channels, channels / 2, channels, circular_width));
+  atten = register_module("atten", MultiHeadAttention(channels, num_heads));
+}
+
+std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::Tensor& image,
+                                                                   const torch::Tensor& lidar) {
+  const int64_t image_width = num_cameras_ * image.size(3);
+  const int64_t lidar_width = lidar.size(3);
+  const torch::Tensor seq_i = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(image), num_cameras_));
+  const torch::Tensor seq_l = v_conv_l->forward(lidar);                    // B x C x Wl
+  torch::Tensor tokens = torch::cat({seq_i, seq_l}, 2).transpose(1, 2);  // B x (N Wi + Wl) x C
+  tokens = accumulate(atten->forward(tokens), tokens);                   // x + MHSA(x)
+  const torch::Tensor fused = tokens.transpose(1, 2);                    // B x C x (N Wi + Wl)
+  const torch::Tensor f_i = fused.narrow(2, 0, image_width);
+  const torch::Tensor f_l = fused.narrow(2, image_width, lidar_width);
+  torch::Tensor out_i = addPanoramaToCameras(image, f_i, num_cameras_);
+  torch::Tensor out_l = accumulate(lidar, f_l.unsqueeze(2));
+  return {out_i, out_l};
+}
+
+}  // namespace lcpr

@@ -1,0 +1,104 @@
+#include "model/InputBatch.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "core/Error.hpp"
+
+namespace lcpr {
+
+namespace {
+
+/// lut[c][v] = (v / 255 - mean[c]) / std[c] in float32, the exact operations of torchvision's
+/// ToTensor (float division by 255) followed by Normalize (sub_ mean, div_ std).
+struct NormalisationTable {
+  float value[3][256];
+  NormalisationTable() {
+    const float mean[3] = {0.485f, 0.456f, 0.406f};
+    const float stdev[3] = {0.229f, 0.224f, 0.225f};
+    for (int c = 0; c < 3; ++c)
+      for (int v = 0; v < 256; ++v) {
+        const float scaled = static_cast<float>(v) / 255.0f;
+        value[c][v] = (scaled - mean[c]) / stdev[c];
+      }
+  }
+};
+
+const NormalisationTable& normalisationTable() {
+  static const NormalisationTable table;
+  return table;
+}
+
+std::string sizeText(int64_t h, int64_t w) { return std::to_string(h) + "x" + std::to_string(w); }
+
+void checkIndex(int64_t index, int64_t batch) {
+  if (index < 0 || index >= batch)
+    throw Error::at("input batch", "frame index " + std::to_string(index) + " outside a batch of " +
+                                       std::to_string(batch));
+}
+
+}  // namespace
+
+InputBatch::InputBatch(int64_t batch, const InputResolution& r) {
+  if (batch < 1) throw Error::at("input batch", "batch size " + std::to_string(batch) + " must be at least 1");
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  images = torch::empty({batch, static_cast<int64_t>(kNumCameras), 3, r.image_height, r.image_width}, opts);
+  lidar = torch::empty({batch, 1, r.range_height, r.range_width}, opts);
+}
+
+void InputBatch::setCameras(int64_t index, const std::array<ImageU8, kNumCameras>& cameras) {
+  checkIndex(index, size());
+  const int64_t height = images.size(3), width = images.size(4);
+  const auto& lut = normalisationTable().value;
+  for (std::size_t cam = 0; cam < kNumCameras; ++cam) {
+    const ImageU8& img = cameras[cam];
+    const std::string name(kCameraChannels[cam]);
+    if (img.channels != 3)
+      throw Error::at(name + " image", std::to_string(img.channels) + " channels, expected RGB (3)");
+    if (img.height != height || img.width != width || img.size() != static_cast<std::size_t>(height * width * 3))
+      throw Error::at(name + " image", "size " + sizeText(img.height, img.width) + " (HxW), the network input is " +
+                                           sizeText(height, width) + "; resize it first");
+    // HWC u8 -> CHW float32.
+    float* out = images[index][static_cast<int64_t>(cam)].data_ptr<float>();
+    const std::size_t plane = static_cast<std::size_t>(height * width);
+    const std::uint8_t* in = img.data.data();
+    for (std::size_t p = 0; p < plane; ++p) {
+      out[p] = lut[0][in[3 * p]];
+      out[plane + p] = lut[1][in[3 * p + 1]];
+      out[2 * plane + p] = lut[2][in[3 * p + 2]];
+    }
+  }
+}
+
+void InputBatch::setRange(int64_t index, const RangeImage& range) {
+  checkIndex(index, size());
+  const int64_t height = lidar.size(2), width = lidar.size(3);
+  if (range.height != height || range.width != width ||
+      range.data.size() != static_cast<std::size_t>(height * width))
+    throw Error::at("range image", "size " + sizeText(range.height, range.width) + ", the network input is " +
+                                       sizeText(height, width));
+  float* out = lidar[index][0].data_ptr<float>();
+  for (std::size_t i = 0; i < range.data.size(); ++i) {
+    const float v = range.data[i];
+    if (!std::isfinite(v))
+      throw Error::at("range image", "non-finite value at row " + std::to_string(i / width) + ", column " +
+                                         std::to_string(i % width));
+    out[i] = v;
+  }
+}
+
+InputBatch InputBatch::fromFrame(const std::array<ImageU8, kNumCameras>& cameras, const RangeImage& range) {
+  InputResolution r;
+  r.image_height = cameras[0].height;
+  r.image_width = cameras[0].width;
+  r.range_height = range.height;
+  r.range_width = range.width;
+  if (r.image_height < 1 || r.image_width < 1 || r.range_height < 1 || r.range_width < 1)
+    throw Error::at("input frame", "empty camera image or range image");
+  InputBatch batch(1, r);
+  batch.setCameras(0, cameras);
+  batch.setRange(0, range);
+  return batch;
+}
+
+}  // namespace lcpr

@@ -1,0 +1,174 @@
+#include "model/LcprNet.hpp"
+
+#include <string>
+
+#include "core/CameraOrder.hpp"
+#include "core/Error.hpp"
+#include "model/BasicBlock.hpp"
+#include "model/Panorama.hpp"
+
+namespace lcpr {
+
+namespace {
+
+namespace nn = torch::nn;
+namespace F = torch::nn::functional;
+
+constexpr int64_t kCameras = static_cast<int64_t>(kNumCameras);
+constexpr int64_t kHeads = 4;
+constexpr int64_t kClusters = 32;
+constexpr int64_t kDescriptorSize = 256;
+
+std::string shapeText(const torch::Tensor& t) {
+  std::string s;
+  for (int64_t i = 0; i < t.dim(); ++i) s += (i ? "x" : "") + std::to_string(t.size(i));
+  return s.empty() ? "a scalar" : s;
+}
+
+void checkTensor(const torch::Tensor& t, const char* name, int64_t rank, const char* layout) {
+  if (!t.defined()) throw Error::at(std::string("network input ") + name, "missing (expected " + std::string(layout) + ")");
+  if (t.dim() != rank || t.numel() == 0)
+    throw Error::at(std::string("network input ") + name,
+                    "shape " + shapeText(t) + ", expected " + layout);
+  if (t.scalar_type() != torch::kFloat32)
+    throw Error::at(std::string("network input ") + name,
+                    std::string("dtype ") + c10::toString(t.scalar_type()) + ", expected float32");
+}
+
+}  // namespace
+
+LcprNetImpl::LcprNetImpl(const ModelConfig& config) : config_(config) {
+  const bool image = config.variant != Variant::LcprL;
+  const bool lidar = config.variant != Variant::LcprI;
+  const bool full = config.variant == Variant::Lcpr;
+  const bool circ = config.circular_padding;
+  // Registration order = the reference's state-dict order.
+  if (image) {
+    conv1_i = register_module("conv1_i", nn::Conv2d(nn::Conv2dOptions(3, 64, 7).stride(2).padding(3).bias(false)));
+    bn1_i = register_module("bn1_i", nn::BatchNorm2d(64));
+  }
+  if (lidar) conv_l = register_module("conv_l", nn::Conv2d(nn::Conv2dOptions(1, 64, 1).bias(true)));
+  // The image branch pads each camera on its own (zeros at the camera borders even with circular
+  // padding: a rotation by whole camera slots only permutes the cameras).
+  if (image) layer1_i = register_module("layer1_i", makeResNetLayer(64, 64, 1, false));
+  if (image) layer2_i = register_module("layer2_i", makeResNetLayer(64, 128, 2, false));
+  if (lidar) layer2_l = register_module("layer2_l", makeResNetLayer(64, 128, 2, circ));
+  if (image) layer3_i = register_module("layer3_i", makeResNetLayer(128, 256, 2, false));
+  if (lidar) layer3_l = register_module("layer3_l", makeResNetLayer(128, 256, 2, circ));
+  if (image) layer4_i = register_module("layer4_i", makeResNetLayer(256, 512, 2, false));
+  if (lidar) layer4_l = register_module("layer4_l", makeResNetLayer(256, 512, 2, circ));
+  if (full) {
+    fusion1 = register_module("fusion1", FusionBlock(64, kCameras, kHeads, circ));
+    fusion2 = register_module("fusion2", FusionBlock(128, kCameras, kHeads, circ));
+    fusion3 = register_module("fusion3", FusionBlock(256, kCameras, kHeads, circ));
+    fusion4 = register_module("fusion4", FusionBlock(512, kCameras, kHeads, circ));
+  }
+  if (image) v_conv_i = register_module("v_conv_i", VertConv(512, 256, 256, circ));
+  if (lidar) v_conv_l = register_module("v_conv_l", VertConv(512, 256, 256, circ));
+  // Full model: two 128-D sub-descriptors; ablations: one NetVLAD widened to 256 (paper IV-C).
+  const int64_t vlad_out = full ? kDescriptorSize / 2 : kDescriptorSize;
+  if (image) netvlad_i = register_module("netvlad_i", NetVLADLoupe(256, kClusters, vlad_out));
+  if (lidar) netvlad_l = register_module("netvlad_l", NetVLADLoupe(256, kClusters, vlad_out));
+  eca = register_module("eca", EcaLayer(3));
+  initialiseLikeReference();
+}
+
+void LcprNetImpl::initialiseLikeReference() {
+  // torchvision's resnet18() initialisation for the ResNet parts: Kaiming normal (fan_out, ReLU)
+  // for their convolutions; BatchNorm weight 1, bias 0 is LibTorch's default already. Everything
+  // else keeps PyTorch's default initialisation (also LibTorch's) or the reference's own.
+  torch::NoGradGuard no_grad;
+  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false)) {
+    const std::string& name = item.key();
+    const bool resnet = name == "conv1_i" || name.rfind("layer", 0) == 0;
+    if (!resnet) continue;
+    if (auto* conv = item.value()->as<nn::Conv2d>())
+      nn::init::kaiming_normal_(conv->weight, 0.0, torch::kFanOut, torch::kReLU);
+  }
+}
+
+int64_t LcprNetImpl::checkInputs(const torch::Tensor& images, const torch::Tensor& lidar) const {
+  const Variant variant = config_.variant;
+  InputResolution res;
+  int64_t batch = 0;
+  if (variant != Variant::LcprL) {
+    checkTensor(images, "images", 5, "B x 6 x 3 x H x W");
+    if (images.size(1) != kCameras || images.size(2) != 3)
+      throw Error::at("network input images", "shape " + shapeText(images) + ", expected B x 6 x 3 x H x W");
+    batch = images.size(0);
+    res.image_height = images.size(3);
+    res.image_width = images.size(4);
+  }
+  if (variant != Variant::LcprI) {
+    checkTensor(lidar, "lidar", 4, "B x 1 x h x w");
+    if (lidar.size(1) != 1)
+      throw Error::at("network input lidar", "shape " + shapeText(lidar) + ", expected B x 1 x h x w");
+    if (batch != 0 && lidar.size(0) != batch)
+      throw Error::at("network inputs", "batch sizes differ: images " + std::to_string(batch) + ", lidar " +
+                                            std::to_string(lidar.size(0)));
+    batch = lidar.size(0);
+    res.range_height = lidar.size(2);
+    res.range_width = lidar.size(3);
+  }
+  res.validate(variant);
+  if (is_training() && batch < 2)
+    throw Error::at("network inputs", "train mode needs a batch of at least 2 (BatchNorm over the descriptors)");
+  return batch;
+}
+
+torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
+  // Cameras folded into the batch: B x 6 x 3 x H x W -> 6B x 3 x H x W.
+  const torch::Tensor x = images.reshape({-1, images.size(2), images.size(3), images.size(4)});
+  torch::Tensor y = bn1_i->forward(conv1_i->forward(x)).relu_();
+  y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));
+  return layer1_i->forward(y);
+}
+
+torch::Tensor LcprNetImpl::imageHead(const torch::Tensor& features) {
+  const torch::Tensor seq = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(features), kCameras));
+  return netvlad_i->forward(seq);
+}
+
+torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch::Tensor& lidar) {
+  torch::Tensor x_i = imageStem(images);
+  torch::Tensor x_l = conv_l->forward(lidar);
+  std::tie(x_i, x_l) = fusion1->forward(x_i, x_l);
+  std::tie(x_i, x_l) = fusion2->forward(layer2_i->forward(x_i), layer2_l->forward(x_l));
+  std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
+  std::tie(x_i, x_l) = fusion4->forward(layer4_i->forward(x_i), layer4_l->forward(x_l));
+  const torch::Tensor d_i = imageHead(x_i);                           // B x 128
+  const torch::Tensor d_l = netvlad_l->forward(v_conv_l->forward(x_l));  // B x 128
+  return torch::cat({d_i, d_l}, 1);
+}
+
+torch::Tensor LcprNetImpl::forwardImageOnly(const torch::Tensor& images) {
+  torch::Tensor x = imageStem(images);
+  x = layer4_i->forward(layer3_i->forward(layer2_i->forward(x)));
+  return imageHead(x);
+}
+
+torch::Tensor LcprNetImpl::forwardLidarOnly(const torch::Tensor& lidar) {
+  torch::Tensor x = conv_l->forward(lidar);
+  x = layer4_l->forward(layer3_l->forward(layer2_l->forward(x)));
+  return netvlad_l->forward(v_conv_l->forward(x));
+}
+
+torch::Tensor LcprNetImpl::forward(const torch::Tensor& images, const torch::Tensor& lidar) {
+  checkInputs(images, lidar);
+  torch::Tensor d;
+  switch (config_.variant) {
+    case Variant::Lcpr:
+      d = forwardFull(images, lidar);
+      break;
+    case Variant::LcprI:
+      d = forwardImageOnly(images);
+      break;
+    case Variant::LcprL:
+      d = forwardLidarOnly(lidar);
+      break;
+  }
+  d = eca->forward(d);
+  return F::normalize(d, F::NormalizeFuncOptions().p(2).dim(-1));
+}
+
+}  // namespace lcpr

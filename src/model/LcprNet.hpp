@@ -1,0 +1,65 @@
+#pragma once
+#include <torch/torch.h>
+
+#include "model/EcaLayer.hpp"
+#include "model/FusionBlock.hpp"
+#include "model/InputResolution.hpp"
+#include "model/ModelConfig.hpp"
+#include "model/NetVLADLoupe.hpp"
+#include "model/VertConv.hpp"
+
+namespace lcpr {
+
+/// The LCPR network (LCPR_SPEC.md "Network"): six cameras and a LiDAR range image -> one 256-D,
+/// L2-normalised descriptor. Module names equal the reference's state-dict keys
+/// (../shared/parity/state_dict_keys.tsv: 573 entries, 31,139,651 parameters for Variant::Lcpr).
+///
+/// The ablations keep the names of the branch they use and drop the rest:
+///   lcpr-i: conv1_i, bn1_i, layer1_i..layer4_i, v_conv_i, netvlad_i (output 256), eca
+///   lcpr-l: conv_l, layer2_l..layer4_l, v_conv_l, netvlad_l (output 256), eca
+/// (netvlad_*.hidden1_weights 8192 x 256, context_gating 256 x 256, bn2 256.)
+///
+/// Eval and train modes behave as PyTorch's: in train mode every BatchNorm normalises with the
+/// batch statistics and updates its running statistics (momentum 0.1, num_batches_tracked).
+struct LcprNetImpl : torch::nn::Module {
+  explicit LcprNetImpl(const ModelConfig& config = {});
+
+  /// images: B x 6 x 3 x H x W float32, ImageNet-normalised, cameras in kCameraChannels order
+  ///         (ignored, and may be undefined, for lcpr-l);
+  /// lidar:  B x 1 x h x w float32 range image in metres, -1 where empty (ignored, and may be
+  ///         undefined, for lcpr-i).
+  /// The sizes must satisfy InputResolution::validate. Returns B x 256 float32, each row of unit
+  /// L2 norm. Wrong ranks, sizes, dtypes or batch sizes throw lcpr::Error.
+  torch::Tensor forward(const torch::Tensor& images, const torch::Tensor& lidar);
+
+  const ModelConfig& config() const { return config_; }
+
+  // Image branch.
+  torch::nn::Conv2d conv1_i{nullptr};
+  torch::nn::BatchNorm2d bn1_i{nullptr};
+  torch::nn::Sequential layer1_i{nullptr}, layer2_i{nullptr}, layer3_i{nullptr}, layer4_i{nullptr};
+  // LiDAR branch.
+  torch::nn::Conv2d conv_l{nullptr};
+  torch::nn::Sequential layer2_l{nullptr}, layer3_l{nullptr}, layer4_l{nullptr};
+  // Fusion (full model only).
+  FusionBlock fusion1{nullptr}, fusion2{nullptr}, fusion3{nullptr}, fusion4{nullptr};
+  // Head.
+  VertConv v_conv_i{nullptr}, v_conv_l{nullptr};
+  NetVLADLoupe netvlad_i{nullptr}, netvlad_l{nullptr};
+  EcaLayer eca{nullptr};
+
+private:
+  /// Checks ranks, sizes, dtypes, batch sizes; returns the batch size.
+  int64_t checkInputs(const torch::Tensor& images, const torch::Tensor& lidar) const;
+  torch::Tensor imageStem(const torch::Tensor& images);
+  torch::Tensor imageHead(const torch::Tensor& features);
+  torch::Tensor forwardFull(const torch::Tensor& images, const torch::Tensor& lidar);
+  torch::Tensor forwardImageOnly(const torch::Tensor& images);
+  torch::Tensor forwardLidarOnly(const torch::Tensor& lidar);
+  void initialiseLikeReference();
+
+  ModelConfig config_;
+};
+TORCH_MODULE(LcprNet);
+
+}  // namespace lcpr

@@ -1,0 +1,24 @@
+#pragma once
+#include <torch/torch.h>
+
+namespace lcpr {
+
+/// The reference's self-attention (not torch::nn::MultiheadAttention, whose weights are packed
+/// and named differently): separate Linear layers with bias w_q, w_k, w_v, w_concat;
+/// softmax(Q K^T / sqrt(d_head)) V per head; no mask, no dropout.
+struct MultiHeadAttentionImpl : torch::nn::Module {
+  MultiHeadAttentionImpl(int64_t d_model, int64_t num_heads);
+
+  /// Self-attention. x: B x L x d_model float32 -> B x L x d_model.
+  torch::Tensor forward(const torch::Tensor& x);
+
+  torch::nn::Linear w_q{nullptr}, w_k{nullptr}, w_v{nullptr}, w_concat{nullptr};
+
+private:
+  /// B x L x d_model -> B x heads x L x d_head.
+  torch::Tensor splitHeads(const torch::Tensor& t) const;
+  int64_t num_heads_ = 4;
+};
+TORCH_MODULE(MultiHeadAttention);
+
+}  // namespace lcpr

@@ -1,0 +1,28 @@
+#pragma once
+#include <torch/torch.h>
+
+#include "model/GatingContext.hpp"
+
+namespace lcpr {
+
+/// NetVLAD with context gating as the reference's NetVLADLoupe (LCPR_SPEC.md "Head"), with batch
+/// norm on the cluster activations and gating on. The sample count is taken from the input (the
+/// sequence length) rather than fixed at construction.
+/// State-dict names: cluster_weights (F x K), cluster_weights2 (1 x F x K), hidden1_weights
+/// (K F x D), bn1 (K), bn2 (D, present in the reference but unused by its forward), context_gating.
+struct NetVLADLoupeImpl : torch::nn::Module {
+  NetVLADLoupeImpl(int64_t feature_size, int64_t cluster_size, int64_t output_dim);
+
+  /// x: B x feature_size x S (S samples, the 1-D sequence of a VertConv) -> B x output_dim.
+  torch::Tensor forward(const torch::Tensor& x);
+
+  torch::Tensor cluster_weights, cluster_weights2, hidden1_weights;
+  torch::nn::BatchNorm1d bn1{nullptr}, bn2{nullptr};
+  GatingContext context_gating{nullptr};
+
+private:
+  int64_t feature_size_, cluster_size_;
+};
+TORCH_MODULE(NetVLADLoupe);
+
+}  // namespace lcpr

@@ -1,0 +1,57 @@
+// The network against the reference implementation's own outputs (../shared/parity).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "model/InputBatch.hpp"
+#include "model/LcprNet.hpp"
+#include "support/ParityFixtures.hpp"
+
+namespace lcpr {
+namespace {
+
+float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) { return (a - b).abs().max().item<float>(); }
+
+TEST(Parity, EveryRandomInputCaseWithin1e5) {
+  const auto cases = test::loadParityCases();
+  ASSERT_GE(cases.size(), 2u);
+  for (const auto& c : cases) {
+    LcprNet net;
+    test::makeParityWeights(*net, c.weight_seed);
+    net->eval();
+    const auto in = test::makeParityInputs(c);
+    torch::InferenceMode guard;
+    const torch::Tensor d = net->forward(in.images, in.lidar);
+    ASSERT_EQ(d.sizes(), c.descriptor.sizes()) << c.name;
+    const float diff = maxAbsDiff(d, c.descriptor);
+    std::printf("[parity] case %s: max abs difference %.3g\n", c.name.c_str(), diff);
+    EXPECT_LT(diff, 1e-5f) << c.name;
+  }
+}
+
+TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {
+  // The reference's own resized images and range image of the real keyframe, through our input
+  // helpers (normalisation) and the network: the reference descriptor of real_sample.json.
+  const auto s = test::loadParitySample();
+  std::array<ImageU8, kNumCameras> cams;
+  const std::size_t bytes = 256u * 704 * 3;
+  for (std::size_t i = 0; i < kNumCameras; ++i) {
+    cams[i] = ImageU8(256, 704, 3);
+    std::memcpy(cams[i].data.data(), s.images.data() + i * bytes, bytes);
+  }
+  RangeImage range(32, 1056);
+  range.data = s.range;
+  const InputBatch batch = InputBatch::fromFrame(cams, range);
+
+  LcprNet net;
+  test::makeParityWeights(*net, s.weight_seed);
+  net->eval();
+  torch::InferenceMode guard;
+  const torch::Tensor d = net->forward(batch.images, batch.lidar);
+  const float diff = maxAbsDiff(d, s.descriptor);
+  std::printf("[parity] real keyframe (preprocessed fixture inputs): max abs difference %.3g\n", diff);
+  EXPECT_LT(diff, 1e-5f);
+}
+
+}  // namespace
+}  // namespace lcpr
