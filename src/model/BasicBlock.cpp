@@ -23,19 +23,35 @@ BasicBlockImpl::BasicBlockImpl(int64_t in_channels, int64_t out_channels, int64_
   conv2 = register_module("conv2", makeConv3x3(out_channels, out_channels, 1, circular_width));
   bn2 = register_module("bn2", torch::nn::BatchNorm2d(out_channels));
   if (stride != 1 || in_channels != out_channels) {
-    downsample = register_module(
-        "downsample",
-        torch::nn::Sequential(
-            torch::nn::Conv2d(torch::nn::Conv2dOptions(in_channels, out_channels, 1).stride(stride).bias(false)),
-            torch::nn::BatchNorm2d(out_channels)));
+    down_conv_ = torch::nn::Conv2d(torch::nn::Conv2dOptions(in_channels, out_channels, 1).stride(stride).bias(false));
+    down_bn_ = torch::nn::BatchNorm2d(out_channels);
+    downsample = register_module("downsample", torch::nn::Sequential(down_conv_, down_bn_));
   }
 }
 
+torch::Tensor BasicBlockImpl::padded(const torch::Tensor& x) const {
+  return circular_width_ ? padWidthCircular(x, 1) : x;
+}
+
 torch::Tensor BasicBlockImpl::conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const {
-  return conv->forward(circular_width_ ? padWidthCircular(x, 1) : x);
+  return conv->forward(padded(x));
+}
+
+void BasicBlockImpl::foldBatchNorm(bool on) {
+  folded1_ = on ? FoldedConv::fold(conv1, bn1) : FoldedConv{};
+  folded2_ = on ? FoldedConv::fold(conv2, bn2) : FoldedConv{};
+  folded_down_ = FoldedConv{};
+  if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_);
+}
+
+torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) const {
+  torch::Tensor out = folded1_.forward(padded(x)).relu_();
+  out = folded2_.forward(padded(out));
+  return torch::_add_relu_(out, folded_down_.defined() ? folded_down_.forward(x) : x);  // one pass
 }
 
 torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
+  if (folded1_.defined() && !is_training() && !torch::GradMode::is_enabled()) return forwardFolded(x);
   // In place as torchvision (out += identity; ReLU(inplace=True)): BatchNorm's backward does not
   // need its output, so this is safe with gradients on too.
   torch::Tensor out = bn1->forward(conv3x3(conv1, x)).relu_();

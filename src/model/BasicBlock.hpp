@@ -1,6 +1,8 @@
 #pragma once
 #include <torch/torch.h>
 
+#include "model/FoldedConv.hpp"
+
 namespace lcpr {
 
 /// torchvision's ResNet-18 BasicBlock: conv1 (3x3, stride) -> bn1 -> relu -> conv2 (3x3) -> bn2,
@@ -15,13 +17,23 @@ struct BasicBlockImpl : torch::nn::Module {
   /// x: N x in_channels x H x W float32 -> N x out_channels x ceil(H / stride) x ceil(W / stride).
   torch::Tensor forward(const torch::Tensor& x);
 
+  /// Folds bn1, bn2 and the downsample's BN into their convolutions for inference (eval mode
+  /// only; the unfolded modules stay as they are and are used in train mode). Recompute after
+  /// changing weights; `false` drops the folded copies.
+  void foldBatchNorm(bool on);
+
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
   torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};
   torch::nn::Sequential downsample{nullptr};  ///< empty (nullptr) when the identity fits
 
 private:
   torch::Tensor conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const;
+  torch::Tensor padded(const torch::Tensor& x) const;
+  torch::Tensor forwardFolded(const torch::Tensor& x) const;
   bool circular_width_ = false;
+  torch::nn::Conv2d down_conv_{nullptr};    ///< downsample[0]
+  torch::nn::BatchNorm2d down_bn_{nullptr};  ///< downsample[1]
+  FoldedConv folded1_, folded2_, folded_down_;
 };
 TORCH_MODULE(BasicBlock);
 

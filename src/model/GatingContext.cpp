@@ -10,7 +10,13 @@ GatingContextImpl::GatingContextImpl(int64_t dim) {
   bn1 = register_module("bn1", torch::nn::BatchNorm1d(dim));
 }
 
+void GatingContextImpl::foldBatchNorm(bool on) {
+  folded_ = on ? FoldedMatmul::fold(gating_weights, bn1) : FoldedMatmul{};
+}
+
 torch::Tensor GatingContextImpl::forward(const torch::Tensor& x) {
+  if (folded_.defined() && !is_training() && !torch::GradMode::is_enabled())
+    return x * folded_.forward(x).sigmoid_();
   const torch::Tensor gates = bn1->forward(torch::matmul(x, gating_weights)).sigmoid_();
   return x * gates;
 }

@@ -116,10 +116,26 @@ int64_t LcprNetImpl::checkInputs(const torch::Tensor& images, const torch::Tenso
   return batch;
 }
 
+void LcprNetImpl::foldBatchNorm(bool on) {
+  for (const auto& m : modules(/*include_self=*/false)) {
+    if (auto* block = m->as<BasicBlock>()) block->foldBatchNorm(on);
+    if (auto* vconv = m->as<VertConv>()) vconv->foldBatchNorm(on);
+    if (auto* vlad = m->as<NetVLADLoupe>()) vlad->foldBatchNorm(on);
+  }
+  folded_stem_ = on && conv1_i ? FoldedConv::fold(conv1_i, bn1_i) : FoldedConv{};
+  folded_ = on;
+}
+
+void LcprNetImpl::train(bool on) {
+  if (on && folded_) foldBatchNorm(false);
+  torch::nn::Module::train(on);
+}
+
 torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
   // Cameras folded into the batch: B x 6 x 3 x H x W -> 6B x 3 x H x W.
   const torch::Tensor x = images.reshape({-1, images.size(2), images.size(3), images.size(4)});
-  torch::Tensor y = bn1_i->forward(conv1_i->forward(x)).relu_();
+  const bool folded = folded_stem_.defined() && !is_training() && !torch::GradMode::is_enabled();
+  torch::Tensor y = (folded ? folded_stem_.forward(x) : bn1_i->forward(conv1_i->forward(x))).relu_();
   y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));
   return layer1_i->forward(y);
 }

@@ -34,6 +34,17 @@ struct LcprNetImpl : torch::nn::Module {
 
   const ModelConfig& config() const { return config_; }
 
+  /// Inference speed-up (issue 7): folds every BatchNorm into the convolution or matrix product
+  /// before it, from the current weights and running statistics. Used only in eval mode without
+  /// gradients; within 1e-4 of the unfolded network (the parity tests check it). Call it again
+  /// after changing weights; train() drops the folded copies, and `false` does too. The state
+  /// dict is unchanged.
+  void foldBatchNorm(bool on = true);
+  bool batchNormFolded() const { return folded_; }
+
+  /// Module::train, dropping folded BatchNorms when switching to train mode.
+  void train(bool on = true) override;
+
   // Image branch.
   torch::nn::Conv2d conv1_i{nullptr};
   torch::nn::BatchNorm2d bn1_i{nullptr};
@@ -59,6 +70,8 @@ private:
   void initialiseLikeReference();
 
   ModelConfig config_;
+  bool folded_ = false;
+  FoldedConv folded_stem_;  ///< conv1_i with bn1_i
 };
 TORCH_MODULE(LcprNet);
 

@@ -26,12 +26,22 @@ NetVLADLoupeImpl::NetVLADLoupeImpl(int64_t feature_size, int64_t cluster_size, i
   context_gating = register_module("context_gating", GatingContext(output_dim));
 }
 
+void NetVLADLoupeImpl::foldBatchNorm(bool on) {
+  folded_clusters_ = on ? FoldedMatmul::fold(cluster_weights, bn1) : FoldedMatmul{};
+  context_gating->foldBatchNorm(on);
+}
+
 torch::Tensor NetVLADLoupeImpl::forward(const torch::Tensor& x) {
   const int64_t batch = x.size(0), samples = x.size(2);
   const torch::Tensor features = x.transpose(1, 2).contiguous();  // B x S x F
-  torch::Tensor activation = torch::matmul(features, cluster_weights);  // B x S x K
-  // Batch norm over all B * S rows, then softmax over the clusters.
-  activation = bn1->forward(activation.view({-1, cluster_size_})).view({batch, samples, cluster_size_});
+  // x @ cluster_weights (B x S x K), batch norm over all B * S rows, then softmax over clusters.
+  torch::Tensor activation;
+  if (folded_clusters_.defined() && !is_training() && !torch::GradMode::is_enabled()) {
+    activation = folded_clusters_.forward(features.view({-1, feature_size_}));
+  } else {
+    activation = bn1->forward(torch::matmul(features, cluster_weights).view({-1, cluster_size_}));
+  }
+  activation = activation.view({batch, samples, cluster_size_});
   activation = torch::softmax(activation, -1);
   const torch::Tensor a = activation.sum(-2, true) * cluster_weights2;  // B x F x K
   torch::Tensor vlad = torch::matmul(activation.transpose(2, 1), features).transpose(2, 1);  // B x F x K

@@ -15,6 +15,9 @@ struct NetVLADLoupeImpl : torch::nn::Module {
 
   /// x: B x feature_size x S (S samples, the 1-D sequence of a VertConv) -> B x output_dim.
   torch::Tensor forward(const torch::Tensor& x);
+  /// Folds bn1 into cluster_weights and context_gating.bn1 into gating_weights for inference
+  /// (eval mode only); `false` drops the copies.
+  void foldBatchNorm(bool on);
 
   torch::Tensor cluster_weights, cluster_weights2, hidden1_weights;
   torch::nn::BatchNorm1d bn1{nullptr}, bn2{nullptr};
@@ -22,6 +25,7 @@ struct NetVLADLoupeImpl : torch::nn::Module {
 
 private:
   int64_t feature_size_, cluster_size_;
+  FoldedMatmul folded_clusters_;
 };
 TORCH_MODULE(NetVLADLoupe);
 

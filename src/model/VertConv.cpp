@@ -38,8 +38,25 @@ VertConvImpl::VertConvImpl(int64_t in_channels, int64_t mid_channels, int64_t ou
   out_conv = register_module("out_conv", nn::Sequential(out0_, out1_, nn::ReLU()));
 }
 
-torch::Tensor VertConvImpl::conv3(nn::Conv1d& c, const torch::Tensor& x) const {
-  return c->forward(circular_width_ ? padWidthCircular(x, 1) : x);
+torch::Tensor VertConvImpl::padded(const torch::Tensor& x) const {
+  return circular_width_ ? padWidthCircular(x, 1) : x;
+}
+
+torch::Tensor VertConvImpl::conv3(nn::Conv1d& c, const torch::Tensor& x) const { return c->forward(padded(x)); }
+
+void VertConvImpl::foldBatchNorm(bool on) {
+  folded_reduce_ = on ? FoldedConv::fold(reduce0_, reduce1_) : FoldedConv{};
+  folded_conv0_ = on ? FoldedConv::fold(conv0_, conv1_) : FoldedConv{};
+  folded_conv3_ = on ? FoldedConv::fold(conv3_, conv4_) : FoldedConv{};
+  folded_out_ = on ? FoldedConv::fold(out0_, out1_) : FoldedConv{};
+}
+
+torch::Tensor VertConvImpl::mixFolded(const torch::Tensor& x) const {
+  const torch::Tensor reduced = folded_reduce_.forward(x).relu_();
+  torch::Tensor y = folded_conv0_.forward(padded(reduced)).relu_();
+  y = folded_conv3_.forward(padded(y)).relu_();
+  y.add_(reduced);
+  return folded_out_.forward(y).relu_();
 }
 
 torch::Tensor VertConvImpl::compress(const torch::Tensor& x) {
@@ -51,6 +68,7 @@ torch::Tensor VertConvImpl::compress(const torch::Tensor& x) {
 }
 
 torch::Tensor VertConvImpl::mix(const torch::Tensor& x) {
+  if (folded_reduce_.defined() && !is_training() && !torch::GradMode::is_enabled()) return mixFolded(x);
   const torch::Tensor reduced = reduce1_->forward(reduce0_->forward(x)).relu_();
   torch::Tensor y = conv1_->forward(conv3(conv0_, reduced)).relu_();
   y = conv4_->forward(conv3(conv3_, y)).relu_();

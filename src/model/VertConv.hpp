@@ -1,6 +1,8 @@
 #pragma once
 #include <torch/torch.h>
 
+#include "model/FoldedConv.hpp"
+
 namespace lcpr {
 
 /// The vertical compression of LCPR (VertConv, LCPR_SPEC.md "Network"): a 2-D feature map becomes
@@ -25,6 +27,10 @@ struct VertConvImpl : torch::nn::Module {
   /// The second half: the 1-D convolutions over the whole sequence. x: N x in x W -> N x out x W.
   torch::Tensor mix(const torch::Tensor& x);
 
+  /// Folds the four BatchNorms into their 1-D convolutions for inference (eval mode only);
+  /// `false` drops the folded copies. Recompute after changing weights.
+  void foldBatchNorm(bool on);
+
   torch::nn::Sequential input_conv{nullptr}, reduce_conv{nullptr}, conv{nullptr}, out_conv{nullptr};
 
 private:
@@ -33,7 +39,10 @@ private:
   torch::nn::Conv2d in_conv0_{nullptr}, in_conv2_{nullptr};
   torch::nn::Conv1d reduce0_{nullptr}, conv0_{nullptr}, conv3_{nullptr}, out0_{nullptr};
   torch::nn::BatchNorm1d reduce1_{nullptr}, conv1_{nullptr}, conv4_{nullptr}, out1_{nullptr};
+  torch::Tensor padded(const torch::Tensor& x) const;
+  torch::Tensor mixFolded(const torch::Tensor& x) const;
   bool circular_width_ = false;
+  FoldedConv folded_reduce_, folded_conv0_, folded_conv3_, folded_out_;
 };
 TORCH_MODULE(VertConv);
 

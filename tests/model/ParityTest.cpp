@@ -29,6 +29,21 @@ TEST(Parity, EveryRandomInputCaseWithin1e5) {
   }
 }
 
+TEST(Parity, FoldedBatchNormWithin1e4OnEveryCase) {
+  for (const auto& c : test::loadParityCases()) {
+    LcprNet net;
+    test::makeParityWeights(*net, c.weight_seed);
+    net->eval();
+    net->foldBatchNorm();
+    ASSERT_TRUE(net->batchNormFolded());
+    const auto in = test::makeParityInputs(c);
+    torch::InferenceMode guard;
+    const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    std::printf("[parity] case %s, BatchNorm folded: max abs difference %.3g\n", c.name.c_str(), diff);
+    EXPECT_LT(diff, 1e-4f) << c.name;
+  }
+}
+
 TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {
   // The reference's own resized images and range image of the real keyframe, through our input
   // helpers (normalisation) and the network: the reference descriptor of real_sample.json.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/Error.hpp"
+#include "model/BasicBlock.hpp"
 #include "model/LcprNet.hpp"
 #include "model/StateDict.hpp"
 
@@ -59,6 +60,19 @@ TEST(TrainMode, GradientsReachEveryUsedParameter) {
     EXPECT_TRUE(torch::isfinite(p.value().grad()).all().item<bool>()) << p.key();
     EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();
   }
+}
+
+TEST(TrainMode, SwitchingToTrainDropsFoldedBatchNorm) {
+  torch::manual_seed(7);
+  LcprNet net;
+  net->eval();
+  net->foldBatchNorm();
+  net->train();
+  EXPECT_FALSE(net->batchNormFolded());
+  const torch::Tensor before = net->layer1_i[0]->as<BasicBlock>()->bn1->running_mean.clone();
+  net->forward(smallImages(2), smallLidar(2));
+  // The BatchNorm modules ran (their statistics moved), not folded copies.
+  EXPECT_FALSE(torch::equal(net->layer1_i[0]->as<BasicBlock>()->bn1->running_mean, before));
 }
 
 TEST(TrainMode, SingleFrameBatchIsAClearError) {
