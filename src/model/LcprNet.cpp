@@ -131,9 +131,13 @@ void LcprNetImpl::train(bool on) {
   torch::nn::Module::train(on);
 }
 
+torch::Tensor LcprNetImpl::toMapLayout(const torch::Tensor& x) const {
+  return channels_last_ ? x.contiguous(at::MemoryFormat::ChannelsLast) : x;
+}
+
 torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
   // Cameras folded into the batch: B x 6 x 3 x H x W -> 6B x 3 x H x W.
-  const torch::Tensor x = images.reshape({-1, images.size(2), images.size(3), images.size(4)});
+  const torch::Tensor x = toMapLayout(images.reshape({-1, images.size(2), images.size(3), images.size(4)}));
   const bool folded = folded_stem_.defined() && !is_training() && !torch::GradMode::is_enabled();
   torch::Tensor y = (folded ? folded_stem_.forward(x) : bn1_i->forward(conv1_i->forward(x))).relu_();
   y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));
@@ -147,7 +151,7 @@ torch::Tensor LcprNetImpl::imageHead(const torch::Tensor& features) {
 
 torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch::Tensor& lidar) {
   torch::Tensor x_i = imageStem(images);
-  torch::Tensor x_l = conv_l->forward(lidar);
+  torch::Tensor x_l = toMapLayout(conv_l->forward(lidar));
   std::tie(x_i, x_l) = fusion1->forward(x_i, x_l);
   std::tie(x_i, x_l) = fusion2->forward(layer2_i->forward(x_i), layer2_l->forward(x_l));
   std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
@@ -164,7 +168,7 @@ torch::Tensor LcprNetImpl::forwardImageOnly(const torch::Tensor& images) {
 }
 
 torch::Tensor LcprNetImpl::forwardLidarOnly(const torch::Tensor& lidar) {
-  torch::Tensor x = conv_l->forward(lidar);
+  torch::Tensor x = toMapLayout(conv_l->forward(lidar));
   x = layer4_l->forward(layer3_l->forward(layer2_l->forward(x)));
   return netvlad_l->forward(v_conv_l->forward(x));
 }

@@ -42,6 +42,12 @@ struct LcprNetImpl : torch::nn::Module {
   void foldBatchNorm(bool on = true);
   bool batchNormFolded() const { return folded_; }
 
+  /// Inference and training speed-up: keep the 2-D feature maps channels-last (NHWC), where
+  /// oneDNN's convolutions and the stem's max pooling are faster. Same results within float
+  /// rounding (the parity tests check it); parameters keep their layout. Off by default.
+  void setChannelsLast(bool on) { channels_last_ = on; }
+  bool channelsLast() const { return channels_last_; }
+
   /// Module::train, dropping folded BatchNorms when switching to train mode.
   void train(bool on = true) override;
 
@@ -70,7 +76,11 @@ private:
   void initialiseLikeReference();
 
   ModelConfig config_;
+  /// x in channels-last layout when channels_last_ is set, else x.
+  torch::Tensor toMapLayout(const torch::Tensor& x) const;
+
   bool folded_ = false;
+  bool channels_last_ = false;
   FoldedConv folded_stem_;  ///< conv1_i with bn1_i
 };
 TORCH_MODULE(LcprNet);

@@ -44,6 +44,24 @@ TEST(Parity, FoldedBatchNormWithin1e4OnEveryCase) {
   }
 }
 
+TEST(Parity, ChannelsLastWithin1e5AndWithFoldingWithin1e4OnEveryCase) {
+  for (const auto& c : test::loadParityCases()) {
+    LcprNet net;
+    test::makeParityWeights(*net, c.weight_seed);
+    net->eval();
+    net->setChannelsLast(true);
+    const auto in = test::makeParityInputs(c);
+    torch::InferenceMode guard;
+    const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    net->foldBatchNorm();
+    const float diff_folded = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    std::printf("[parity] case %s, channels-last: max abs difference %.3g, and BatchNorm folded: %.3g\n",
+                c.name.c_str(), diff, diff_folded);
+    EXPECT_LT(diff, 1e-5f) << c.name;
+    EXPECT_LT(diff_folded, 1e-4f) << c.name;
+  }
+}
+
 TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {
   // The reference's own resized images and range image of the real keyframe, through our input
   // helpers (normalisation) and the network: the reference descriptor of real_sample.json.
