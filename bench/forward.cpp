@@ -60,7 +60,7 @@ double largeConvGflops(int iterations) {
 struct Options {
   int threads = 2, iterations = 10, warmup = 3, batch = 1;
   std::string variant = "lcpr";
-  bool circular = false, fold = false, channels_last = false, compare = false;
+  bool circular = false, fold = false, channels_last = false, fast_attention = false, compare = false;
 };
 
 lcpr::LcprNet makeNet(const Options& o, bool optimised) {
@@ -72,6 +72,7 @@ lcpr::LcprNet makeNet(const Options& o, bool optimised) {
   net->eval();
   if (optimised && o.fold) net->foldBatchNorm();
   if (optimised && o.channels_last) net->setChannelsLast(true);
+  if (optimised && o.fast_attention) net->setFastAttention(true);
   return net;
 }
 
@@ -98,8 +99,12 @@ int main(int argc, char** argv) {
   app.add_flag("--circular", o.circular, "circular width padding");
   app.add_flag("--fold-bn", o.fold, "fold BatchNorm into the convolutions (inference)");
   app.add_flag("--channels-last", o.channels_last, "channels-last feature maps");
+  app.add_flag("--fast-attention", o.fast_attention, "attention through oneDNN 1x1 convolutions");
+  bool all = false;
+  app.add_flag("--optimised", all, "all three: --fold-bn --channels-last --fast-attention");
   app.add_flag("--compare", o.compare, "also time the plain network, alternating with the chosen options");
   CLI11_PARSE(app, argc, argv);
+  if (all) o.fold = o.channels_last = o.fast_attention = true;
 
   at::set_num_threads(o.threads);
   const lcpr::InputResolution res;  // paper size
@@ -121,8 +126,10 @@ int main(int argc, char** argv) {
   std::printf("LCPR forward, variant %s%s, batch %d, %d threads, %d iterations after %d warm-up\n",
               o.variant.c_str(), o.circular ? " (circular padding)" : "", o.batch, o.threads, o.iterations,
               o.warmup);
-  std::string label = std::string(o.fold ? "BatchNorm folded" : "") +
-                      (o.fold && o.channels_last ? " + " : "") + (o.channels_last ? "channels-last" : "");
+  std::string label;
+  for (const auto& [on, name] : {std::pair{o.fold, "BN folded"}, std::pair{o.channels_last, "channels-last"},
+                                 std::pair{o.fast_attention, "fast attention"}})
+    if (on) label += (label.empty() ? "" : " + ") + std::string(name);
   report(label.empty() ? "plain" : label.c_str(), samples[0], o);
   if (o.compare) report("plain (alternating)", samples[1], o);
   std::printf("  large 3x3 convolution (128->128 on 6x128x64x176), same run: %.0f GFLOP/s\n", conv_gflops);

@@ -18,9 +18,14 @@ std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::T
   const int64_t lidar_width = lidar.size(3);
   const torch::Tensor seq_i = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(image), num_cameras_));
   const torch::Tensor seq_l = v_conv_l->forward(lidar);                    // B x C x Wl
-  torch::Tensor tokens = torch::cat({seq_i, seq_l}, 2).transpose(1, 2);  // B x (N Wi + Wl) x C
-  tokens = accumulate(atten->forward(tokens), tokens);                   // x + MHSA(x)
-  const torch::Tensor fused = tokens.transpose(1, 2);                    // B x C x (N Wi + Wl)
+  const torch::Tensor joined = torch::cat({seq_i, seq_l}, 2);  // B x C x (N Wi + Wl), image first
+  torch::Tensor fused;                                             // x + MHSA(x), B x C x (N Wi + Wl)
+  if (fast_attention_ && !torch::GradMode::is_enabled()) {
+    fused = atten->forwardChannelMajor(joined).add_(joined);
+  } else {
+    const torch::Tensor tokens = joined.transpose(1, 2);  // B x L x C
+    fused = accumulate(atten->forward(tokens), tokens).transpose(1, 2);
+  }
   const torch::Tensor f_i = fused.narrow(2, 0, image_width);
   const torch::Tensor f_l = fused.narrow(2, image_width, lidar_width);
   torch::Tensor out_i = addPanoramaToCameras(image, f_i, num_cameras_);

@@ -20,11 +20,15 @@ struct FusionBlockImpl : torch::nn::Module {
   /// Returns (image + f_i, lidar + f_l), same shapes as the inputs.
   std::tuple<torch::Tensor, torch::Tensor> forward(const torch::Tensor& image, const torch::Tensor& lidar);
 
+  /// Inference only (no gradients): attention through MultiHeadAttention::forwardChannelMajor.
+  void setFastAttention(bool on) { fast_attention_ = on; }
+
   VertConv v_conv_i{nullptr}, v_conv_l{nullptr};
   MultiHeadAttention atten{nullptr};
 
 private:
   int64_t num_cameras_ = 6;
+  bool fast_attention_ = false;
 };
 TORCH_MODULE(FusionBlock);
 

@@ -126,6 +126,18 @@ void LcprNetImpl::foldBatchNorm(bool on) {
   folded_ = on;
 }
 
+void LcprNetImpl::setFastAttention(bool on) {
+  for (const auto& m : modules(/*include_self=*/false))
+    if (auto* fusion = m->as<FusionBlock>()) fusion->setFastAttention(on);
+  fast_attention_ = on;
+}
+
+void LcprNetImpl::optimiseForInference() {
+  foldBatchNorm(true);
+  setChannelsLast(true);
+  setFastAttention(true);
+}
+
 void LcprNetImpl::train(bool on) {
   if (on && folded_) foldBatchNorm(false);
   torch::nn::Module::train(on);

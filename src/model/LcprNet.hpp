@@ -48,6 +48,14 @@ struct LcprNetImpl : torch::nn::Module {
   void setChannelsLast(bool on) { channels_last_ = on; }
   bool channelsLast() const { return channels_last_; }
 
+  /// Inference only (no gradients): every fusion block's attention through oneDNN 1x1
+  /// convolutions (MultiHeadAttention::forwardChannelMajor). Within float rounding. Off by default.
+  void setFastAttention(bool on);
+  bool fastAttention() const { return fast_attention_; }
+
+  /// All inference speed-ups at once: foldBatchNorm(), setChannelsLast(true), setFastAttention(true).
+  void optimiseForInference();
+
   /// Module::train, dropping folded BatchNorms when switching to train mode.
   void train(bool on = true) override;
 
@@ -81,6 +89,7 @@ private:
 
   bool folded_ = false;
   bool channels_last_ = false;
+  bool fast_attention_ = false;
   FoldedConv folded_stem_;  ///< conv1_i with bn1_i
 };
 TORCH_MODULE(LcprNet);

@@ -12,6 +12,12 @@ struct MultiHeadAttentionImpl : torch::nn::Module {
   /// Self-attention. x: B x L x d_model float32 -> B x L x d_model.
   torch::Tensor forward(const torch::Tensor& x);
 
+  /// The same on channel-major tokens, for inference (no gradients): x B x d_model x L (the
+  /// layout of the concatenated VertConv outputs) -> B x d_model x L = forward(x^T)^T.
+  /// Every product runs as a oneDNN 1x1 convolution (OpenBLAS, LibTorch's matmul here, picks
+  /// AVX2 kernels on this CPU and is slow for d_head = 16); within float rounding of forward.
+  torch::Tensor forwardChannelMajor(const torch::Tensor& x);
+
   torch::nn::Linear w_q{nullptr}, w_k{nullptr}, w_v{nullptr}, w_concat{nullptr};
 
 private:

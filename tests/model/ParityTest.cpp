@@ -62,6 +62,21 @@ TEST(Parity, ChannelsLastWithin1e5AndWithFoldingWithin1e4OnEveryCase) {
   }
 }
 
+TEST(Parity, AllInferenceOptimisationsWithin1e4OnEveryCase) {
+  for (const auto& c : test::loadParityCases()) {
+    LcprNet net;
+    test::makeParityWeights(*net, c.weight_seed);
+    net->eval();
+    net->optimiseForInference();
+    EXPECT_TRUE(net->batchNormFolded() && net->channelsLast() && net->fastAttention());
+    const auto in = test::makeParityInputs(c);
+    torch::InferenceMode guard;
+    const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    std::printf("[parity] case %s, all inference optimisations: max abs difference %.3g\n", c.name.c_str(), diff);
+    EXPECT_LT(diff, 1e-4f) << c.name;
+  }
+}
+
 TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {
   // The reference's own resized images and range image of the real keyframe, through our input
   // helpers (normalisation) and the network: the reference descriptor of real_sample.json.
