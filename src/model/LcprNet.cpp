@@ -161,9 +161,19 @@ torch::Tensor LcprNetImpl::imageHead(const torch::Tensor& features) {
   return netvlad_i->forward(seq);
 }
 
+torch::Tensor LcprNetImpl::lidarStem(const torch::Tensor& lidar) {
+  if (channels_last_ && !torch::GradMode::is_enabled()) {
+    // conv_l has one input channel: y[n, c, h, w] = w[c] x[n, h, w] + b[c], written straight into
+    // channels-last memory (N x H x W x C) in one pass.
+    const torch::Tensor w = conv_l->weight.view({-1}), b = conv_l->bias;
+    return torch::addcmul(b, lidar.permute({0, 2, 3, 1}), w).permute({0, 3, 1, 2});
+  }
+  return toMapLayout(conv_l->forward(lidar));
+}
+
 torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch::Tensor& lidar) {
   torch::Tensor x_i = imageStem(images);
-  torch::Tensor x_l = toMapLayout(conv_l->forward(lidar));
+  torch::Tensor x_l = lidarStem(lidar);
   std::tie(x_i, x_l) = fusion1->forward(x_i, x_l);
   std::tie(x_i, x_l) = fusion2->forward(layer2_i->forward(x_i), layer2_l->forward(x_l));
   std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
@@ -180,7 +190,7 @@ torch::Tensor LcprNetImpl::forwardImageOnly(const torch::Tensor& images) {
 }
 
 torch::Tensor LcprNetImpl::forwardLidarOnly(const torch::Tensor& lidar) {
-  torch::Tensor x = toMapLayout(conv_l->forward(lidar));
+  torch::Tensor x = lidarStem(lidar);
   x = layer4_l->forward(layer3_l->forward(layer2_l->forward(x)));
   return netvlad_l->forward(v_conv_l->forward(x));
 }

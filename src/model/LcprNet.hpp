@@ -78,6 +78,7 @@ private:
   int64_t checkInputs(const torch::Tensor& images, const torch::Tensor& lidar) const;
   torch::Tensor imageStem(const torch::Tensor& images);
   torch::Tensor imageHead(const torch::Tensor& features);
+  torch::Tensor lidarStem(const torch::Tensor& lidar);
   torch::Tensor forwardFull(const torch::Tensor& images, const torch::Tensor& lidar);
   torch::Tensor forwardImageOnly(const torch::Tensor& images);
   torch::Tensor forwardLidarOnly(const torch::Tensor& lidar);

@@ -60,15 +60,22 @@ torch::Tensor VertConvImpl::mixFolded(const torch::Tensor& x) const {
 }
 
 torch::Tensor VertConvImpl::compress(const torch::Tensor& x) {
+  if (!torch::GradMode::is_enabled()) {
+    // Inference: oneDNN for both 1x1 convolutions whatever the thread count (LibTorch sends 1x1
+    // convolutions of small batches to its slower native kernel when single-threaded).
+    const auto conv = [](const torch::Tensor& in, const nn::Conv2d& c) {
+      return at::mkldnn_convolution(in, c->weight, c->bias, {0, 0}, {1, 1}, {1, 1}, 1);
+    };
+    const torch::Tensor y = conv(conv(x, in_conv0_).sigmoid_(), in_conv2_);
+    // Channels-last maps: reduce the outer axis of the N x H x W x C view, whose result is laid
+    // out as the input (30x faster than amax(2), which writes across the grain).
+    if (y.size(1) > 1 && y.is_contiguous(at::MemoryFormat::ChannelsLast))
+      return y.permute({0, 2, 3, 1}).amax(1).permute({0, 2, 1});
+    return y.amax(2);
+  }
   torch::Tensor y = in_conv2_->forward(in_conv0_->forward(x).sigmoid_());
-  // max(2) as the reference (its backward routes the gradient to one maximum); amax gives the
-  // same values faster when no gradient is recorded.
-  if (torch::GradMode::is_enabled()) return std::get<0>(y.max(2));
-  // Channels-last maps: reduce the outer axis of the N x H x W x C view, whose result is laid out
-  // as the input (30x faster than amax(2), which writes its N x C x W result across the grain).
-  if (y.dim() == 4 && y.size(1) > 1 && y.is_contiguous(at::MemoryFormat::ChannelsLast))
-    return y.permute({0, 2, 3, 1}).amax(1).permute({0, 2, 1});
-  return y.amax(2);
+  // max(2) as the reference: its backward routes the gradient to one maximum.
+  return std::get<0>(y.max(2));
 }
 
 torch::Tensor VertConvImpl::mix(const torch::Tensor& x) {

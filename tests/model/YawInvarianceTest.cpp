@@ -14,12 +14,13 @@ struct YawChange {
   std::vector<float> per_k;
 };
 
-YawChange measure(bool circular) {
+YawChange measure(bool circular, bool optimised = false) {
   ModelConfig config;
   config.circular_padding = circular;
   LcprNet net(config);
   test::makeParityWeights(*net, 7);
   net->eval();
+  if (optimised) net->optimiseForInference();
   torch::manual_seed(3);
   const torch::Tensor images = torch::randn({1, 6, 3, 256, 704});
   const torch::Tensor lidar = torch::randn({1, 1, 32, 1056});
@@ -33,8 +34,8 @@ YawChange measure(bool circular) {
     const float diff = (dk - d0).abs().max().item<float>();
     change.per_k.push_back(diff);
     change.max_abs = std::max(change.max_abs, diff);
-    std::printf("[yaw] %s padding, k = %ld (%ld degrees): max |change| = %.3g\n", circular ? "circular" : "zero",
-                static_cast<long>(k), static_cast<long>(k * 60), diff);
+    std::printf("[yaw] %s padding%s, k = %ld (%ld degrees): max |change| = %.3g\n", circular ? "circular" : "zero",
+                optimised ? " (inference optimisations)" : "", static_cast<long>(k), static_cast<long>(k * 60), diff);
   }
   return change;
 }
@@ -43,6 +44,11 @@ TEST(YawInvariance, CircularPaddingIsInvariantForEveryWholeSlotRotation) {
   const YawChange c = measure(true);
   ASSERT_EQ(c.per_k.size(), 5u);
   for (std::size_t i = 0; i < c.per_k.size(); ++i) EXPECT_LT(c.per_k[i], 1e-5f) << "k = " << i + 1;
+}
+
+TEST(YawInvariance, CircularPaddingStaysInvariantWithTheInferenceOptimisations) {
+  const YawChange c = measure(true, true);
+  EXPECT_LT(c.max_abs, 1e-5f);
 }
 
 TEST(YawInvariance, ZeroPaddingChangeIsMeasured) {
