@@ -39,7 +39,8 @@ double timeOnce(const std::function<void()>& f) {
 }
 
 /// Runs every function `warmup` times, then `iterations` rounds of each in turn.
-std::vector<Samples> timeAlternately(const std::vector<std::function<void()>>& fs, int warmup, int iterations) {
+std::vector<Samples> timeAlternately(const std::vector<std::function<void()>>& fs, int warmup,
+                                     int iterations) {
   for (int i = 0; i < warmup; ++i)
     for (const auto& f : fs) f();
   std::vector<Samples> out(fs.size());
@@ -79,7 +80,8 @@ lcpr::LcprNet makeNet(const Options& o, bool optimised) {
 void report(const char* label, const Samples& s, const Options& o) {
   const double frame_gflop = 117.0;  // issue 7: 58.6 GMAC a frame at paper size (full model)
   std::printf("  %-34s min %7.1f ms  median %7.1f ms", label, s.min(), s.median());
-  if (o.variant == "lcpr") std::printf("  -> %4.0f GFLOP/s (at the min)", frame_gflop * o.batch / (s.min() * 1e-3));
+  if (o.variant == "lcpr")
+    std::printf("  -> %4.0f GFLOP/s (at the min)", frame_gflop * o.batch / (s.min() * 1e-3));
   std::printf("\n");
 }
 
@@ -92,7 +94,8 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_forward: LCPR forward time at paper size"};
   Options o;
   app.add_option("--threads", o.threads, "intra-op threads")->check(CLI::PositiveNumber);
-  app.add_option("--iterations", o.iterations, "timed forwards per configuration")->check(CLI::PositiveNumber);
+  app.add_option("--iterations", o.iterations, "timed forwards per configuration")
+      ->check(CLI::PositiveNumber);
   app.add_option("--warmup", o.warmup, "untimed forwards first")->check(CLI::NonNegativeNumber);
   app.add_option("--batch", o.batch, "frames per forward")->check(CLI::PositiveNumber);
   app.add_option("--variant", o.variant, "lcpr | lcpr-i | lcpr-l");

@@ -15,15 +15,15 @@ torch::nn::Conv2d makeConv3x3(int64_t in, int64_t out, int64_t stride, bool circ
 
 }  // namespace
 
-BasicBlockImpl::BasicBlockImpl(int64_t in_channels, int64_t out_channels, int64_t stride,
-                               bool circular_width)
+BasicBlockImpl::BasicBlockImpl(int64_t in_channels, int64_t out_channels, int64_t stride, bool circular_width)
     : circular_width_(circular_width) {
   conv1 = register_module("conv1", makeConv3x3(in_channels, out_channels, stride, circular_width));
   bn1 = register_module("bn1", torch::nn::BatchNorm2d(out_channels));
   conv2 = register_module("conv2", makeConv3x3(out_channels, out_channels, 1, circular_width));
   bn2 = register_module("bn2", torch::nn::BatchNorm2d(out_channels));
   if (stride != 1 || in_channels != out_channels) {
-    down_conv_ = torch::nn::Conv2d(torch::nn::Conv2dOptions(in_channels, out_channels, 1).stride(stride).bias(false));
+    down_conv_ =
+        torch::nn::Conv2d(torch::nn::Conv2dOptions(in_channels, out_channels, 1).stride(stride).bias(false));
     down_bn_ = torch::nn::BatchNorm2d(out_channels);
     downsample = register_module("downsample", torch::nn::Sequential(down_conv_, down_bn_));
   }

@@ -26,12 +26,12 @@ struct BasicBlockImpl : torch::nn::Module {
   torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};
   torch::nn::Sequential downsample{nullptr};  ///< empty (nullptr) when the identity fits
 
-private:
+ private:
   torch::Tensor conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const;
   torch::Tensor padded(const torch::Tensor& x) const;
   torch::Tensor forwardFolded(const torch::Tensor& x) const;
   bool circular_width_ = false;
-  torch::nn::Conv2d down_conv_{nullptr};    ///< downsample[0]
+  torch::nn::Conv2d down_conv_{nullptr};     ///< downsample[0]
   torch::nn::BatchNorm2d down_bn_{nullptr};  ///< downsample[1]
   FoldedConv folded1_, folded2_, folded_down_;
 };

@@ -4,7 +4,8 @@ namespace lcpr {
 
 EcaLayerImpl::EcaLayerImpl(int64_t kernel_size) {
   conv = register_module(
-      "conv", torch::nn::Conv1d(torch::nn::Conv1dOptions(1, 1, kernel_size).padding((kernel_size - 1) / 2).bias(false)));
+      "conv", torch::nn::Conv1d(
+                  torch::nn::Conv1dOptions(1, 1, kernel_size).padding((kernel_size - 1) / 2).bias(false)));
 }
 
 torch::Tensor EcaLayerImpl::forward(const torch::Tensor& x) {

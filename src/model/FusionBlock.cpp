@@ -5,7 +5,8 @@
 
 namespace lcpr {
 
-FusionBlockImpl::FusionBlockImpl(int64_t channels, int64_t num_cameras, int64_t num_heads, bool circular_width)
+FusionBlockImpl::FusionBlockImpl(int64_t channels, int64_t num_cameras, int64_t num_heads,
+                                 bool circular_width)
     : num_cameras_(num_cameras) {
   v_conv_i = register_module("v_conv_i", VertConv(channels, channels / 2, channels, circular_width));
   v_conv_l = register_module("v_conv_l", VertConv(channels, channels / 2, channels, circular_width));
@@ -13,13 +14,13 @@ FusionBlockImpl::FusionBlockImpl(int64_t channels, int64_t num_cameras, int64_t 
 }
 
 std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::Tensor& image,
-                                                                   const torch::Tensor& lidar) {
+                                                                  const torch::Tensor& lidar) {
   const int64_t image_width = num_cameras_ * image.size(3);
   const int64_t lidar_width = lidar.size(3);
   const torch::Tensor seq_i = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(image), num_cameras_));
-  const torch::Tensor seq_l = v_conv_l->forward(lidar);                    // B x C x Wl
+  const torch::Tensor seq_l = v_conv_l->forward(lidar);        // B x C x Wl
   const torch::Tensor joined = torch::cat({seq_i, seq_l}, 2);  // B x C x (N Wi + Wl), image first
-  torch::Tensor fused;                                             // x + MHSA(x), B x C x (N Wi + Wl)
+  torch::Tensor fused;                                         // x + MHSA(x), B x C x (N Wi + Wl)
   if (fast_attention_ && !torch::GradMode::is_enabled()) {
     fused = atten->forwardChannelMajor(joined).add_(joined);
   } else {

@@ -26,7 +26,7 @@ struct FusionBlockImpl : torch::nn::Module {
   VertConv v_conv_i{nullptr}, v_conv_l{nullptr};
   MultiHeadAttention atten{nullptr};
 
-private:
+ private:
   int64_t num_cameras_ = 6;
   bool fast_attention_ = false;
 };

@@ -18,7 +18,7 @@ struct GatingContextImpl : torch::nn::Module {
   torch::Tensor gating_weights;
   torch::nn::BatchNorm1d bn1{nullptr};
 
-private:
+ private:
   FoldedMatmul folded_;
 };
 TORCH_MODULE(GatingContext);

@@ -29,18 +29,21 @@ const NormalisationTable& normalisationTable() {
   return table;
 }
 
-std::string sizeText(int64_t h, int64_t w) { return std::to_string(h) + "x" + std::to_string(w); }
+std::string sizeText(int64_t h, int64_t w) {
+  return std::to_string(h) + "x" + std::to_string(w);
+}
 
 void checkIndex(int64_t index, int64_t batch) {
   if (index < 0 || index >= batch)
-    throw Error::at("input batch", "frame index " + std::to_string(index) + " outside a batch of " +
-                                       std::to_string(batch));
+    throw Error::at("input batch",
+                    "frame index " + std::to_string(index) + " outside a batch of " + std::to_string(batch));
 }
 
 }  // namespace
 
 InputBatch::InputBatch(int64_t batch, const InputResolution& r) {
-  if (batch < 1) throw Error::at("input batch", "batch size " + std::to_string(batch) + " must be at least 1");
+  if (batch < 1)
+    throw Error::at("input batch", "batch size " + std::to_string(batch) + " must be at least 1");
   const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
   images = torch::empty({batch, static_cast<int64_t>(kNumCameras), 3, r.image_height, r.image_width}, opts);
   lidar = torch::empty({batch, 1, r.range_height, r.range_width}, opts);
@@ -55,9 +58,11 @@ void InputBatch::setCameras(int64_t index, const std::array<ImageU8, kNumCameras
     const std::string name(kCameraChannels[cam]);
     if (img.channels != 3)
       throw Error::at(name + " image", std::to_string(img.channels) + " channels, expected RGB (3)");
-    if (img.height != height || img.width != width || img.size() != static_cast<std::size_t>(height * width * 3))
-      throw Error::at(name + " image", "size " + sizeText(img.height, img.width) + " (HxW), the network input is " +
-                                           sizeText(height, width) + "; resize it first");
+    if (img.height != height || img.width != width ||
+        img.size() != static_cast<std::size_t>(height * width * 3))
+      throw Error::at(name + " image", "size " + sizeText(img.height, img.width) +
+                                           " (HxW), the network input is " + sizeText(height, width) +
+                                           "; resize it first");
     // HWC u8 -> CHW float32.
     float* out = images[index][static_cast<int64_t>(cam)].data_ptr<float>();
     const std::size_t plane = static_cast<std::size_t>(height * width);

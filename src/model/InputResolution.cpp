@@ -8,11 +8,12 @@ namespace lcpr {
 
 namespace {
 
-std::string sizeText(int64_t h, int64_t w) { return std::to_string(h) + "x" + std::to_string(w); }
+std::string sizeText(int64_t h, int64_t w) {
+  return std::to_string(h) + "x" + std::to_string(w);
+}
 
 void validateImage(int64_t height, int64_t width) {
-  if (height < 1 || width < 1)
-    throw Error::at("image size " + sizeText(height, width), "must be positive");
+  if (height < 1 || width < 1) throw Error::at("image size " + sizeText(height, width), "must be positive");
   if (width % 32 != 0)
     throw Error::at("image size " + sizeText(height, width),
                     "the camera width must be a multiple of 32 (the image branch has stride 32)");

@@ -12,10 +12,10 @@ namespace lcpr {
 /// range_width = 6 * image_width / 4. The NetVLAD sample count is then range_width / 8.
 /// Heights are free (multiples of 32 and 8 keep every stage whole); the defaults are the paper's.
 struct InputResolution {
-  int64_t image_height = 256;   ///< camera image rows (pixels)
-  int64_t image_width = 704;    ///< camera image columns (pixels)
-  int64_t range_height = 32;    ///< range image rows (laser beams)
-  int64_t range_width = 1056;   ///< range image columns (azimuth bins over 360 degrees)
+  int64_t image_height = 256;  ///< camera image rows (pixels)
+  int64_t image_width = 704;   ///< camera image columns (pixels)
+  int64_t range_height = 32;   ///< range image rows (laser beams)
+  int64_t range_width = 1056;  ///< range image columns (azimuth bins over 360 degrees)
 
   /// Throws lcpr::Error naming the sizes and the rule they break. lcpr-i checks only the image
   /// sizes, lcpr-l only the range image sizes (width a multiple of 8).

@@ -26,10 +26,10 @@ std::string shapeText(const torch::Tensor& t) {
 }
 
 void checkTensor(const torch::Tensor& t, const char* name, int64_t rank, const char* layout) {
-  if (!t.defined()) throw Error::at(std::string("network input ") + name, "missing (expected " + std::string(layout) + ")");
+  if (!t.defined())
+    throw Error::at(std::string("network input ") + name, "missing (expected " + std::string(layout) + ")");
   if (t.dim() != rank || t.numel() == 0)
-    throw Error::at(std::string("network input ") + name,
-                    "shape " + shapeText(t) + ", expected " + layout);
+    throw Error::at(std::string("network input ") + name, "shape " + shapeText(t) + ", expected " + layout);
   if (t.scalar_type() != torch::kFloat32)
     throw Error::at(std::string("network input ") + name,
                     std::string("dtype ") + c10::toString(t.scalar_type()) + ", expected float32");
@@ -44,7 +44,8 @@ LcprNetImpl::LcprNetImpl(const ModelConfig& config) : config_(config) {
   const bool circ = config.circular_padding;
   // Registration order = the reference's state-dict order.
   if (image) {
-    conv1_i = register_module("conv1_i", nn::Conv2d(nn::Conv2dOptions(3, 64, 7).stride(2).padding(3).bias(false)));
+    conv1_i =
+        register_module("conv1_i", nn::Conv2d(nn::Conv2dOptions(3, 64, 7).stride(2).padding(3).bias(false)));
     bn1_i = register_module("bn1_i", nn::BatchNorm2d(64));
   }
   if (lidar) conv_l = register_module("conv_l", nn::Conv2d(nn::Conv2dOptions(1, 64, 1).bias(true)));
@@ -112,7 +113,8 @@ int64_t LcprNetImpl::checkInputs(const torch::Tensor& images, const torch::Tenso
   }
   res.validate(variant);
   if (is_training() && batch < 2)
-    throw Error::at("network inputs", "train mode needs a batch of at least 2 (BatchNorm over the descriptors)");
+    throw Error::at("network inputs",
+                    "train mode needs a batch of at least 2 (BatchNorm over the descriptors)");
   return batch;
 }
 
@@ -178,7 +180,7 @@ torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch:
   std::tie(x_i, x_l) = fusion2->forward(layer2_i->forward(x_i), layer2_l->forward(x_l));
   std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
   std::tie(x_i, x_l) = fusion4->forward(layer4_i->forward(x_i), layer4_l->forward(x_l));
-  const torch::Tensor d_i = imageHead(x_i);                           // B x 128
+  const torch::Tensor d_i = imageHead(x_i);                              // B x 128
   const torch::Tensor d_l = netvlad_l->forward(v_conv_l->forward(x_l));  // B x 128
   return torch::cat({d_i, d_l}, 1);
 }

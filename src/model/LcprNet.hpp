@@ -73,7 +73,7 @@ struct LcprNetImpl : torch::nn::Module {
   NetVLADLoupe netvlad_i{nullptr}, netvlad_l{nullptr};
   EcaLayer eca{nullptr};
 
-private:
+ private:
   /// Checks ranks, sizes, dtypes, batch sizes; returns the batch size.
   int64_t checkInputs(const torch::Tensor& images, const torch::Tensor& lidar) const;
   torch::Tensor imageStem(const torch::Tensor& images);

@@ -35,7 +35,7 @@ torch::Tensor MultiHeadAttentionImpl::forward(const torch::Tensor& x) {
   // The reference divides the scores after the product (not q before it): same rounding here.
   torch::Tensor score = torch::matmul(q, k.transpose(2, 3)).div_(scale);
   score = torch::softmax(score, -1);
-  torch::Tensor out = torch::matmul(score, v);                             // B x heads x L x d_head
+  torch::Tensor out = torch::matmul(score, v);                            // B x heads x L x d_head
   out = out.transpose(1, 2).contiguous().view({batch, length, d_model});  // concat the heads
   return w_concat->forward(out);
 }
@@ -52,7 +52,9 @@ torch::Tensor MultiHeadAttentionImpl::forwardChannelMajor(const torch::Tensor& x
   const double scale = std::sqrt(static_cast<double>(d_head));
   for (int64_t b = 0; b < batch; ++b) {
     for (int64_t h = 0; h < num_heads_; ++h) {
-      const auto rows = [&](const torch::Tensor& t) { return t[b].narrow(0, h * d_head, d_head).view({d_head, length}); };
+      const auto rows = [&](const torch::Tensor& t) {
+        return t[b].narrow(0, h * d_head, d_head).view({d_head, length});
+      };
       // Queries as a channels-last 1 x d x 1 x L map (memory L x d), keys as L output channels:
       // the product is channels-last 1 x L_k x 1 x L_q, i.e. the score matrix L_q x L_k in memory.
       const torch::Tensor q_map = rows(q).t().contiguous().view({1, 1, length, d_head}).permute({0, 3, 1, 2});

@@ -20,7 +20,7 @@ struct MultiHeadAttentionImpl : torch::nn::Module {
 
   torch::nn::Linear w_q{nullptr}, w_k{nullptr}, w_v{nullptr}, w_concat{nullptr};
 
-private:
+ private:
   /// B x L x d_model -> B x heads x L x d_head.
   torch::Tensor splitHeads(const torch::Tensor& t) const;
   int64_t num_heads_ = 4;

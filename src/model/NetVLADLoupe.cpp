@@ -18,7 +18,8 @@ NetVLADLoupeImpl::NetVLADLoupeImpl(int64_t feature_size, int64_t cluster_size, i
   // The reference's initialisation: randn / sqrt(feature_size) for all three.
   const double s = 1.0 / std::sqrt(double(feature_size));
   cluster_weights = register_parameter("cluster_weights", torch::randn({feature_size, cluster_size}) * s);
-  cluster_weights2 = register_parameter("cluster_weights2", torch::randn({1, feature_size, cluster_size}) * s);
+  cluster_weights2 =
+      register_parameter("cluster_weights2", torch::randn({1, feature_size, cluster_size}) * s);
   hidden1_weights =
       register_parameter("hidden1_weights", torch::randn({cluster_size * feature_size, output_dim}) * s);
   bn1 = register_module("bn1", torch::nn::BatchNorm1d(cluster_size));
@@ -43,7 +44,7 @@ torch::Tensor NetVLADLoupeImpl::forward(const torch::Tensor& x) {
   }
   activation = activation.view({batch, samples, cluster_size_});
   activation = torch::softmax(activation, -1);
-  const torch::Tensor a = activation.sum(-2, true) * cluster_weights2;  // B x F x K
+  const torch::Tensor a = activation.sum(-2, true) * cluster_weights2;                       // B x F x K
   torch::Tensor vlad = torch::matmul(activation.transpose(2, 1), features).transpose(2, 1);  // B x F x K
   vlad = l2Normalize(vlad - a, 1);  // intra-normalisation over the feature axis
   vlad = l2Normalize(vlad.reshape({batch, cluster_size_ * feature_size_}), 1);

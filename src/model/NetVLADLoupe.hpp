@@ -23,7 +23,7 @@ struct NetVLADLoupeImpl : torch::nn::Module {
   torch::nn::BatchNorm1d bn1{nullptr}, bn2{nullptr};
   GatingContext context_gating{nullptr};
 
-private:
+ private:
   int64_t feature_size_, cluster_size_;
   FoldedMatmul folded_clusters_;
 };

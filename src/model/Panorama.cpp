@@ -12,7 +12,8 @@ torch::Tensor panoramaFromCameras(const torch::Tensor& per_camera, int64_t num_c
       .reshape({batch, channels, num_cameras * width});
 }
 
-torch::Tensor addPanoramaToCameras(torch::Tensor features, const torch::Tensor& panorama, int64_t num_cameras) {
+torch::Tensor addPanoramaToCameras(torch::Tensor features, const torch::Tensor& panorama,
+                                   int64_t num_cameras) {
   const int64_t bn = features.size(0), channels = features.size(1);
   const int64_t height = features.size(2), width = features.size(3);
   const int64_t batch = bn / num_cameras;

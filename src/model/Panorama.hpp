@@ -13,6 +13,7 @@ torch::Tensor panoramaFromCameras(const torch::Tensor& per_camera, int64_t num_c
 /// split -> expand along height -> inverse panoramic concat -> add, without materialising the
 /// expanded map). features: (B * N) x C x H x W; panorama: B x C x (N * W). Returns features +
 /// expanded panorama, in place when autograd records nothing.
-torch::Tensor addPanoramaToCameras(torch::Tensor features, const torch::Tensor& panorama, int64_t num_cameras);
+torch::Tensor addPanoramaToCameras(torch::Tensor features, const torch::Tensor& panorama,
+                                   int64_t num_cameras);
 
 }  // namespace lcpr

@@ -8,8 +8,8 @@ namespace lcpr {
 
 /// One entry of a module's state dict.
 struct StateDictEntry {
-  std::string key;       ///< dotted name, e.g. "layer1_i.0.bn1.running_mean"
-  torch::Tensor value;   ///< the parameter or buffer itself (shares storage with the module)
+  std::string key;         ///< dotted name, e.g. "layer1_i.0.bn1.running_mean"
+  torch::Tensor value;     ///< the parameter or buffer itself (shares storage with the module)
   bool is_buffer = false;  ///< running statistics and num_batches_tracked
 };
 

@@ -42,7 +42,9 @@ torch::Tensor VertConvImpl::padded(const torch::Tensor& x) const {
   return circular_width_ ? padWidthCircular(x, 1) : x;
 }
 
-torch::Tensor VertConvImpl::conv3(nn::Conv1d& c, const torch::Tensor& x) const { return c->forward(padded(x)); }
+torch::Tensor VertConvImpl::conv3(nn::Conv1d& c, const torch::Tensor& x) const {
+  return c->forward(padded(x));
+}
 
 void VertConvImpl::foldBatchNorm(bool on) {
   folded_reduce_ = on ? FoldedConv::fold(reduce0_, reduce1_) : FoldedConv{};
@@ -87,6 +89,8 @@ torch::Tensor VertConvImpl::mix(const torch::Tensor& x) {
   return out1_->forward(out0_->forward(y)).relu_();
 }
 
-torch::Tensor VertConvImpl::forward(const torch::Tensor& x) { return mix(compress(x)); }
+torch::Tensor VertConvImpl::forward(const torch::Tensor& x) {
+  return mix(compress(x));
+}
 
 }  // namespace lcpr

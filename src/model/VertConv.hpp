@@ -33,7 +33,7 @@ struct VertConvImpl : torch::nn::Module {
 
   torch::nn::Sequential input_conv{nullptr}, reduce_conv{nullptr}, conv{nullptr}, out_conv{nullptr};
 
-private:
+ private:
   torch::Tensor conv3(torch::nn::Conv1d& c, const torch::Tensor& x) const;
 
   torch::nn::Conv2d in_conv0_{nullptr}, in_conv2_{nullptr};

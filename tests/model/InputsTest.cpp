@@ -24,7 +24,9 @@ std::string forwardError(LcprNet& net, const torch::Tensor& images, const torch:
   return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 TEST(Inputs, ResolutionRuleIsCheckedWithClearErrors) {
   InputResolution r;
@@ -56,7 +58,8 @@ TEST(Inputs, NetworkRejectsMisalignedAndMalformedInputsWithLcprErrors) {
   EXPECT_TRUE(contains(forwardError(net, img(1, 32, 48), rng(1, 8, 72)), "multiple of 32"));
   EXPECT_TRUE(contains(forwardError(net, img(1, 32, 64), rng(1, 8, 104)), "misaligned"));
   EXPECT_TRUE(contains(forwardError(net, img(1, 32, 64), rng(2, 8, 96)), "batch sizes differ"));
-  EXPECT_TRUE(contains(forwardError(net, torch::zeros({1, 5, 3, 32, 64}), rng(1, 8, 96)), "B x 6 x 3 x H x W"));
+  EXPECT_TRUE(
+      contains(forwardError(net, torch::zeros({1, 5, 3, 32, 64}), rng(1, 8, 96)), "B x 6 x 3 x H x W"));
   EXPECT_TRUE(contains(forwardError(net, torch::zeros({6, 3, 32, 64}), rng(1, 8, 96)), "B x 6 x 3 x H x W"));
   EXPECT_TRUE(contains(forwardError(net, img(1, 32, 64), torch::zeros({1, 2, 8, 96})), "B x 1 x h x w"));
   EXPECT_TRUE(contains(forwardError(net, img(1, 32, 64).to(torch::kFloat64), rng(1, 8, 96)), "float32"));
@@ -68,7 +71,8 @@ TEST(Inputs, CamerasAreNormalisedExactlyAsTorchvision) {
   std::array<ImageU8, kNumCameras> cams;
   for (std::size_t c = 0; c < kNumCameras; ++c) {
     cams[c] = ImageU8(2, 32, 3);
-    for (std::size_t i = 0; i < cams[c].size(); ++i) cams[c].data[i] = static_cast<std::uint8_t>((i * 7 + c * 31) % 256);
+    for (std::size_t i = 0; i < cams[c].size(); ++i)
+      cams[c].data[i] = static_cast<std::uint8_t>((i * 7 + c * 31) % 256);
   }
   RangeImage range(2, 48);
   for (std::size_t i = 0; i < range.data.size(); ++i) range.data[i] = i % 5 == 0 ? -1.0f : 0.25f * i;
@@ -119,7 +123,8 @@ TEST(Inputs, BatchFillsFramesAndRejectsBadImages) {
 TEST(Inputs, CircularWidthPaddingWrapsTheLastAxis) {
   const torch::Tensor x = torch::arange(8, torch::kFloat32).view({1, 2, 4});
   const torch::Tensor p = padWidthCircular(x, 1);
-  EXPECT_TRUE(torch::equal(p, torch::tensor({3.f, 0.f, 1.f, 2.f, 3.f, 0.f, 7.f, 4.f, 5.f, 6.f, 7.f, 4.f}).view({1, 2, 6})));
+  EXPECT_TRUE(torch::equal(
+      p, torch::tensor({3.f, 0.f, 1.f, 2.f, 3.f, 0.f, 7.f, 4.f, 5.f, 6.f, 7.f, 4.f}).view({1, 2, 6})));
 }
 
 }  // namespace

@@ -10,7 +10,9 @@
 namespace lcpr {
 namespace {
 
-float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) { return (a - b).abs().max().item<float>(); }
+float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a - b).abs().max().item<float>();
+}
 
 TEST(Parity, EveryRandomInputCaseWithin1e5) {
   const auto cases = test::loadParityCases();
@@ -72,7 +74,8 @@ TEST(Parity, AllInferenceOptimisationsWithin1e4OnEveryCase) {
     const auto in = test::makeParityInputs(c);
     torch::InferenceMode guard;
     const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
-    std::printf("[parity] case %s, all inference optimisations: max abs difference %.3g\n", c.name.c_str(), diff);
+    std::printf("[parity] case %s, all inference optimisations: max abs difference %.3g\n", c.name.c_str(),
+                diff);
     EXPECT_LT(diff, 1e-4f) << c.name;
   }
 }

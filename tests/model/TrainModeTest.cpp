@@ -11,8 +11,12 @@ namespace lcpr {
 namespace {
 
 // The smallest aligned resolution: cameras 32 x 64, range image 8 x 96 (NetVLAD: 12 samples).
-torch::Tensor smallImages(int64_t batch) { return torch::randn({batch, 6, 3, 32, 64}); }
-torch::Tensor smallLidar(int64_t batch) { return torch::randn({batch, 1, 8, 96}); }
+torch::Tensor smallImages(int64_t batch) {
+  return torch::randn({batch, 6, 3, 32, 64});
+}
+torch::Tensor smallLidar(int64_t batch) {
+  return torch::randn({batch, 1, 8, 96});
+}
 
 TEST(TrainMode, UpdatesRunningStatisticsLikePyTorch) {
   torch::manual_seed(5);
@@ -37,7 +41,8 @@ TEST(TrainMode, UpdatesRunningStatisticsLikePyTorch) {
   int counters = 0;
   for (const auto& e : stateDict(*net)) {
     if (e.key.size() < 19 || e.key.compare(e.key.size() - 19, 19, "num_batches_tracked") != 0) continue;
-    const bool unused = e.key == "netvlad_i.bn2.num_batches_tracked" || e.key == "netvlad_l.bn2.num_batches_tracked";
+    const bool unused =
+        e.key == "netvlad_i.bn2.num_batches_tracked" || e.key == "netvlad_l.bn2.num_batches_tracked";
     EXPECT_EQ(e.value.item<int64_t>(), unused ? 0 : 1) << e.key;
     ++counters;
   }

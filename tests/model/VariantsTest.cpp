@@ -21,7 +21,8 @@ void expectUnitRows(const torch::Tensor& d, int64_t batch) {
 }
 
 TEST(Variants, NamesParseAndPrint) {
-  for (Variant v : {Variant::Lcpr, Variant::LcprI, Variant::LcprL}) EXPECT_EQ(parseVariant(variantName(v)), v);
+  for (Variant v : {Variant::Lcpr, Variant::LcprI, Variant::LcprL})
+    EXPECT_EQ(parseVariant(variantName(v)), v);
   EXPECT_THROW(parseVariant("lcpr-x"), Error);
 }
 
@@ -31,8 +32,9 @@ TEST(Variants, ImageOnlyKeepsTheImageBranchNamesAndWidensNetVLAD) {
   LcprNet net(config);
   const auto s = shapes(*net);
   for (const auto& [key, shape] : s) {
-    const bool image = key.rfind("conv1_i.", 0) == 0 || key.rfind("bn1_i.", 0) == 0 || key.rfind("layer", 0) == 0 ||
-                       key.rfind("v_conv_i.", 0) == 0 || key.rfind("netvlad_i.", 0) == 0 || key.rfind("eca.", 0) == 0;
+    const bool image = key.rfind("conv1_i.", 0) == 0 || key.rfind("bn1_i.", 0) == 0 ||
+                       key.rfind("layer", 0) == 0 || key.rfind("v_conv_i.", 0) == 0 ||
+                       key.rfind("netvlad_i.", 0) == 0 || key.rfind("eca.", 0) == 0;
     EXPECT_TRUE(image) << key;
     EXPECT_EQ(key.find("_l."), std::string::npos) << key;
   }
@@ -50,7 +52,8 @@ TEST(Variants, LidarOnlyKeepsTheLidarBranchNamesAndWidensNetVLAD) {
   for (const auto& [key, shape] : s) {
     const bool lidar = key.rfind("conv_l.", 0) == 0 || key.rfind("layer2_l.", 0) == 0 ||
                        key.rfind("layer3_l.", 0) == 0 || key.rfind("layer4_l.", 0) == 0 ||
-                       key.rfind("v_conv_l.", 0) == 0 || key.rfind("netvlad_l.", 0) == 0 || key.rfind("eca.", 0) == 0;
+                       key.rfind("v_conv_l.", 0) == 0 || key.rfind("netvlad_l.", 0) == 0 ||
+                       key.rfind("eca.", 0) == 0;
     EXPECT_TRUE(lidar) << key;
   }
   EXPECT_EQ(s.at("netvlad_l.hidden1_weights"), (std::vector<int64_t>{8192, 256}));

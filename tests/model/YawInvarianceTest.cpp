@@ -34,8 +34,9 @@ YawChange measure(bool circular, bool optimised = false) {
     const float diff = (dk - d0).abs().max().item<float>();
     change.per_k.push_back(diff);
     change.max_abs = std::max(change.max_abs, diff);
-    std::printf("[yaw] %s padding%s, k = %ld (%ld degrees): max |change| = %.3g\n", circular ? "circular" : "zero",
-                optimised ? " (inference optimisations)" : "", static_cast<long>(k), static_cast<long>(k * 60), diff);
+    std::printf("[yaw] %s padding%s, k = %ld (%ld degrees): max |change| = %.3g\n",
+                circular ? "circular" : "zero", optimised ? " (inference optimisations)" : "",
+                static_cast<long>(k), static_cast<long>(k * 60), diff);
   }
   return change;
 }

@@ -28,7 +28,8 @@ torch::Tensor descriptorTensor(const nlohmann::json& rows) {
   for (const auto& row : rows)
     for (const auto& v : row) values.push_back(v.get<float>());
   const int64_t n = static_cast<int64_t>(rows.size());
-  return torch::from_blob(values.data(), {n, static_cast<int64_t>(values.size()) / n}, torch::kFloat32).clone();
+  return torch::from_blob(values.data(), {n, static_cast<int64_t>(values.size()) / n}, torch::kFloat32)
+      .clone();
 }
 
 nlohmann::json readJson(const std::string& name) {
