@@ -6,6 +6,7 @@
 // busy machine slows both alike.
 #include <ATen/Parallel.h>
 #include <malloc.h>
+#include <time.h>
 #include <torch/torch.h>
 
 #include <CLI/CLI.hpp>
@@ -21,9 +22,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Wall-clock milliseconds of repeated runs of one configuration.
+/// Milliseconds of repeated runs of one configuration: wall clock, and the CPU time of the
+/// process (all threads; robust to other load on the machine when single-threaded).
 struct Samples {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
+  double minCpu() const { return *std::min_element(cpu_ms.begin(), cpu_ms.end()); }
   double min() const { return *std::min_element(ms.begin(), ms.end()); }
   double median() const {
     std::vector<double> s = ms;
@@ -32,10 +35,18 @@ struct Samples {
   }
 };
 
-double timeOnce(const std::function<void()>& f) {
+double cpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+void timeOnce(const std::function<void()>& f, Samples& s) {
+  const double c0 = cpuMs();
   const auto t0 = Clock::now();
   f();
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  s.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  s.cpu_ms.push_back(cpuMs() - c0);
 }
 
 /// Runs every function `warmup` times, then `iterations` rounds of each in turn.
@@ -45,7 +56,7 @@ std::vector<Samples> timeAlternately(const std::vector<std::function<void()>>& f
     for (const auto& f : fs) f();
   std::vector<Samples> out(fs.size());
   for (int i = 0; i < iterations; ++i)
-    for (std::size_t k = 0; k < fs.size(); ++k) out[k].ms.push_back(timeOnce(fs[k]));
+    for (std::size_t k = 0; k < fs.size(); ++k) timeOnce(fs[k], out[k]);
   return out;
 }
 
@@ -79,7 +90,8 @@ lcpr::LcprNet makeNet(const Options& o, bool optimised) {
 
 void report(const char* label, const Samples& s, const Options& o) {
   const double frame_gflop = 117.0;  // issue 7: 58.6 GMAC a frame at paper size (full model)
-  std::printf("  %-34s min %7.1f ms  median %7.1f ms", label, s.min(), s.median());
+  std::printf("  %-44s min %7.1f ms  median %7.1f ms  (CPU min %7.1f ms)", label, s.min(), s.median(),
+              s.minCpu());
   if (o.variant == "lcpr")
     std::printf("  -> %4.0f GFLOP/s (at the min)", frame_gflop * o.batch / (s.min() * 1e-3));
   std::printf("\n");
