@@ -9,5 +9,9 @@ namespace lcpr::cli {
 
 void addVersionCommand(CLI::App& app);
 void addPrepareCommand(CLI::App& app);
+void addProjectCommand(CLI::App& app);
+void addImagesCommand(CLI::App& app);
+void addSynthCommand(CLI::App& app);
+void addCheckpointInfoCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

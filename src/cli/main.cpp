@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("lcpr ") + LCPR_VERSION);
   lcpr::cli::addVersionCommand(app);
   lcpr::cli::addPrepareCommand(app);
+  lcpr::cli::addProjectCommand(app);
+  lcpr::cli::addImagesCommand(app);
+  lcpr::cli::addSynthCommand(app);
+  lcpr::cli::addCheckpointInfoCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -4,30 +4,11 @@
 #include <string>
 
 #include "core/Error.hpp"
+#include "core/ImageNormalization.hpp"
 
 namespace lcpr {
 
 namespace {
-
-/// lut[c][v] = (v / 255 - mean[c]) / std[c] in float32, the exact operations of torchvision's
-/// ToTensor (float division by 255) followed by Normalize (sub_ mean, div_ std).
-struct NormalisationTable {
-  float value[3][256];
-  NormalisationTable() {
-    const float mean[3] = {0.485f, 0.456f, 0.406f};
-    const float stdev[3] = {0.229f, 0.224f, 0.225f};
-    for (int c = 0; c < 3; ++c)
-      for (int v = 0; v < 256; ++v) {
-        const float scaled = static_cast<float>(v) / 255.0f;
-        value[c][v] = (scaled - mean[c]) / stdev[c];
-      }
-  }
-};
-
-const NormalisationTable& normalisationTable() {
-  static const NormalisationTable table;
-  return table;
-}
 
 std::string sizeText(int64_t h, int64_t w) {
   return std::to_string(h) + "x" + std::to_string(w);
@@ -52,7 +33,6 @@ InputBatch::InputBatch(int64_t batch, const InputResolution& r) {
 void InputBatch::setCameras(int64_t index, const std::array<ImageU8, kNumCameras>& cameras) {
   checkIndex(index, size());
   const int64_t height = images.size(3), width = images.size(4);
-  const auto& lut = normalisationTable().value;
   for (std::size_t cam = 0; cam < kNumCameras; ++cam) {
     const ImageU8& img = cameras[cam];
     const std::string name(kCameraChannels[cam]);
@@ -63,15 +43,8 @@ void InputBatch::setCameras(int64_t index, const std::array<ImageU8, kNumCameras
       throw Error::at(name + " image", "size " + sizeText(img.height, img.width) +
                                            " (HxW), the network input is " + sizeText(height, width) +
                                            "; resize it first");
-    // HWC u8 -> CHW float32.
-    float* out = images[index][static_cast<int64_t>(cam)].data_ptr<float>();
-    const std::size_t plane = static_cast<std::size_t>(height * width);
-    const std::uint8_t* in = img.data.data();
-    for (std::size_t p = 0; p < plane; ++p) {
-      out[p] = lut[0][in[3 * p]];
-      out[plane + p] = lut[1][in[3 * p + 1]];
-      out[2 * plane + p] = lut[2][in[3 * p + 2]];
-    }
+    // HWC u8 -> CHW float32, the reference's ToTensor + Normalize (core/ImageNormalization).
+    normalizeImage(img, images[index][static_cast<int64_t>(cam)].data_ptr<float>());
   }
 }
 

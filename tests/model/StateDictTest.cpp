@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "model/LcprNet.hpp"
-#include "model/StateDict.hpp"
+#include "model/StateDictEntry.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr {
@@ -45,7 +45,7 @@ std::string dtypeText(const torch::Tensor& t) {
 
 TEST(StateDict, EqualsTheReferenceKeysShapesDtypesAndOrder) {
   LcprNet net;
-  const auto ours = stateDict(*net);
+  const auto ours = stateDictEntries(*net);
   const auto ref = referenceKeys();
   ASSERT_EQ(ref.size(), 573u);
   ASSERT_EQ(ours.size(), ref.size());

@@ -5,7 +5,7 @@
 #include "core/Error.hpp"
 #include "model/BasicBlock.hpp"
 #include "model/LcprNet.hpp"
-#include "model/StateDict.hpp"
+#include "model/StateDictEntry.hpp"
 
 namespace lcpr {
 namespace {
@@ -39,7 +39,7 @@ TEST(TrainMode, UpdatesRunningStatisticsLikePyTorch) {
 
   // Every BatchNorm counted the batch, except NetVLAD's bn2, which the reference never calls.
   int counters = 0;
-  for (const auto& e : stateDict(*net)) {
+  for (const auto& e : stateDictEntries(*net)) {
     if (e.key.size() < 19 || e.key.compare(e.key.size() - 19, 19, "num_batches_tracked") != 0) continue;
     const bool unused =
         e.key == "netvlad_i.bn2.num_batches_tracked" || e.key == "netvlad_l.bn2.num_batches_tracked";

@@ -3,14 +3,14 @@
 
 #include "core/Error.hpp"
 #include "model/LcprNet.hpp"
-#include "model/StateDict.hpp"
+#include "model/StateDictEntry.hpp"
 
 namespace lcpr {
 namespace {
 
 std::map<std::string, std::vector<int64_t>> shapes(const torch::nn::Module& m) {
   std::map<std::string, std::vector<int64_t>> out;
-  for (const auto& e : stateDict(m)) out[e.key] = e.value.sizes().vec();
+  for (const auto& e : stateDictEntries(m)) out[e.key] = e.value.sizes().vec();
   return out;
 }
 

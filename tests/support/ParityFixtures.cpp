@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "model/StateDict.hpp"
+#include "model/StateDictEntry.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr::test {
@@ -56,7 +56,7 @@ std::vector<ParityCase> loadParityCases() {
 
 void makeParityWeights(torch::nn::Module& module, int64_t seed) {
   std::map<std::string, torch::Tensor> entries;
-  for (const auto& e : stateDict(module)) entries.emplace(e.key, e.value);
+  for (const auto& e : stateDictEntries(module)) entries.emplace(e.key, e.value);
 
   std::ifstream plan(sharedDir() / "parity" / "init_plan.tsv");
   if (!plan) throw std::runtime_error("cannot open init_plan.tsv");

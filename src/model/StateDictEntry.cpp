@@ -1,4 +1,4 @@
-#include "model/StateDict.hpp"
+#include "model/StateDictEntry.hpp"
 
 namespace lcpr {
 
@@ -14,7 +14,7 @@ void collect(const torch::nn::Module& module, const std::string& prefix, std::ve
 
 }  // namespace
 
-std::vector<StateDictEntry> stateDict(const torch::nn::Module& module) {
+std::vector<StateDictEntry> stateDictEntries(const torch::nn::Module& module) {
   std::vector<StateDictEntry> out;
   collect(module, "", out);
   return out;
