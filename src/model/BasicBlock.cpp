@@ -1,0 +1,69 @@
+#include "model/BasicBlock.hpp"
+
+#include "model/WidthPadding.hpp"
+
+namespace lcpr {
+
+namespace {
+
+torch::nn::Conv2d makeConv3x3(int64_t in, int64_t out, int64_t stride, bool circular_width) {
+  // With circular padding the width is padded by padWidthCircular before the convolution.
+  const int64_t pad_w = circular_width ? 0 : 1;
+  return torch::nn::Conv2d(
+      torch::nn::Conv2dOptions(in, out, 3).stride(stride).padding({1, pad_w}).bias(false));
+}
+
+}  // namespace
+
+BasicBlockImpl::BasicBlockImpl(int64_t in_channels, int64_t out_channels, int64_t stride, bool circular_width)
+    : circular_width_(circular_width) {
+  conv1 = register_module("conv1", makeConv3x3(in_channels, out_channels, stride, circular_width));
+  bn1 = register_module("bn1", torch::nn::BatchNorm2d(out_channels));
+  conv2 = register_module("conv2", makeConv3x3(out_channels, out_channels, 1, circular_width));
+  bn2 = register_module("bn2", torch::nn::BatchNorm2d(out_channels));
+  if (stride != 1 || in_channels != out_channels) {
+    down_conv_ =
+        torch::nn::Conv2d(torch::nn::Conv2dOptions(in_channels, out_channels, 1).stride(stride).bias(false));
+    down_bn_ = torch::nn::BatchNorm2d(out_channels);
+    downsample = register_module("downsample", torch::nn::Sequential(down_conv_, down_bn_));
+  }
+}
+
+torch::Tensor BasicBlockImpl::padded(const torch::Tensor& x) const {
+  return circular_width_ ? padWidthCircular(x, 1) : x;
+}
+
+torch::Tensor BasicBlockImpl::conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const {
+  return conv->forward(padded(x));
+}
+
+void BasicBlockImpl::foldBatchNorm(bool on) {
+  folded1_ = on ? FoldedConv::fold(conv1, bn1) : FoldedConv{};
+  folded2_ = on ? FoldedConv::fold(conv2, bn2) : FoldedConv{};
+  folded_down_ = FoldedConv{};
+  if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_);
+}
+
+torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) const {
+  torch::Tensor out = folded1_.forward(padded(x)).relu_();
+  out = folded2_.forward(padded(out));
+  return torch::_add_relu_(out, folded_down_.defined() ? folded_down_.forward(x) : x);  // one pass
+}
+
+torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {
+  if (folded1_.defined() && !is_training() && !torch::GradMode::is_enabled()) return forwardFolded(x);
+  // In place as torchvision (out += identity; ReLU(inplace=True)): BatchNorm's backward does not
+  // need its output, so this is safe with gradients on too.
+  torch::Tensor out = bn1->forward(conv3x3(conv1, x)).relu_();
+  out = bn2->forward(conv3x3(conv2, out));
+  out.add_(downsample ? downsample->forward(x) : x);
+  return out.relu_();
+}
+
+torch::nn::Sequential makeResNetLayer(int64_t in_channels, int64_t out_channels, int64_t stride,
+                                      bool circular_width) {
+  return torch::nn::Sequential(BasicBlock(in_channels, out_channels, stride, circular_width),
+                               BasicBlock(out_channels, out_channels, 1, circular_width));
+}
+
+}  // namespace lcpr

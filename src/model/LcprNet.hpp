@@ -1,0 +1,98 @@
+#pragma once
+#include <torch/torch.h>
+
+#include "model/EcaLayer.hpp"
+#include "model/FusionBlock.hpp"
+#include "model/InputResolution.hpp"
+#include "model/ModelConfig.hpp"
+#include "model/NetVLADLoupe.hpp"
+#include "model/VertConv.hpp"
+
+namespace lcpr {
+
+/// The LCPR network (LCPR_SPEC.md "Network"): six cameras and a LiDAR range image -> one 256-D,
+/// L2-normalised descriptor. Module names equal the reference's state-dict keys
+/// (../shared/parity/state_dict_keys.tsv: 573 entries, 31,139,651 parameters for Variant::Lcpr).
+///
+/// The ablations keep the names of the branch they use and drop the rest:
+///   lcpr-i: conv1_i, bn1_i, layer1_i..layer4_i, v_conv_i, netvlad_i (output 256), eca
+///   lcpr-l: conv_l, layer2_l..layer4_l, v_conv_l, netvlad_l (output 256), eca
+/// (netvlad_*.hidden1_weights 8192 x 256, context_gating 256 x 256, bn2 256.)
+///
+/// Eval and train modes behave as PyTorch's: in train mode every BatchNorm normalises with the
+/// batch statistics and updates its running statistics (momentum 0.1, num_batches_tracked).
+struct LcprNetImpl : torch::nn::Module {
+  explicit LcprNetImpl(const ModelConfig& config = {});
+
+  /// images: B x 6 x 3 x H x W float32, ImageNet-normalised, cameras in kCameraChannels order
+  ///         (ignored, and may be undefined, for lcpr-l);
+  /// lidar:  B x 1 x h x w float32 range image in metres, -1 where empty (ignored, and may be
+  ///         undefined, for lcpr-i).
+  /// The sizes must satisfy InputResolution::validate. Returns B x 256 float32, each row of unit
+  /// L2 norm. Wrong ranks, sizes, dtypes or batch sizes throw lcpr::Error.
+  torch::Tensor forward(const torch::Tensor& images, const torch::Tensor& lidar);
+
+  const ModelConfig& config() const { return config_; }
+
+  /// Inference speed-up (issue 7): folds every BatchNorm into the convolution or matrix product
+  /// before it, from the current weights and running statistics. Used only in eval mode without
+  /// gradients; within 1e-4 of the unfolded network (the parity tests check it). Call it again
+  /// after changing weights; train() drops the folded copies, and `false` does too. The state
+  /// dict is unchanged.
+  void foldBatchNorm(bool on = true);
+  bool batchNormFolded() const { return folded_; }
+
+  /// Inference and training speed-up: keep the 2-D feature maps channels-last (NHWC), where
+  /// oneDNN's convolutions and the stem's max pooling are faster. Same results within float
+  /// rounding (the parity tests check it); parameters keep their layout. Off by default.
+  void setChannelsLast(bool on) { channels_last_ = on; }
+  bool channelsLast() const { return channels_last_; }
+
+  /// Inference only (no gradients): every fusion block's attention through oneDNN 1x1
+  /// convolutions (MultiHeadAttention::forwardChannelMajor). Within float rounding. Off by default.
+  void setFastAttention(bool on);
+  bool fastAttention() const { return fast_attention_; }
+
+  /// All inference speed-ups at once: foldBatchNorm(), setChannelsLast(true), setFastAttention(true).
+  void optimiseForInference();
+
+  /// Module::train, dropping folded BatchNorms when switching to train mode.
+  void train(bool on = true) override;
+
+  // Image branch.
+  torch::nn::Conv2d conv1_i{nullptr};
+  torch::nn::BatchNorm2d bn1_i{nullptr};
+  torch::nn::Sequential layer1_i{nullptr}, layer2_i{nullptr}, layer3_i{nullptr}, layer4_i{nullptr};
+  // LiDAR branch.
+  torch::nn::Conv2d conv_l{nullptr};
+  torch::nn::Sequential layer2_l{nullptr}, layer3_l{nullptr}, layer4_l{nullptr};
+  // Fusion (full model only).
+  FusionBlock fusion1{nullptr}, fusion2{nullptr}, fusion3{nullptr}, fusion4{nullptr};
+  // Head.
+  VertConv v_conv_i{nullptr}, v_conv_l{nullptr};
+  NetVLADLoupe netvlad_i{nullptr}, netvlad_l{nullptr};
+  EcaLayer eca{nullptr};
+
+ private:
+  /// Checks ranks, sizes, dtypes, batch sizes; returns the batch size.
+  int64_t checkInputs(const torch::Tensor& images, const torch::Tensor& lidar) const;
+  torch::Tensor imageStem(const torch::Tensor& images);
+  torch::Tensor imageHead(const torch::Tensor& features);
+  torch::Tensor lidarStem(const torch::Tensor& lidar);
+  torch::Tensor forwardFull(const torch::Tensor& images, const torch::Tensor& lidar);
+  torch::Tensor forwardImageOnly(const torch::Tensor& images);
+  torch::Tensor forwardLidarOnly(const torch::Tensor& lidar);
+  void initialiseLikeReference();
+
+  ModelConfig config_;
+  /// x in channels-last layout when channels_last_ is set, else x.
+  torch::Tensor toMapLayout(const torch::Tensor& x) const;
+
+  bool folded_ = false;
+  bool channels_last_ = false;
+  bool fast_attention_ = false;
+  FoldedConv folded_stem_;  ///< conv1_i with bn1_i
+};
+TORCH_MODULE(LcprNet);
+
+}  // namespace lcpr
