@@ -7,7 +7,7 @@ PACKAGES=(
   # build
   g++ cmake ninja-build pkg-config ccache make git
   # network and tensors
-  libtorch-dev libopenblas0-openmp libopenblas-dev libgloo-dev
+  libtorch-dev libopenblas0-openmp libopenblas-openmp-dev libgloo-dev
   # retrieval
   libfaiss-dev zlib1g-dev
   # data layer
@@ -29,18 +29,36 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+SUDO=""
+need_root() {
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+      echo "setup: need root (or sudo) to $1" >&2; exit 1; fi
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  need_root "install: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
-    echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; fi
-fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
-echo "setup: done"
+# The system BLAS must be OpenBLAS's OpenMP build (TOOLCHAIN.md: 14x faster products than the
+# reference BLAS; FAISS and LibTorch link libblas.so.3). If another package installed the pthread
+# build, it wins the alternatives by priority: point them at the OpenMP build explicitly.
+arch_dir=/usr/lib/x86_64-linux-gnu
+for lib in libblas.so.3 liblapack.so.3; do
+  alt="$lib-x86_64-linux-gnu"
+  want="$arch_dir/openblas-openmp/$lib"
+  [ -e "$want" ] || continue
+  if [ "$(readlink -f "$arch_dir/$lib")" != "$(readlink -f "$want")" ]; then
+    need_root "select $want"
+    $SUDO update-alternatives --set "$alt" "$want" >/dev/null
+    echo "setup: $lib -> $want"
+  fi
+done
+echo "setup: ready"
