@@ -4,6 +4,7 @@
 #   model       the LCPR network in LibTorch (tensors in, descriptors out; no files)
 #   checkpoint  PyTorch checkpoint files (our unpickler and zip/legacy reader; writer)
 #   retrieval   place database and FAISS indexes
+#   pipeline    raw files -> descriptors: loader threads ahead of the network, experiment hooks
 #   synth       the synthetic nuScenes-format world
 #   eval        evaluation protocol, robustness experiments, reports
 #   train       the triplet training protocol, distributed training
@@ -14,7 +15,8 @@ lcpr_add_layer(NAME model DEPS lcpr_core TORCH)
 lcpr_add_layer(NAME checkpoint DEPS lcpr_model lcpr_data ZLIB::ZLIB TORCH)
 lcpr_add_layer(NAME retrieval DEPS lcpr_core lcpr_data faiss OpenMP::OpenMP_CXX ZLIB::ZLIB nlohmann_json::nlohmann_json)
 lcpr_add_layer(NAME synth DEPS lcpr_core lcpr_data nlohmann_json::nlohmann_json PNG::PNG Threads::Threads)
-lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_retrieval TORCH)
-lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint lcpr_retrieval lcpr_eval TORCH)
+lcpr_add_layer(NAME pipeline DEPS lcpr_core lcpr_data lcpr_model TORCH)
+lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval TORCH)
+lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval lcpr_eval TORCH)
 
 add_subdirectory(cli)
