@@ -17,6 +17,13 @@ lcpr_add_layer(NAME retrieval DEPS lcpr_core lcpr_data faiss OpenMP::OpenMP_CXX 
 lcpr_add_layer(NAME synth DEPS lcpr_core lcpr_data nlohmann_json::nlohmann_json PNG::PNG Threads::Threads)
 lcpr_add_layer(NAME pipeline DEPS lcpr_core lcpr_data lcpr_model TORCH)
 lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval TORCH)
-lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval lcpr_eval TORCH)
+lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval lcpr_eval
+               yaml-cpp nlohmann_json::nlohmann_json TORCH)
+# c10d: ProcessGroupGloo's header is guarded by USE_C10D_GLOO (libtorch itself has Gloo; the headers
+# need libgloo-dev). NCCL only with a LibTorch built with CUDA (Debian's is CPU-only): -DLCPR_WITH_NCCL=ON.
+target_compile_definitions(lcpr_train PRIVATE USE_C10D_GLOO)
+if(LCPR_WITH_NCCL)
+  target_compile_definitions(lcpr_train PRIVATE USE_C10D_NCCL LCPR_WITH_NCCL)
+endif()
 
 add_subdirectory(cli)

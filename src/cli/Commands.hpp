@@ -15,5 +15,6 @@ void addSynthCommand(CLI::App& app);
 void addCheckpointInfoCommand(CLI::App& app);
 void addIndexCommand(CLI::App& app);
 void addQueryCommand(CLI::App& app);
+void addTrainCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   lcpr::cli::addCheckpointInfoCommand(app);
   lcpr::cli::addIndexCommand(app);
   lcpr::cli::addQueryCommand(app);
+  lcpr::cli::addTrainCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,6 @@
 #include "core/PointGrid2D.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/Error.hpp"
@@ -28,8 +29,8 @@ void PointGrid2D::add(double x, double y, std::uint32_t id) {
   ++count_;
 }
 
-double PointGrid2D::nearestWithin(double x, double y, double radius) const {
-  double best = std::numeric_limits<double>::infinity();
+template <typename F>
+void PointGrid2D::forEachNear(double x, double y, double radius, F&& f) const {
   // The cell range is padded by a hair so that rounding in x +- radius cannot skip the cell of a
   // point lying exactly at `radius`.
   const double pad = radius * (1.0 + 1e-9) + 1e-9;
@@ -39,14 +40,29 @@ double PointGrid2D::nearestWithin(double x, double y, double radius) const {
     for (std::int64_t cy = y0; cy <= y1; ++cy) {
       const auto it = cells_.find(key(cx, cy));
       if (it == cells_.end()) continue;
-      for (const Entry& e : it->second) {
-        const double dx = e.x - x, dy = e.y - y;
-        const double d = std::sqrt(dx * dx + dy * dy);
-        if (d < best) best = d;
-      }
+      for (const Entry& e : it->second) f(e);
     }
   }
+}
+
+double PointGrid2D::nearestWithin(double x, double y, double radius) const {
+  double best = std::numeric_limits<double>::infinity();
+  forEachNear(x, y, radius, [&](const Entry& e) {
+    const double dx = e.x - x, dy = e.y - y;
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (d < best) best = d;
+  });
   return best <= radius ? best : std::numeric_limits<double>::infinity();
+}
+
+std::vector<std::uint32_t> PointGrid2D::idsWithin(double x, double y, double radius) const {
+  std::vector<std::uint32_t> ids;
+  forEachNear(x, y, radius, [&](const Entry& e) {
+    const double dx = e.x - x, dy = e.y - y;
+    if (std::sqrt(dx * dx + dy * dy) <= radius) ids.push_back(e.id);
+  });
+  std::sort(ids.begin(), ids.end());
+  return ids;
 }
 
 }  // namespace lcpr

@@ -21,6 +21,10 @@ class PointGrid2D {
   /// ignored, so only compare the result against values <= radius.
   double nearestWithin(double x, double y, double radius) const;
 
+  /// The ids of every stored point within `radius` of (x, y) (distance computed as in
+  /// nearestWithin, boundary included), in ascending id order.
+  std::vector<std::uint32_t> idsWithin(double x, double y, double radius) const;
+
   std::size_t size() const { return count_; }
 
  private:
@@ -29,6 +33,9 @@ class PointGrid2D {
     std::uint32_t id;
   };
   std::int64_t cellOf(double v) const;
+  /// Calls f(entry) for every entry in the cells a disc of `radius` around (x, y) touches.
+  template <typename F>
+  void forEachNear(double x, double y, double radius, F&& f) const;
   static std::uint64_t key(std::int64_t cx, std::int64_t cy);
 
   double cell_size_;

@@ -1,17 +1,14 @@
 #include "pipeline/DescriptorPipeline.hpp"
 
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <exception>
 #include <limits>
-#include <map>
-#include <mutex>
 #include <optional>
 #include <thread>
 
 #include "core/Error.hpp"
 #include "model/InputBatch.hpp"
+#include "pipeline/ReorderQueue.hpp"
 
 namespace lcpr {
 namespace {
@@ -20,50 +17,6 @@ namespace {
 struct Slot {
   std::optional<PreparedFrame> frame;
   std::string error;
-};
-
-/// Frames produced ahead of the consumer, in any order, consumed in index order. Producers
-/// block while they are `capacity` frames ahead of the consumer.
-class ReorderQueue {
- public:
-  ReorderQueue(std::size_t n, std::size_t capacity) : n_(n), capacity_(capacity) {}
-
-  /// The next index to produce, or n when done/stopped. Blocks while too far ahead.
-  std::size_t claim() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    space_.wait(lock, [&] { return stop_ || next_claim_ < consumed_ + capacity_; });
-    if (stop_ || next_claim_ >= n_) return n_;
-    return next_claim_++;
-  }
-  void put(std::size_t index, Slot slot) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ready_.emplace(index, std::move(slot));
-    filled_.notify_all();
-  }
-  /// Slot `consumed_` once it is ready.
-  Slot take() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    filled_.wait(lock, [&] { return ready_.count(consumed_) > 0; });
-    auto it = ready_.find(consumed_);
-    Slot s = std::move(it->second);
-    ready_.erase(it);
-    ++consumed_;
-    space_.notify_all();
-    return s;
-  }
-  void stop() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-    space_.notify_all();
-  }
-
- private:
-  const std::size_t n_, capacity_;
-  std::mutex mutex_;
-  std::condition_variable space_, filled_;
-  std::map<std::size_t, Slot> ready_;
-  std::size_t next_claim_ = 0, consumed_ = 0;
-  bool stop_ = false;
 };
 
 InputResolution resolutionOf(const FramePreparerSettings& s) {
@@ -100,7 +53,11 @@ torch::Tensor DescriptorPipeline::forward(const std::vector<PreparedFrame>& batc
     input.setRange(static_cast<int64_t>(i), batch[i].range);
   }
   torch::NoGradGuard no_grad;
-  return net_->forward(input.images, input.lidar);
+  // A network moved to another device (a CUDA build) gets its input there; results come back to
+  // the CPU. On the CPU both moves are no-ops.
+  const std::vector<torch::Tensor> params = net_->parameters();
+  const torch::Device device = params.empty() ? torch::Device(torch::kCPU) : params.front().device();
+  return net_->forward(input.images.to(device), input.lidar.to(device)).to(torch::kCPU);
 }
 
 torch::Tensor DescriptorPipeline::describeOne(const PreparedFrame& frame) {
@@ -128,7 +85,7 @@ DescriptorSet DescriptorPipeline::describe(std::size_t n, const Producer& produc
 
   const std::size_t capacity =
       std::max<std::size_t>(static_cast<std::size_t>(settings_.prefetch), static_cast<std::size_t>(settings_.batch_size));
-  ReorderQueue queue(n, capacity);
+  ReorderQueue<Slot> queue(n, capacity);
   std::vector<std::thread> workers;
   for (int t = 0; t < settings_.loader_threads; ++t)
     workers.emplace_back([&] {

@@ -1,0 +1,182 @@
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "cli/Commands.hpp"
+#include "cli/ImageSizeOption.hpp"
+#include "core/Error.hpp"
+#include "train/DistributedContext.hpp"
+#include "train/ProcessLauncher.hpp"
+#include "train/TrainConfigFile.hpp"
+#include "train/Trainer.hpp"
+
+namespace lcpr::cli {
+namespace {
+
+/// The command line, kept apart from the settings so that only the flags given override the
+/// config file.
+struct TrainArgs {
+  std::string config, dataroot, splits, out, image_size, range_size, variant, pretrained, init, master_addr, backend;
+  int epochs = 0, threads = 0, loader_threads = 0, checkpoint_every = 0, keep = 0, accumulate = 0;
+  int nproc = 1, rank = 0, world_size = 1, master_port = 0;
+  double lr = 0, margin = 0;
+  std::uint64_t seed = 0;
+  bool circular = false, init_scheduler = false, resume = false, strict = false, no_validate = false,
+       validate_initial = false, channels_last = false;
+  std::map<std::string, CLI::Option*> given;  ///< option name -> option (count() > 0 when given)
+
+  bool has(const std::string& name) const { return given.at(name)->count() > 0; }
+};
+
+/// This process's own argument list (for the ranks of --nproc), without --nproc itself.
+std::vector<std::string> ownArguments() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  std::string a;
+  while (std::getline(in, a, '\0')) args.push_back(a);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--nproc") {
+      ++i;
+      continue;
+    }
+    if (args[i].rfind("--nproc=", 0) == 0) continue;
+    out.push_back(args[i]);
+  }
+  return out;
+}
+
+TrainSettings settingsOf(const TrainArgs& a) {
+  TrainSettings s;
+  if (!a.config.empty()) {
+    const TrainConfigFile::Result r = TrainConfigFile::apply(a.config, s);
+    if (!r.ignored.empty() && a.rank == 0) {
+      std::cout << a.config << ": reference keys without effect here:";
+      for (const auto& k : r.ignored) std::cout << " " << k;
+      std::cout << "\n";
+    }
+  }
+  if (a.has("--dataroot")) s.dataroot = a.dataroot;
+  if (a.has("--splits")) s.splits = a.splits;
+  if (a.has("--out")) s.out = a.out;
+  if (a.has("--epochs")) s.epochs = a.epochs;
+  if (a.has("--lr")) s.lr = a.lr;
+  if (a.has("--margin")) s.mining.margin = a.margin;
+  if (a.has("--image-size")) {
+    const auto [h, w] = parseImageSize(a.image_size, "--image-size");
+    s.resolution.image_height = h;
+    s.resolution.image_width = w;
+  }
+  if (a.has("--range-size")) {
+    const auto [h, w] = parseImageSize(a.range_size, "--range-size");
+    s.resolution.range_height = h;
+    s.resolution.range_width = w;
+  }
+  if (a.has("--variant")) s.model.variant = parseVariant(a.variant);
+  if (a.has("--circular-padding")) s.model.circular_padding = true;
+  if (a.has("--pretrained")) s.pretrained = a.pretrained;
+  if (a.has("--init")) s.init = a.init;
+  if (a.has("--init-scheduler")) s.init_scheduler = true;
+  if (a.has("--seed")) s.seed = a.seed;
+  if (a.has("--threads")) s.threads = a.threads;
+  if (a.has("--loader-threads")) s.loader_threads = a.loader_threads;
+  if (a.has("--checkpoint-every")) s.checkpoint_every_steps = a.checkpoint_every;
+  if (a.has("--keep-checkpoints")) s.keep_checkpoints = a.keep;
+  if (a.has("--accumulate")) s.accumulate = a.accumulate;
+  if (a.has("--channels-last")) s.channels_last = true;
+  if (a.has("--no-validate")) s.validate = false;
+  if (a.has("--strict")) s.strict = true;
+  s.resume = a.resume;
+  s.distributed.rank = a.rank;
+  s.distributed.world_size = a.world_size;
+  if (a.has("--master-addr")) s.distributed.master_addr = a.master_addr;
+  if (a.has("--master-port")) s.distributed.master_port = a.master_port;
+  if (a.has("--backend")) s.distributed.backend = a.backend;
+  return s;
+}
+
+void runTrain(const TrainArgs& a) {
+  if (a.nproc > 1) {
+    if (a.has("--rank") || a.has("--world-size"))
+      throw Error("--nproc starts the ranks itself; it cannot be combined with --rank / --world-size");
+    std::vector<std::string> args = ownArguments();
+    if (!a.has("--threads")) {
+      const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      args.insert(args.end(), {"--threads", std::to_string(std::max(1, cores / a.nproc))});
+    }
+    const int code = ProcessLauncher::run(args, a.nproc, a.has("--master-port") ? a.master_port : 0);
+    if (code != 0) throw CLI::RuntimeError(code);
+    return;
+  }
+  const TrainSettings settings = settingsOf(a);
+  settings.check();
+  DistributedContext dist(settings.distributed);
+  Trainer trainer(settings, dist, std::cout);
+  const TrainResult result = trainer.run(a.validate_initial);
+  if (dist.isMain()) {
+    if (result.initial_recall)
+      std::cout << "validation Recall@1 before training: " << 100.0 * result.initial_recall->at(1) << "\n";
+    if (result.final_recall)
+      std::cout << "validation Recall@1 after epoch " << result.completed_epochs << ": "
+                << 100.0 * result.final_recall->at(1) << "\n";
+    if (result.failed_frames)
+      std::cout << result.failed_frames << " frame(s) could not be read and were skipped (see the warnings and "
+                << (settings.out / "metrics.jsonl").string() << ")\n";
+  }
+  if (result.checkpoint_failed)
+    throw Error::at(result.last_checkpoint.string(),
+                    "the final checkpoint could not be written (see the warning above); the previous one is intact");
+}
+
+}  // namespace
+
+void addTrainCommand(CLI::App& app) {
+  auto a = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand(
+      "train", "Train LCPR with the reference triplet protocol (config file + flags; README \"Training\")");
+  auto opt = [&](const std::string& name, auto& target, const std::string& help) {
+    a->given[name] = cmd->add_option(name, target, help);
+    return a->given[name];
+  };
+  auto flag = [&](const std::string& name, bool& target, const std::string& help) {
+    a->given[name] = cmd->add_flag(name, target, help);
+    return a->given[name];
+  };
+  opt("--config", a->config, "YAML config (the reference's config.yaml keys, or ours)")->check(CLI::ExistingFile);
+  opt("--dataroot", a->dataroot, "nuScenes dataroot (holding v1.0-*/)");
+  opt("--splits", a->splits, "splits file written by lcpr prepare");
+  opt("--out", a->out, "output folder: checkpoints/, last.pth.tar, metrics.jsonl");
+  opt("--epochs", a->epochs, "epochs to run (default 119: the reference's num_epochs 120)");
+  opt("--lr", a->lr, "Adam learning rate of epoch 1 (default 1e-5)");
+  opt("--margin", a->margin, "triplet margin (default 0.5)");
+  opt("--image-size", a->image_size, "camera input HxW (default 256x704)");
+  opt("--range-size", a->range_size, "range image hxw (default 32x1056; w = 6 * W / 4)");
+  opt("--variant", a->variant, "lcpr, lcpr-i or lcpr-l");
+  flag("--circular-padding", a->circular, "circular padding across the panorama (yaw-invariant)");
+  opt("--pretrained", a->pretrained, "torchvision ResNet-18 state dict (.pth) for both branches");
+  opt("--init", a->init, "start from this checkpoint's weights");
+  flag("--init-scheduler", a->init_scheduler, "with --init: continue its epoch count and lr schedule");
+  opt("--seed", a->seed, "seed of the weights, the query order and the negative draws (default 1)");
+  opt("--threads", a->threads, "LibTorch threads per process (default: the cores, divided among --nproc)");
+  opt("--loader-threads", a->loader_threads, "frame-loading threads (default 2)");
+  opt("--checkpoint-every", a->checkpoint_every, "also write last.pth.tar every N steps");
+  opt("--keep-checkpoints", a->keep, "epoch checkpoints to keep (default 0: all)");
+  opt("--accumulate", a->accumulate, "queries per optimiser step on each process (default 1)");
+  flag("--channels-last", a->channels_last, "channels-last feature maps in training");
+  flag("--no-validate", a->no_validate, "skip the validation after each epoch");
+  flag("--validate-initial", a->validate_initial, "validate the weights before the first step");
+  flag("--resume", a->resume, "continue <out>/last.pth.tar exactly");
+  flag("--strict", a->strict, "stop at the first frame that cannot be read (default: report, skip)");
+  opt("--nproc", a->nproc, "data-parallel processes on this machine (spawned; c10d Gloo)");
+  opt("--rank", a->rank, "this process's rank (several machines)");
+  opt("--world-size", a->world_size, "processes in the run (several machines)");
+  opt("--master-addr", a->master_addr, "rank 0's host (default 127.0.0.1)");
+  opt("--master-port", a->master_port, "rank 0's port (default 29500; --nproc: a free one)");
+  opt("--backend", a->backend, "gloo (CPU) or nccl (builds with LibTorch CUDA only)");
+  cmd->callback([a] { runTrain(*a); });
+}
+
+}  // namespace lcpr::cli

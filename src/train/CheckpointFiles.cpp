@@ -1,0 +1,50 @@
+#include "train/CheckpointFiles.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <system_error>
+
+#include "core/Error.hpp"
+#include "data/FileBytes.hpp"
+
+namespace lcpr {
+
+CheckpointFiles::CheckpointFiles(std::filesystem::path out, int keep) : out_(std::move(out)), keep_(keep) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_ / "checkpoints", ec);
+  if (ec) throw Error::at((out_ / "checkpoints").string(), "cannot create the folder: " + ec.message());
+}
+
+std::filesystem::path CheckpointFiles::epochFile(std::int64_t epoch) const {
+  return out_ / "checkpoints" / ("LCPR_epoch_" + std::to_string(epoch) + ".pth.tar");
+}
+
+void CheckpointFiles::writeEpoch(std::int64_t epoch, const std::vector<std::uint8_t>& bytes) {
+  const std::filesystem::path file = epochFile(epoch);
+  writeFileAtomic(file, bytes.data(), bytes.size());
+  // last.pth.tar -> the same inode, replaced atomically: link to a temporary name, rename over.
+  const std::filesystem::path tmp = last().string() + ".link." + std::to_string(::getpid());
+  ::unlink(tmp.c_str());
+  if (::link(file.c_str(), tmp.c_str()) == 0 && ::rename(tmp.c_str(), last().c_str()) == 0) {
+    prune(epoch);
+    return;
+  }
+  ::unlink(tmp.c_str());
+  writeFileAtomic(last(), bytes.data(), bytes.size());
+  prune(epoch);
+}
+
+void CheckpointFiles::writeLast(const std::vector<std::uint8_t>& bytes) {
+  writeFileAtomic(last(), bytes.data(), bytes.size());
+}
+
+void CheckpointFiles::prune(std::int64_t newest) {
+  if (keep_ <= 0) return;
+  for (std::int64_t e = newest - keep_; e >= 1; --e) {
+    std::error_code ec;
+    if (!std::filesystem::remove(epochFile(e), ec)) break;  // older ones were removed before
+  }
+}
+
+}  // namespace lcpr

@@ -1,0 +1,69 @@
+#pragma once
+// Torch-free, so that the CLI and the config reader build without LibTorch.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "model/InputResolution.hpp"
+#include "model/ModelConfig.hpp"
+#include "train/DistributedSettings.hpp"
+#include "train/TripletMiner.hpp"
+
+namespace lcpr {
+
+/// Everything `lcpr train` does. Defaults are the reference's config/config.yaml and
+/// tools/runner.py (LCPR_SPEC.md "Training"); README "Training" lists the config-file keys.
+struct TrainSettings {
+  // Data.
+  std::filesystem::path dataroot;  ///< nuScenes dataroot (holding v1.0-*/)
+  std::filesystem::path splits;    ///< the splits file of `lcpr prepare` (database, train, val roles)
+  std::filesystem::path out;       ///< output folder: checkpoints/, last.pth.tar, metrics.jsonl
+
+  // Network and its initialisation.
+  ModelConfig model;                   ///< variant, circular padding
+  InputResolution resolution;          ///< image and range-image sizes (paper: 256x704, 32x1056)
+  std::filesystem::path pretrained;    ///< torchvision ResNet-18 state dict ("": random initialisation)
+  std::filesystem::path init;          ///< start from this checkpoint's weights ("": none)
+  /// With `init`: also continue its epoch count and learning-rate schedule (the reference's
+  /// resume_path + resume_scheduler: true); otherwise epoch 1 with the initial learning rate.
+  bool init_scheduler = false;
+
+  // The protocol.
+  double positive_radius_m = 9.0;  ///< nonTrivPosDistThres: the positive lies within this, metres
+  double negative_radius_m = 18.0; ///< posDistThr: negatives lie beyond this, metres
+  TripletMiningSettings mining;    ///< nNegSample, nNeg * 10, nNeg, margin
+
+  // Optimisation: Adam, StepLR stepped once per epoch.
+  double lr = 1e-5;           ///< Adam's learning rate in epoch 1
+  double adam_beta1 = 0.9;    ///< PyTorch's default
+  double adam_beta2 = 0.999;  ///< PyTorch's default
+  double adam_eps = 1e-8;     ///< PyTorch's default
+  int lr_step_size = 1;       ///< StepLR step_size, epochs
+  double lr_gamma = 0.5;      ///< StepLR gamma
+  /// Epochs to run, numbered 1 .. epochs. The reference's num_epochs: 120 runs epochs 1 .. 119
+  /// (range(starting_epoch + 1, num_epochs)), hence 119; the config key num_epochs keeps that meaning.
+  int epochs = 119;
+  /// Queries per optimiser step on each process (gradients summed, then averaged over all the
+  /// queries of the step on every process). 1: the reference.
+  int accumulate = 1;
+
+  // The run.
+  std::uint64_t seed = 1;    ///< LibTorch's generator (weight initialisation) and TrainRng (order, draws)
+  int threads = 0;           ///< LibTorch intra-op threads; 0: the cores available (divided among --nproc)
+  int loader_threads = 2;    ///< threads reading and preprocessing frames ahead of the network
+  int prefetch_steps = 2;    ///< training steps prepared ahead (bounds memory: 8 frames each)
+  int cache_batch = 4;       ///< frames per forward pass in the descriptor cache and validation
+  bool optimise_cache = true;  ///< cache and validation with folded BatchNorm (within 1e-4; faster)
+  bool channels_last = false;  ///< channels-last feature maps in the training forward/backward
+  bool validate = true;      ///< validation Recall@N after every epoch (needs val queries)
+  bool strict = false;       ///< a frame that cannot be read stops the run (default: reported, skipped)
+  int checkpoint_every_steps = 0;  ///< also write last.pth.tar every N steps (0: only per epoch)
+  int keep_checkpoints = 0;  ///< epoch checkpoints kept (oldest removed first); 0: all
+  bool resume = false;       ///< continue <out>/last.pth.tar exactly
+  DistributedSettings distributed;
+
+  /// Throws lcpr::Error naming the first setting out of range.
+  void check() const;
+};
+
+}  // namespace lcpr
