@@ -20,7 +20,8 @@ namespace {
 /// config file.
 struct TrainArgs {
   std::string config, dataroot, splits, out, image_size, range_size, variant, pretrained, init, master_addr, backend;
-  int epochs = 0, threads = 0, loader_threads = 0, checkpoint_every = 0, keep = 0, accumulate = 0;
+  int epochs = 0, threads = 0, loader_threads = 0, checkpoint_every = 0, keep = 0, accumulate = 0, max_steps = 0;
+  double checkpoint_minutes = 0;
   int nproc = 1, rank = 0, world_size = 1, master_port = 0;
   double lr = 0, margin = 0;
   std::uint64_t seed = 0;
@@ -84,6 +85,8 @@ TrainSettings settingsOf(const TrainArgs& a) {
   if (a.has("--threads")) s.threads = a.threads;
   if (a.has("--loader-threads")) s.loader_threads = a.loader_threads;
   if (a.has("--checkpoint-every")) s.checkpoint_every_steps = a.checkpoint_every;
+  if (a.has("--checkpoint-minutes")) s.checkpoint_every_minutes = a.checkpoint_minutes;
+  if (a.has("--max-steps")) s.max_steps = a.max_steps;
   if (a.has("--keep-checkpoints")) s.keep_checkpoints = a.keep;
   if (a.has("--accumulate")) s.accumulate = a.accumulate;
   if (a.has("--channels-last")) s.channels_last = true;
@@ -122,6 +125,8 @@ void runTrain(const TrainArgs& a) {
     if (result.final_recall)
       std::cout << "validation Recall@1 after epoch " << result.completed_epochs << ": "
                 << 100.0 * result.final_recall->at(1) << "\n";
+    if (result.stopped_early)
+      std::cout << "stopped after --max-steps at epoch " << result.completed_epochs + 1 << "; --resume continues\n";
     if (result.failed_frames)
       std::cout << result.failed_frames << " frame(s) could not be read and were skipped (see the warnings and "
                 << (settings.out / "metrics.jsonl").string() << ")\n";
@@ -163,6 +168,9 @@ void addTrainCommand(CLI::App& app) {
   opt("--threads", a->threads, "LibTorch threads per process (default: the cores, divided among --nproc)");
   opt("--loader-threads", a->loader_threads, "frame-loading threads (default 2)");
   opt("--checkpoint-every", a->checkpoint_every, "also write last.pth.tar every N steps");
+  opt("--checkpoint-minutes", a->checkpoint_minutes,
+      "also write last.pth.tar mid-epoch after this many minutes since the last one (default 10; 0: never)");
+  opt("--max-steps", a->max_steps, "stop after this many optimiser steps, writing last.pth.tar (--resume goes on)");
   opt("--keep-checkpoints", a->keep, "epoch checkpoints to keep (default 0: all)");
   opt("--accumulate", a->accumulate, "queries per optimiser step on each process (default 1)");
   flag("--channels-last", a->channels_last, "channels-last feature maps in training");

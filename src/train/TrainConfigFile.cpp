@@ -121,6 +121,8 @@ const std::map<std::string, Setter>& setters() {
       {"validate", [](const Key& k, S& s, const P&) { s.validate = k.flag(); }},
       {"strict", [](const Key& k, S& s, const P&) { s.strict = k.flag(); }},
       {"checkpoint_every_steps", [](const Key& k, S& s, const P&) { s.checkpoint_every_steps = k.integer(); }},
+      {"checkpoint_every_minutes", [](const Key& k, S& s, const P&) { s.checkpoint_every_minutes = k.number(); }},
+      {"max_steps", [](const Key& k, S& s, const P&) { s.max_steps = k.integer(); }},
       {"keep_checkpoints", [](const Key& k, S& s, const P&) { s.keep_checkpoints = k.integer(); }},
       // Distributed (rank and world size come from the command line or --nproc).
       {"master_addr", [](const Key& k, S& s, const P&) { s.distributed.master_addr = k.text(); }},

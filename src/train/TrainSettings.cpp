@@ -47,6 +47,9 @@ void TrainSettings::check() const {
   require(prefetch_steps >= 1, "prefetch steps must be >= 1");
   require(cache_batch >= 1, "cache batch must be >= 1");
   require(checkpoint_every_steps >= 0, "checkpoint_every_steps must be >= 0");
+  require(checkpoint_every_minutes >= 0.0 && std::isfinite(checkpoint_every_minutes),
+          "checkpoint_every_minutes must be >= 0");
+  require(max_steps >= 0, "max_steps must be >= 0");
   require(keep_checkpoints >= 0, "keep_checkpoints must be >= 0");
   require(!(resume && !init.empty()), "--resume continues <out>/last.pth.tar; it cannot be combined with --init");
   distributed.validate();

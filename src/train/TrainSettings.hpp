@@ -58,6 +58,13 @@ struct TrainSettings {
   bool validate = true;      ///< validation Recall@N after every epoch (needs val queries)
   bool strict = false;       ///< a frame that cannot be read stops the run (default: reported, skipped)
   int checkpoint_every_steps = 0;  ///< also write last.pth.tar every N steps (0: only per epoch)
+  /// Also write last.pth.tar mid-epoch once this many minutes have passed since the last
+  /// checkpoint (0: never), so a killed run loses at most this much work. Where it happens does
+  /// not change what is computed.
+  double checkpoint_every_minutes = 10.0;
+  /// Stop after this many optimiser steps in this invocation, writing last.pth.tar (0: no limit);
+  /// --resume continues from there (tests, step-time measurements, time-boxed jobs).
+  int max_steps = 0;
   int keep_checkpoints = 0;  ///< epoch checkpoints kept (oldest removed first); 0: all
   bool resume = false;       ///< continue <out>/last.pth.tar exactly
   DistributedSettings distributed;

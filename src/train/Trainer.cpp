@@ -311,7 +311,7 @@ void Trainer::beginEpoch(std::int64_t epoch) {
   state_.plan = std::move(plan);
 }
 
-void Trainer::trainEpoch(std::int64_t epoch) {
+bool Trainer::trainEpoch(std::int64_t epoch) {
   const EpochPlan& plan = *state_.plan;
   const std::size_t per_rank = static_cast<std::size_t>(settings_.accumulate);
   const std::size_t per_step = per_rank * static_cast<std::size_t>(dist_.worldSize());
@@ -344,8 +344,17 @@ void Trainer::trainEpoch(std::int64_t epoch) {
       bar->update(static_cast<std::size_t>(s + 1),
                   t.queries ? "loss " + fixed(t.loss_sum / static_cast<double>(t.queries), 4) : "");
     }
+    if (settings_.max_steps > 0 && ++steps_this_run_ >= settings_.max_steps) {
+      stopped_ = true;
+      if (s + 1 < steps) {
+        if (bar && tty_) out_ << "\n";
+        writeCheckpoint(false);
+        return false;
+      }
+    }
   }
   if (bar) bar->finish(state_.totals.queries ? "loss " + fixed(state_.totals.loss_sum / state_.totals.queries, 4) : "");
+  return true;
 }
 
 void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t steps, TripletPrefetcher& prefetcher) {
@@ -411,8 +420,11 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
                          {"seconds", seconds},      {"wait_seconds", wait}};
   line["loss"] = total.queries > 0 ? nlohmann::json(total.loss_sum / total.queries) : nlohmann::json(nullptr);
   logLine(line);
-  if (settings_.checkpoint_every_steps > 0 && (step + 1) % settings_.checkpoint_every_steps == 0 && step + 1 < steps)
-    writeCheckpoint(false);
+  const bool by_steps = settings_.checkpoint_every_steps > 0 && (step + 1) % settings_.checkpoint_every_steps == 0;
+  const bool by_time = settings_.checkpoint_every_minutes > 0.0 &&
+                       secondsSince(last_checkpoint_time_) >= 60.0 * settings_.checkpoint_every_minutes;
+  const bool stopping = settings_.max_steps > 0 && steps_this_run_ + 1 >= settings_.max_steps;
+  if ((by_steps || by_time) && !stopping && step + 1 < steps) writeCheckpoint(false);
 }
 
 void Trainer::finishEpoch(std::int64_t epoch) {
@@ -452,6 +464,7 @@ void Trainer::finishEpoch(std::int64_t epoch) {
 }
 
 void Trainer::writeCheckpoint(bool epoch_end) {
+  last_checkpoint_time_ = Clock::now();
   if (!dist_.isMain()) return;
   {
     auto gen = at::detail::getDefaultCPUGenerator();
@@ -500,9 +513,11 @@ TrainResult Trainer::run(bool validate_initial) {
   if (validate_initial && !settings_.resume && state_.history.empty()) result.initial_recall = validateInitial();
   for (std::int64_t epoch = state_.completed_epochs + 1; epoch <= settings_.epochs; ++epoch) {
     if (!state_.plan) beginEpoch(epoch);
-    trainEpoch(epoch);
+    if (!trainEpoch(epoch)) break;
     finishEpoch(epoch);
+    if (stopped_) break;
   }
+  result.stopped_early = stopped_ && state_.completed_epochs < settings_.epochs;
   result.completed_epochs = state_.completed_epochs;
   result.history = state_.history;
   if (!state_.history.empty() && state_.history.back().contains("recall@1")) {

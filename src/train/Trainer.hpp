@@ -1,6 +1,7 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
@@ -36,6 +37,7 @@ struct TrainResult {
   std::optional<RecallAtN> final_recall;    ///< validation after the last epoch
   std::size_t failed_frames = 0;         ///< frames that failed in this invocation (reported and skipped)
   bool checkpoint_failed = false;        ///< the last checkpoint could not be written
+  bool stopped_early = false;            ///< max_steps ended the run before its last epoch
   std::filesystem::path last_checkpoint; ///< the newest checkpoint on disk
 };
 
@@ -72,7 +74,8 @@ class Trainer {
   void restore();
   std::string fingerprint() const;
   void beginEpoch(std::int64_t epoch);
-  void trainEpoch(std::int64_t epoch);
+  /// Returns false when max_steps stopped it before its last step.
+  bool trainEpoch(std::int64_t epoch);
   void trainStep(std::int64_t epoch, std::int64_t step, std::int64_t steps, TripletPrefetcher& prefetcher);
   void finishEpoch(std::int64_t epoch);
   std::optional<RecallAtN> validate(std::int64_t epoch);
@@ -106,6 +109,9 @@ class Trainer {
   bool checkpoint_failed_ = false;
   bool log_failed_ = false;
   std::string last_written_;  ///< what last.pth.tar holds, for messages
+  std::chrono::steady_clock::time_point last_checkpoint_time_ = std::chrono::steady_clock::now();
+  std::int64_t steps_this_run_ = 0;  ///< optimiser steps taken by this invocation (max_steps)
+  bool stopped_ = false;             ///< max_steps reached
 };
 
 }  // namespace lcpr

@@ -45,7 +45,7 @@ MinedTriplet mineTriplet(const float* query, const DescriptorRows& database,
   for (std::uint32_t p : positives) {
     if (!database.isValid(p)) continue;
     const float d = descriptorDistance(query, database.row(p), database.dim);
-    if (t.positive < 0 || d < t.positive_distance) {
+    if (t.positive < 0 || d < t.positive_distance || (d == t.positive_distance && p < t.positive)) {
       t.positive = p;
       t.positive_distance = d;
     }

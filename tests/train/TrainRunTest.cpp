@@ -1,0 +1,236 @@
+// `lcpr train` end to end on a small synthetic world at reduced resolution: a killed run resumes
+// to the weights of one that never stopped; two data-parallel processes equal one process
+// accumulating the same two queries; our checkpoint loads in PyTorch; bad inputs are one line.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <string>
+#include <thread>
+
+#include "checkpoint/CheckpointReader.hpp"
+#include "support/TestEnv.hpp"
+#include "train/TrainTestWorld.hpp"
+
+extern char** environ;
+
+namespace lcpr::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The 'net' entry of a checkpoint: name -> tensor.
+std::map<std::string, torch::Tensor> netOf(const fs::path& checkpoint) {
+  const CheckpointReader::Result r = CheckpointReader::read(checkpoint);
+  std::map<std::string, torch::Tensor> out;
+  for (const auto& [k, v] : r.root.at("net").asDict().items) out[k.asString()] = v.asTensor();
+  return out;
+}
+
+bool isBuffer(const std::string& name) {
+  for (const char* s : {"running_mean", "running_var", "num_batches_tracked"})
+    if (name.size() >= std::strlen(s) && name.compare(name.size() - std::strlen(s), std::string::npos, s) == 0)
+      return true;
+  return false;
+}
+
+/// The largest |a - b| over the entries (parameters only, or parameters and buffers).
+double maxDifference(const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b,
+                     bool with_buffers) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (const auto& [name, t] : a) {
+    if (!with_buffers && isBuffer(name)) continue;
+    const auto it = b.find(name);
+    if (it == b.end()) {
+      ADD_FAILURE() << name << " missing";
+      continue;
+    }
+    worst = std::max(worst, (t.to(torch::kFloat64) - it->second.to(torch::kFloat64)).abs().max().item<double>());
+  }
+  return worst;
+}
+
+/// How far the weights moved from `a` to `b` (to show a comparison is not between untouched weights).
+double movement(const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b) {
+  return maxDifference(a, b, false);
+}
+
+/// Starts `lcpr <args>` (stdout/stderr to `log`) as a child we can SIGKILL.
+pid_t spawnLcpr(const std::string& args, const fs::path& log) {
+  const std::string cmd = "exec " + shellQuote(lcprBinary().string()) + " " + args + " > " + shellQuote(log.string()) + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  pid_t pid = 0;
+  if (::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return -1;
+  return pid;
+}
+
+std::size_t countOf(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  // Two epochs (the negative cache, the schedule and the RNG cross an epoch boundary), a
+  // checkpoint every 2 steps; validation off to keep it short.
+  const std::string common = "--epochs 2 --no-validate --checkpoint-every 2 --seed 3 --lr 1e-4";
+  const CommandResult full = runLcpr(trainArgs(w, dir / "full", common));
+  ASSERT_EQ(full.exit_code, 0) << full.output;
+
+  // The same run, killed (SIGKILL) in epoch 2 after the step that follows a mid-epoch checkpoint:
+  // that step's work is lost and must be redone exactly.
+  const fs::path log = dir / "killed.log";
+  const pid_t pid = spawnLcpr(trainArgs(w, dir / "killed", common), log);
+  ASSERT_GT(pid, 0);
+  const fs::path metrics = dir / "killed" / "metrics.jsonl";
+  bool killed = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) break;  // ended on its own: the test fails below
+    const std::string text = fs::exists(metrics) ? readText(metrics) : "";
+    const std::size_t at = text.find("\"epoch\":2,\"kind\":\"checkpoint\"");
+    if (at != std::string::npos && text.find("\"kind\":\"step\"", at) != std::string::npos) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(killed) << "the run was not killed mid-epoch:\n" << readText(log);
+  const std::string before = readText(metrics);
+  const CommandResult resumed = runLcpr(trainArgs(w, dir / "killed", common + " --resume"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
+
+  const auto a = netOf(dir / "full" / "last.pth.tar");
+  const auto b = netOf(dir / "killed" / "last.pth.tar");
+  const auto first = netOf(dir / "full" / "checkpoints" / "LCPR_epoch_1.pth.tar");
+  const double diff = maxDifference(a, b, true);
+  std::printf("resumed vs uninterrupted: max |difference| %.3g over weights and buffers (epoch 1 -> 2 moved %.3g)\n",
+              diff, movement(first, a));
+  EXPECT_LE(diff, 1e-6);
+  EXPECT_GT(movement(first, a), 1e-6);  // epoch 2 trained: the equality is not of untouched weights
+  // The log of the resumed run reads as the uninterrupted one's: each step once.
+  const std::string full_log = readText(dir / "full" / "metrics.jsonl");
+  const std::string resumed_log = readText(metrics);
+  EXPECT_EQ(countOf(resumed_log, "\"kind\":\"step\""), countOf(full_log, "\"kind\":\"step\""));
+  EXPECT_EQ(countOf(resumed_log, "\"kind\":\"epoch\""), 2u);
+  EXPECT_LT(countOf(before, "\"kind\":\"step\""), countOf(full_log, "\"kind\":\"step\""));
+}
+
+TEST(TrainRun, TwoProcessesEqualOneAccumulatingTheSameTwoQueries) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  const std::string common = "--epochs 1 --no-validate --max-steps 1 --seed 4 --lr 1e-3";
+  const CommandResult two = runLcpr(trainArgs(w, dir / "two", common + " --nproc 2"));
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const CommandResult one = runLcpr(trainArgs(w, dir / "one", common + " --accumulate 2"));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  // The starting weights: the same seed, one step that cannot move them.
+  const CommandResult init = runLcpr(trainArgs(w, dir / "init", "--epochs 1 --no-validate --max-steps 1 --seed 4 --lr 1e-30"));
+  ASSERT_EQ(init.exit_code, 0) << init.output;
+  const auto a = netOf(dir / "two" / "last.pth.tar");
+  const auto b = netOf(dir / "one" / "last.pth.tar");
+  const double diff = maxDifference(a, b, false);
+  // (BatchNorm running statistics differ by design: each rank updates them from its own batch
+  // and rank 0's are kept, as DistributedDataParallel's broadcast_buffers.)
+  const auto start = netOf(dir / "init" / "last.pth.tar");
+  std::printf("world size 2 vs one process accumulating 2 queries: max |difference| %.3g (the step moved %.3g)\n",
+              diff, movement(start, b));
+  EXPECT_LE(diff, 1e-5);
+  EXPECT_GT(movement(start, b), 1e-4);
+  // Both stepped once over two queries.
+  for (const fs::path& m : {dir / "two" / "metrics.jsonl", dir / "one" / "metrics.jsonl"}) {
+    const std::string text = readText(m);
+    EXPECT_EQ(countOf(text, "\"kind\":\"step\""), 1u) << text;
+    EXPECT_NE(text.find("\"queries\":2.0"), std::string::npos) << text;
+  }
+}
+
+TEST(TrainRun, CheckpointLoadsInPyTorch) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  const CommandResult r = runLcpr(trainArgs(w, dir / "run", "--epochs 1 --no-validate --max-steps 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // A module with the reference's keys and shapes (parity/state_dict_keys.tsv), loaded strictly;
+  // Adam and StepLR take their entries too.
+  const char* script = R"PY(
+import sys, torch
+ck = torch.load(sys.argv[1], map_location="cpu")
+assert isinstance(ck["epoch"], int), ck["epoch"]
+class Holder(torch.nn.Module):
+    pass
+root = Holder()
+for line in open(sys.argv[2]):
+    name, shape, dtype = line.rstrip("\n").split("\t")
+    shape = [int(x) for x in shape.strip("[]").split(",") if x.strip()]
+    parts = name.split(".")
+    m = root
+    for p in parts[:-1]:
+        if not hasattr(m, p):
+            m.add_module(p, Holder())
+        m = getattr(m, p)
+    t = torch.zeros(shape, dtype=getattr(torch, dtype.replace("torch.", "")))
+    if parts[-1] in ("running_mean", "running_var", "num_batches_tracked"):
+        m.register_buffer(parts[-1], t)
+    else:
+        m.register_parameter(parts[-1], torch.nn.Parameter(t))
+root.load_state_dict(ck["net"], strict=True)
+opt = torch.optim.Adam(root.parameters(), lr=1e-5)
+opt.load_state_dict(ck["optimizer"])
+sched = torch.optim.lr_scheduler.StepLR(opt, step_size=1, gamma=0.5)
+sched.load_state_dict(ck["scheduler"])
+n = sum(1 for _ in root.parameters())
+assert 0 < len(opt.state) <= n, (len(opt.state), n)
+print("ok", len(ck["net"]), "entries,", n, "parameters,", len(opt.state), "with Adam state, epoch", ck["epoch"])
+)PY";
+  const CommandResult py = runPython(
+      script, {(dir / "run" / "last.pth.tar").string(), (sharedDir() / "parity" / "state_dict_keys.tsv").string()});
+  EXPECT_EQ(py.exit_code, 0) << py.output;
+  EXPECT_NE(py.output.find("ok 573 entries"), std::string::npos) << py.output;
+  std::printf("%s", py.output.c_str());
+}
+
+/// One line "lcpr: error: ..." containing `what`, exit status 1.
+void expectOneLineError(const CommandResult& r, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
+  EXPECT_EQ(countOf(r.output, "\n"), 1u) << r.output;
+  EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+}
+
+TEST(TrainCli, BadInputsAreOneClearLine) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  writeText(dir / "bad_key.yaml", "runner:\n  nNegz: 6\n");
+  expectOneLineError(runLcpr(trainArgs(w, dir / "o1", "--config " + shellQuote((dir / "bad_key.yaml").string()))),
+                     "key 'nNegz': unknown key");
+  writeText(dir / "bad_value.yaml", "lr: -1\n");
+  expectOneLineError(runLcpr(trainArgs(w, dir / "o2", "--config " + shellQuote((dir / "bad_value.yaml").string()))),
+                     "learning rate");
+  expectOneLineError(runLcpr("train --dataroot " + shellQuote((dir / "nowhere").string()) + " --splits " +
+                             shellQuote(w.splits.string()) + " --out " + shellQuote((dir / "o3").string())),
+                     "nowhere");
+  expectOneLineError(runLcpr("train --splits " + shellQuote(w.splits.string()) + " --out " +
+                             shellQuote((dir / "o4").string())),
+                     "dataroot");
+  // --resume of a corrupt checkpoint, and of none.
+  fs::create_directories(dir / "o5");
+  writeText(dir / "o5" / "last.pth.tar", "PK\x03\x04 this is not a checkpoint");
+  expectOneLineError(runLcpr(trainArgs(w, dir / "o5", "--resume")), "last.pth.tar");
+  expectOneLineError(runLcpr(trainArgs(w, dir / "o6", "--resume")), "nothing to resume");
+  expectOneLineError(runLcpr(trainArgs(w, dir / "o7", "--image-size 32x60")), "32");
+}
+
+}  // namespace
+}  // namespace lcpr::test
