@@ -32,6 +32,15 @@ std::map<std::string, torch::Tensor> netOf(const fs::path& checkpoint) {
   return out;
 }
 
+/// Adam's exp_avg of each parameter index in a checkpoint's 'optimizer' entry.
+std::map<std::string, torch::Tensor> firstMomentsOf(const fs::path& checkpoint) {
+  const CheckpointReader::Result r = CheckpointReader::read(checkpoint);
+  std::map<std::string, torch::Tensor> out;
+  for (const auto& [k, v] : r.root.at("optimizer").at("state").asDict().items)
+    out[std::to_string(k.asInt())] = v.at("exp_avg").asTensor();
+  return out;
+}
+
 bool isBuffer(const std::string& name) {
   for (const char* s : {"running_mean", "running_var", "num_batches_tracked"})
     if (name.size() >= std::strlen(s) && name.compare(name.size() - std::strlen(s), std::string::npos, s) == 0)
@@ -80,8 +89,9 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
   const TrainWorld w = smallWorld();
   TempDir dir;
   // Two epochs (the negative cache, the schedule and the RNG cross an epoch boundary), a
-  // checkpoint every 2 steps; validation off to keep it short.
-  const std::string common = "--epochs 2 --no-validate --checkpoint-every 2 --seed 3 --lr 1e-4";
+  // checkpoint every 3 steps; validation off to keep it short.
+  // Three queries per step (5 steps an epoch) keeps it short and covers --accumulate.
+  const std::string common = "--epochs 2 --no-validate --checkpoint-every 3 --accumulate 3 --seed 3 --lr 1e-4";
   const CommandResult full = runLcpr(trainArgs(w, dir / "full", common));
   ASSERT_EQ(full.exit_code, 0) << full.output;
 
@@ -136,19 +146,24 @@ TEST(TrainRun, TwoProcessesEqualOneAccumulatingTheSameTwoQueries) {
   ASSERT_EQ(two.exit_code, 0) << two.output;
   const CommandResult one = runLcpr(trainArgs(w, dir / "one", common + " --accumulate 2"));
   ASSERT_EQ(one.exit_code, 0) << one.output;
-  // The starting weights: the same seed, one step that cannot move them.
-  const CommandResult init = runLcpr(trainArgs(w, dir / "init", "--epochs 1 --no-validate --max-steps 1 --seed 4 --lr 1e-30"));
-  ASSERT_EQ(init.exit_code, 0) << init.output;
   const auto a = netOf(dir / "two" / "last.pth.tar");
   const auto b = netOf(dir / "one" / "last.pth.tar");
   const double diff = maxDifference(a, b, false);
   // (BatchNorm running statistics differ by design: each rank updates them from its own batch
   // and rank 0's are kept, as DistributedDataParallel's broadcast_buffers.)
-  const auto start = netOf(dir / "init" / "last.pth.tar");
-  std::printf("world size 2 vs one process accumulating 2 queries: max |difference| %.3g (the step moved %.3g)\n",
-              diff, movement(start, b));
+  // Adam's first step moves every weight by about lr whatever the gradient's size, so the
+  // averaged gradients themselves are compared too, through Adam's first moment (0.1 g).
+  const auto ga = firstMomentsOf(dir / "two" / "last.pth.tar");
+  const auto gb = firstMomentsOf(dir / "one" / "last.pth.tar");
+  const double gdiff = maxDifference(ga, gb, true);
+  double gmax = 0.0;
+  for (const auto& [k, t] : gb) gmax = std::max(gmax, t.abs().max().item<double>());
+  std::printf("world size 2 vs one process accumulating 2 queries: max |difference| of the weights %.3g, "
+              "of the averaged gradients' first moments %.3g (largest moment %.3g)\n",
+              diff, gdiff, gmax);
   EXPECT_LE(diff, 1e-5);
-  EXPECT_GT(movement(start, b), 1e-4);
+  EXPECT_LE(gdiff, 1e-5 * std::max(gmax, 1.0));
+  EXPECT_GT(gmax, 1e-6);
   // Both stepped once over two queries.
   for (const fs::path& m : {dir / "two" / "metrics.jsonl", dir / "one" / "metrics.jsonl"}) {
     const std::string text = readText(m);
@@ -229,7 +244,11 @@ TEST(TrainCli, BadInputsAreOneClearLine) {
   writeText(dir / "o5" / "last.pth.tar", "PK\x03\x04 this is not a checkpoint");
   expectOneLineError(runLcpr(trainArgs(w, dir / "o5", "--resume")), "last.pth.tar");
   expectOneLineError(runLcpr(trainArgs(w, dir / "o6", "--resume")), "nothing to resume");
-  expectOneLineError(runLcpr(trainArgs(w, dir / "o7", "--image-size 32x60")), "32");
+  writeText(dir / "bad_size.yaml", "image_size: [32, 60]\n");
+  expectOneLineError(runLcpr("train --dataroot " + shellQuote(w.dataroot.string()) + " --splits " +
+                             shellQuote(w.splits.string()) + " --out " + shellQuote((dir / "o7").string()) +
+                             " --config " + shellQuote((dir / "bad_size.yaml").string())),
+                     "32");
 }
 
 }  // namespace

@@ -44,13 +44,22 @@ inline TrainWorld trainWorld(const std::string& name, const std::string& synth_a
   return {dir / "world", dir / "splits.json"};
 }
 
-/// A small world for the mechanics of training (resume, data parallel, file formats): few
-/// training queries, few database frames.
+/// A small world for the mechanics of training (resume, data parallel, file formats): 49
+/// database frames, 15 training queries, no validation query.
 inline TrainWorld smallWorld() {
   return trainWorld("small",
-                    "--seed 5 --locations synth-city-a --logs 3 --scenes 1 --frames 16 --image-size 36x64 "
-                    "--city-size 300 --threads 2",
+                    "--seed 5 --locations synth-city-a --logs 4 --scenes 1 --frames 16 --image-size 36x64 "
+                    "--city-size 300 --span-days 100 --threads 2",
                     "--location synth-city-a --train-days 110");
+}
+
+/// A world to learn in: 87 database frames, 37 training and 18 validation queries, two of the
+/// five drives at night (the untrained network's hard cases).
+inline TrainWorld learningWorld() {
+  return trainWorld("learning",
+                    "--seed 2 --locations synth-city-a --logs 5 --scenes 2 --frames 16 --image-size 36x64 "
+                    "--city-size 500 --night-every 2 --threads 2",
+                    "--location synth-city-a --train-days 110 --val-fraction 0.5");
 }
 
 /// `lcpr train` arguments at the tests' reduced resolution, one LibTorch thread (a shared CI
