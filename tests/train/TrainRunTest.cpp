@@ -216,6 +216,28 @@ print("ok", len(ck["net"]), "entries,", n, "parameters,", len(opt.state), "with 
   std::printf("%s", py.output.c_str());
 }
 
+TEST(TrainRun, AFailedCheckpointWriteLeavesThePreviousOneIntact) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  const std::string common = "--epochs 1 --no-validate --seed 2";
+  const CommandResult first = runLcpr(trainArgs(w, dir / "run", common + " --max-steps 1"));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const fs::path last = dir / "run" / "last.pth.tar";
+  const std::vector<char> before = readBytes(last);
+  // A "full disk": files may not grow beyond 20 MB (RLIMIT_FSIZE, SIGXFSZ ignored so that the
+  // write fails with EFBIG instead), far less than a checkpoint; the metrics log still fits.
+  const CommandResult full = run("trap '' XFSZ; ulimit -f 40000; " + shellQuote(lcprBinary().string()) + " " +
+                                 trainArgs(w, dir / "run", common + " --max-steps 1 --resume"));
+  EXPECT_EQ(full.exit_code, 1) << full.output;
+  EXPECT_NE(full.output.find("not written"), std::string::npos) << full.output;
+  EXPECT_NE(full.output.find("still holds epoch 0 + 1 steps, intact"), std::string::npos) << full.output;
+  EXPECT_NE(full.output.find("lcpr: error: "), std::string::npos) << full.output;
+  EXPECT_TRUE(readBytes(last) == before) << "last.pth.tar changed";
+  for (const auto& e : fs::directory_iterator(dir / "run"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  std::printf("%s", full.output.substr(full.output.find("lcpr: warning")).c_str());
+}
+
 /// One line "lcpr: error: ..." containing `what`, exit status 1.
 void expectOneLineError(const CommandResult& r, const std::string& what) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
