@@ -172,11 +172,20 @@ TEST(TrainRun, TwoProcessesEqualOneAccumulatingTheSameTwoQueries) {
   }
 }
 
-TEST(TrainRun, CheckpointLoadsInPyTorch) {
+TEST(TrainRun, ResNetInitAndTheCheckpointLoadsInPyTorch) {
   const TrainWorld w = smallWorld();
   TempDir dir;
-  const CommandResult r = runLcpr(trainArgs(w, dir / "run", "--epochs 1 --no-validate --max-steps 1"));
+  // ImageNet initialisation from a torchvision .pth (here torchvision's own random ResNet-18:
+  // nothing can be downloaded).
+  const CommandResult made = runPython(
+      "import sys, torch, torchvision\ntorch.manual_seed(0)\n"
+      "torch.save(torchvision.models.resnet18().state_dict(), sys.argv[1])\n",
+      {(dir / "resnet18.pth").string()});
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const CommandResult r = runLcpr(trainArgs(
+      w, dir / "run", "--epochs 1 --no-validate --max-steps 1 --pretrained " + shellQuote((dir / "resnet18.pth").string())));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("image-branch and"), std::string::npos) << r.output;
   // A module with the reference's keys and shapes (parity/state_dict_keys.tsv), loaded strictly;
   // Adam and StepLR take their entries too.
   const char* script = R"PY(
@@ -205,12 +214,21 @@ opt = torch.optim.Adam(root.parameters(), lr=1e-5)
 opt.load_state_dict(ck["optimizer"])
 sched = torch.optim.lr_scheduler.StepLR(opt, step_size=1, gamma=0.5)
 sched.load_state_dict(ck["scheduler"])
+# Both branches started from the ResNet-18 (one Adam step of lr 1e-5 moves a weight by <= ~1e-5).
+r = torch.load(sys.argv[3], map_location="cpu")
+net = ck["net"]
+for ours, theirs in [("conv1_i.weight", "conv1.weight"), ("layer1_i.0.conv1.weight", "layer1.0.conv1.weight"),
+                     ("layer3_i.1.conv2.weight", "layer3.1.conv2.weight"), ("layer2_l.0.conv1.weight", "layer2.0.conv1.weight"),
+                     ("layer4_l.1.bn2.bias", "layer4.1.bn2.bias")]:
+    d = (net[ours] - r[theirs]).abs().max().item()
+    assert d <= 2e-5, (ours, d)
 n = sum(1 for _ in root.parameters())
 assert 0 < len(opt.state) <= n, (len(opt.state), n)
 print("ok", len(ck["net"]), "entries,", n, "parameters,", len(opt.state), "with Adam state, epoch", ck["epoch"])
 )PY";
   const CommandResult py = runPython(
-      script, {(dir / "run" / "last.pth.tar").string(), (sharedDir() / "parity" / "state_dict_keys.tsv").string()});
+      script, {(dir / "run" / "last.pth.tar").string(), (sharedDir() / "parity" / "state_dict_keys.tsv").string(),
+               (dir / "resnet18.pth").string()});
   EXPECT_EQ(py.exit_code, 0) << py.output;
   EXPECT_NE(py.output.find("ok 573 entries"), std::string::npos) << py.output;
   std::printf("%s", py.output.c_str());
