@@ -19,8 +19,10 @@ namespace {
 /// The command line, kept apart from the settings so that only the flags given override the
 /// config file.
 struct TrainArgs {
-  std::string config, dataroot, splits, out, image_size, range_size, variant, pretrained, init, master_addr, backend;
-  int epochs = 0, threads = 0, loader_threads = 0, checkpoint_every = 0, keep = 0, accumulate = 0, max_steps = 0;
+  std::string config, dataroot, splits, out, image_size, range_size, variant, pretrained, init, master_addr,
+      backend;
+  int epochs = 0, threads = 0, loader_threads = 0, checkpoint_every = 0, keep = 0, accumulate = 0,
+      max_steps = 0;
   double checkpoint_minutes = 0;
   int nproc = 1, rank = 0, world_size = 1, master_port = 0;
   double lr = 0, margin = 0;
@@ -126,14 +128,17 @@ void runTrain(const TrainArgs& a) {
       std::cout << "validation Recall@1 after epoch " << result.completed_epochs << ": "
                 << 100.0 * result.final_recall->at(1) << "\n";
     if (result.stopped_early)
-      std::cout << "stopped after --max-steps at epoch " << result.completed_epochs + 1 << "; --resume continues\n";
+      std::cout << "stopped after --max-steps at epoch " << result.completed_epochs + 1
+                << "; --resume continues\n";
     if (result.failed_frames)
-      std::cout << result.failed_frames << " frame(s) could not be read and were skipped (see the warnings and "
+      std::cout << result.failed_frames
+                << " frame(s) could not be read and were skipped (see the warnings and "
                 << (settings.out / "metrics.jsonl").string() << ")\n";
   }
   if (result.checkpoint_failed)
-    throw Error::at(result.last_checkpoint.string(),
-                    "the final checkpoint could not be written (see the warning above); the previous one is intact");
+    throw Error::at(
+        result.last_checkpoint.string(),
+        "the final checkpoint could not be written (see the warning above); the previous one is intact");
 }
 
 }  // namespace
@@ -150,7 +155,8 @@ void addTrainCommand(CLI::App& app) {
     a->given[name] = cmd->add_flag(name, target, help);
     return a->given[name];
   };
-  opt("--config", a->config, "YAML config (the reference's config.yaml keys, or ours)")->check(CLI::ExistingFile);
+  opt("--config", a->config, "YAML config (the reference's config.yaml keys, or ours)")
+      ->check(CLI::ExistingFile);
   opt("--dataroot", a->dataroot, "nuScenes dataroot (holding v1.0-*/)");
   opt("--splits", a->splits, "splits file written by lcpr prepare");
   opt("--out", a->out, "output folder: checkpoints/, last.pth.tar, metrics.jsonl");
@@ -170,7 +176,8 @@ void addTrainCommand(CLI::App& app) {
   opt("--checkpoint-every", a->checkpoint_every, "also write last.pth.tar every N steps");
   opt("--checkpoint-minutes", a->checkpoint_minutes,
       "also write last.pth.tar mid-epoch after this many minutes since the last one (default 10; 0: never)");
-  opt("--max-steps", a->max_steps, "stop after this many optimiser steps, writing last.pth.tar (--resume goes on)");
+  opt("--max-steps", a->max_steps,
+      "stop after this many optimiser steps, writing last.pth.tar (--resume goes on)");
   opt("--keep-checkpoints", a->keep, "epoch checkpoints to keep (default 0: all)");
   opt("--accumulate", a->accumulate, "queries per optimiser step on each process (default 1)");
   flag("--channels-last", a->channels_last, "channels-last feature maps in training");

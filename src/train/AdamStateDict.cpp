@@ -7,7 +7,9 @@
 namespace lcpr {
 namespace {
 
-std::string keyOf(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
+std::string keyOf(const torch::Tensor& p) {
+  return c10::guts::to_string(p.unsafeGetTensorImpl());
+}
 
 std::string shapeText(const torch::Tensor& t) {
   std::string s;
@@ -15,7 +17,8 @@ std::string shapeText(const torch::Tensor& t) {
   return s.empty() ? "scalar" : s;
 }
 
-torch::Tensor momentOf(const PyValue& entry, const char* name, const torch::Tensor& param, std::size_t index) {
+torch::Tensor momentOf(const PyValue& entry, const char* name, const torch::Tensor& param,
+                       std::size_t index) {
   const torch::Tensor& t = entry.at(name).asTensor();
   if (!t.sizes().equals(param.sizes()))
     throw Error("state " + std::to_string(index) + " '" + name + "' has shape " + shapeText(t) +
@@ -41,7 +44,8 @@ PyValue AdamStateDict::of(const torch::optim::Adam& optimizer, const std::vector
   const auto& o = static_cast<const torch::optim::AdamOptions&>(optimizer.param_groups().at(0).options());
   PyValue::Dict group;
   group.set("lr", PyValue::real(o.lr()));
-  group.set("betas", PyValue::tuple({PyValue::real(std::get<0>(o.betas())), PyValue::real(std::get<1>(o.betas()))}));
+  group.set("betas",
+            PyValue::tuple({PyValue::real(std::get<0>(o.betas())), PyValue::real(std::get<1>(o.betas()))}));
   group.set("eps", PyValue::real(o.eps()));
   group.set("weight_decay", PyValue::real(o.weight_decay()));
   group.set("amsgrad", PyValue::boolean(o.amsgrad()));
@@ -52,7 +56,8 @@ PyValue AdamStateDict::of(const torch::optim::Adam& optimizer, const std::vector
   group.set("fused", PyValue::boolean(false));
   group.set("initial_lr", PyValue::real(initial_lr));
   std::vector<PyValue> ids;
-  for (std::size_t i = 0; i < params.size(); ++i) ids.push_back(PyValue::integer(static_cast<std::int64_t>(i)));
+  for (std::size_t i = 0; i < params.size(); ++i)
+    ids.push_back(PyValue::integer(static_cast<std::int64_t>(i)));
   group.set("params", PyValue::list(std::move(ids)));
   PyValue::Dict root;
   root.set("state", PyValue::dict(std::move(state)));

@@ -23,8 +23,8 @@ class AdamStateDict {
   /// Restores the state (moments copied into new tensors; lr and betas set in the group).
   /// Throws lcpr::Error naming `source` for a missing entry, a wrong parameter count or a shape
   /// that differs from its parameter's; then nothing is changed.
-  static void load(torch::optim::Adam& optimizer, const std::vector<torch::Tensor>& params, const PyValue& value,
-                   const std::string& source);
+  static void load(torch::optim::Adam& optimizer, const std::vector<torch::Tensor>& params,
+                   const PyValue& value, const std::string& source);
 };
 
 }  // namespace lcpr

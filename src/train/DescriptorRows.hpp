@@ -9,10 +9,10 @@ namespace lcpr {
 /// optional flag per row: rows whose frame could not be described are invalid (NaN) and take no
 /// part in mining.
 struct DescriptorRows {
-  const float* data = nullptr;           ///< rows x dim floats
-  std::size_t rows = 0;                  ///< number of descriptors
-  std::size_t dim = 0;                   ///< floats per descriptor (256)
-  const std::uint8_t* valid = nullptr;   ///< rows flags (1 = valid); nullptr: all valid
+  const float* data = nullptr;          ///< rows x dim floats
+  std::size_t rows = 0;                 ///< number of descriptors
+  std::size_t dim = 0;                  ///< floats per descriptor (256)
+  const std::uint8_t* valid = nullptr;  ///< rows flags (1 = valid); nullptr: all valid
 
   const float* row(std::size_t i) const { return data + i * dim; }
   bool isValid(std::size_t i) const { return valid == nullptr || valid[i] != 0; }

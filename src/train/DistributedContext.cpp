@@ -1,11 +1,10 @@
 #include "train/DistributedContext.hpp"
 
-#include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
-#include <torch/csrc/distributed/c10d/TCPStore.hpp>
-
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
+#include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
 #include "core/Error.hpp"
 
@@ -23,8 +22,8 @@ struct DistributedContext::Group {
 namespace {
 
 std::string where(const DistributedSettings& s) {
-  return "distributed training (rank " + std::to_string(s.rank) + " of " + std::to_string(s.world_size) + ", " +
-         s.master_addr + ":" + std::to_string(s.master_port) + ")";
+  return "distributed training (rank " + std::to_string(s.rank) + " of " + std::to_string(s.world_size) +
+         ", " + s.master_addr + ":" + std::to_string(s.master_port) + ")";
 }
 
 /// The Gloo transport device: the interface named by GLOO_SOCKET_IFNAME (as PyTorch), the
@@ -65,7 +64,7 @@ DistributedContext::DistributedContext(const DistributedSettings& settings) : se
       auto nccl = c10d::ProcessGroupNCCL::Options::create();
       nccl->timeout = timeout;
       group_->pg = c10::make_intrusive<c10d::ProcessGroupNCCL>(group_->store, settings_.rank,
-                                                                settings_.world_size, nccl);
+                                                               settings_.world_size, nccl);
 #else
       throw Error("this lcpr was built without NCCL (LibTorch without CUDA); use --backend gloo");
 #endif
@@ -74,7 +73,7 @@ DistributedContext::DistributedContext(const DistributedSettings& settings) : se
       opts_gloo->devices.push_back(glooDevice(settings_));
       opts_gloo->threads = 2;
       group_->pg = c10::make_intrusive<c10d::ProcessGroupGloo>(group_->store, settings_.rank,
-                                                                settings_.world_size, opts_gloo);
+                                                               settings_.world_size, opts_gloo);
     }
   } catch (const Error& e) {
     throw Error::at(where(settings_), e.what());
@@ -118,7 +117,8 @@ std::vector<std::uint8_t> DistributedContext::broadcastBytes(const std::vector<s
   broadcast(size);
   const std::int64_t n = size.item<std::int64_t>();
   torch::Tensor data = torch::empty({n}, torch::kUInt8);
-  if (isMain() && n > 0) std::memcpy(data.data_ptr<std::uint8_t>(), bytes.data(), static_cast<std::size_t>(n));
+  if (isMain() && n > 0)
+    std::memcpy(data.data_ptr<std::uint8_t>(), bytes.data(), static_cast<std::size_t>(n));
   broadcast(data);
   const std::uint8_t* p = data.data_ptr<std::uint8_t>();
   return std::vector<std::uint8_t>(p, p + n);
@@ -127,7 +127,8 @@ std::vector<std::uint8_t> DistributedContext::broadcastBytes(const std::vector<s
 std::vector<std::string> DistributedContext::allgatherText(const std::string& text) {
   if (!group_) return {text};
   const std::string prefix = "lcpr/text/" + std::to_string(sequence_++) + "/";
-  group_->store->set(prefix + std::to_string(settings_.rank), std::vector<std::uint8_t>(text.begin(), text.end()));
+  group_->store->set(prefix + std::to_string(settings_.rank),
+                     std::vector<std::uint8_t>(text.begin(), text.end()));
   std::vector<std::string> all;
   for (int r = 0; r < settings_.world_size; ++r) {
     const std::vector<std::uint8_t> v = group_->store->get(prefix + std::to_string(r));

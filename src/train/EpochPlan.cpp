@@ -6,8 +6,9 @@
 
 namespace lcpr {
 
-EpochPlan planEpoch(const DescriptorRows& database, const DescriptorRows& queries, const QueryNeighbourhoods& hoods,
-                    NegativeCache& cache, TrainRng& rng, const TripletMiningSettings& settings) {
+EpochPlan planEpoch(const DescriptorRows& database, const DescriptorRows& queries,
+                    const QueryNeighbourhoods& hoods, NegativeCache& cache, TrainRng& rng,
+                    const TripletMiningSettings& settings) {
   settings.validate();
   if (database.rows != hoods.databaseSize() || queries.rows != hoods.numQueries() ||
       cache.size() != hoods.numQueries() || database.dim != queries.dim)
@@ -29,7 +30,8 @@ EpochPlan planEpoch(const DescriptorRows& database, const DescriptorRows& querie
       ++plan.skipped_invalid_query;
       continue;
     }
-    const MinedTriplet t = mineTriplet(queries.row(q), database, hoods.positives(q), drawn, cache[q], settings);
+    const MinedTriplet t =
+        mineTriplet(queries.row(q), database, hoods.positives(q), drawn, cache[q], settings);
     switch (t.outcome) {
       case MiningOutcome::Used:
         cache[q] = t.negatives;

@@ -41,7 +41,8 @@ struct EpochPlan {
 /// for every used query (a skipped query keeps its old negatives, as in the reference).
 /// `database` and `queries` are the cache (rows = hoods.databaseSize() and hoods.numQueries());
 /// `cache` must have one entry per query. Throws lcpr::Error on inconsistent sizes.
-EpochPlan planEpoch(const DescriptorRows& database, const DescriptorRows& queries, const QueryNeighbourhoods& hoods,
-                    NegativeCache& cache, TrainRng& rng, const TripletMiningSettings& settings);
+EpochPlan planEpoch(const DescriptorRows& database, const DescriptorRows& queries,
+                    const QueryNeighbourhoods& hoods, NegativeCache& cache, TrainRng& rng,
+                    const TripletMiningSettings& settings);
 
 }  // namespace lcpr

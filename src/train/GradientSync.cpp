@@ -77,6 +77,8 @@ void GradientSync::broadcastState() {
   broadcastAll(all);
 }
 
-void GradientSync::broadcastBuffers() { broadcastAll(buffers_); }
+void GradientSync::broadcastBuffers() {
+  broadcastAll(buffers_);
+}
 
 }  // namespace lcpr

@@ -22,7 +22,8 @@ struct StepCounts {
 /// gradient on every rank stays without one (Adam then leaves it alone, as in one process).
 class GradientSync {
  public:
-  GradientSync(std::vector<torch::Tensor> params, std::vector<torch::Tensor> buffers, DistributedContext& dist)
+  GradientSync(std::vector<torch::Tensor> params, std::vector<torch::Tensor> buffers,
+               DistributedContext& dist)
       : params_(std::move(params)), buffers_(std::move(buffers)), dist_(dist) {}
 
   /// All-reduces the counts and the gradients, then averages the gradients. Returns the summed

@@ -17,7 +17,8 @@ bool keepLine(const std::string& text, const MetricsLog::Position& at) {
   if (j.value("kind", "") == "epoch") return epoch <= at.completed_epochs;
   if (epoch <= at.completed_epochs) return true;
   if (epoch > at.completed_epochs + 1) return false;
-  return j.contains("step") && j["step"].is_number_integer() && j["step"].get<std::int64_t>() <= at.steps_done;
+  return j.contains("step") && j["step"].is_number_integer() &&
+         j["step"].get<std::int64_t>() <= at.steps_done;
 }
 
 }  // namespace

@@ -3,13 +3,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 namespace lcpr {
 
 /// Training metrics as JSON Lines (one object per line, flushed as written):
-///   {"kind": "step", "epoch": e, "step": s, "steps": n, "loss": .., "queries": .., "lr": .., "seconds": ..}
+///   {"kind": "step", "epoch": e, "step": s, "steps": n, "loss": .., "queries": .., "lr": .., "seconds": ..,
+///    "wait_seconds": .. (waiting for the loaders), "main_thread_cpu_seconds": ..}
 ///   {"kind": "epoch", "epoch": e, "loss": .., "used": .., "skipped": .., "recall@1": .., ...}
 ///   {"kind": "frame_failure", "epoch": e, "step": s, "token": .., "message": ..}
 ///   {"kind": "run", ...} (start of each invocation: settings, resumed or not)

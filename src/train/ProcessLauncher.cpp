@@ -20,7 +20,9 @@ namespace {
 
 volatile sig_atomic_t g_signal = 0;
 
-void onSignal(int sig) { g_signal = sig; }
+void onSignal(int sig) {
+  g_signal = sig;
+}
 
 int statusCode(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -66,10 +68,11 @@ int ProcessLauncher::freePort() {
 int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int port) {
   if (nproc < 1) throw Error("--nproc must be >= 1");
   if (port == 0) port = freePort();
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = onSignal;
   ::sigemptyset(&sa.sa_mask);
-  struct sigaction old_int{}, old_term{};
+  struct sigaction old_int {
+  }, old_term{};
   ::sigaction(SIGINT, &sa, &old_int);
   ::sigaction(SIGTERM, &sa, &old_term);
 
@@ -117,7 +120,8 @@ int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int po
       const int code = statusCode(status);
       if (code != 0 && result == 0) {
         result = code;
-        std::cerr << "lcpr train: rank " << r << " failed (exit status " << code << "); stopping the others\n";
+        std::cerr << "lcpr train: rank " << r << " failed (exit status " << code
+                  << "); stopping the others\n";
         stopAll(SIGTERM);
         deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
       }

@@ -21,7 +21,9 @@ ProgressBar::ProgressBar(std::ostream& out, bool tty, std::string label, std::si
       last_draw_(start_),
       first_done_(start) {}
 
-bool ProgressBar::stdoutIsTty() { return ::isatty(STDOUT_FILENO) == 1; }
+bool ProgressBar::stdoutIsTty() {
+  return ::isatty(STDOUT_FILENO) == 1;
+}
 
 std::string ProgressBar::clock(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -50,7 +52,8 @@ std::string ProgressBar::line(std::size_t done, const std::string& detail, doubl
     char buf[32];
     std::snprintf(buf, sizeof buf, per < 10 ? "%.2f" : "%.1f", per);
     s << " " << buf << " s/" << unit_;
-    s << (done >= total_ ? " took " + clock(elapsed) : " ETA " + clock(per * static_cast<double>(total_ - done)));
+    s << (done >= total_ ? " took " + clock(elapsed)
+                         : " ETA " + clock(per * static_cast<double>(total_ - done)));
   }
   return s.str();
 }

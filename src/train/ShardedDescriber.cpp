@@ -30,7 +30,8 @@ SharedDescriptors ShardedDescriber::describe(const std::vector<const SampleRecor
     out.failures = set.failures;
   } else {
     // This rank's block padded to `chunk` rows, with its valid flags as a last column.
-    torch::Tensor block = torch::full({static_cast<int64_t>(chunk), kDim + 1}, std::numeric_limits<float>::quiet_NaN());
+    torch::Tensor block =
+        torch::full({static_cast<int64_t>(chunk), kDim + 1}, std::numeric_limits<float>::quiet_NaN());
     const int64_t rows = static_cast<int64_t>(end - begin);
     if (rows > 0) {
       block.narrow(0, 0, rows).narrow(1, 0, kDim).copy_(set.descriptors);
@@ -39,7 +40,8 @@ SharedDescriptors ShardedDescriber::describe(const std::vector<const SampleRecor
       for (int64_t i = 0; i < rows; ++i) f[i] = static_cast<float>(set.valid[static_cast<std::size_t>(i)]);
       block.narrow(0, 0, rows).select(1, kDim).copy_(flags);
     }
-    const torch::Tensor all = dist_.allgather(block).reshape({-1, kDim + 1}).narrow(0, 0, static_cast<int64_t>(n));
+    const torch::Tensor all =
+        dist_.allgather(block).reshape({-1, kDim + 1}).narrow(0, 0, static_cast<int64_t>(n));
     out.descriptors = all.narrow(1, 0, kDim).contiguous();
     const torch::Tensor flags = all.select(1, kDim).contiguous();
     out.valid.resize(n);

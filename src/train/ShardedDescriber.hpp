@@ -15,9 +15,9 @@ namespace lcpr {
 
 /// The descriptors of a list of samples with the current weights, identical on every rank.
 struct SharedDescriptors {
-  torch::Tensor descriptors;          ///< N x 256 float32, contiguous; rows of failed frames are NaN
-  std::vector<std::uint8_t> valid;    ///< N flags, 1 where the row was computed
-  std::vector<FrameFailure> failures; ///< failed frames of every rank (index = position in the list)
+  torch::Tensor descriptors;           ///< N x 256 float32, contiguous; rows of failed frames are NaN
+  std::vector<std::uint8_t> valid;     ///< N flags, 1 where the row was computed
+  std::vector<FrameFailure> failures;  ///< failed frames of every rank (index = position in the list)
 
   /// A mining view of the rows (valid while this object lives).
   DescriptorRows rows() const {
@@ -33,7 +33,8 @@ class ShardedDescriber {
  public:
   using Progress = std::function<void(const DescriptorProgress&)>;
 
-  ShardedDescriber(DescriptorPipeline& pipeline, DistributedContext& dist) : pipeline_(pipeline), dist_(dist) {}
+  ShardedDescriber(DescriptorPipeline& pipeline, DistributedContext& dist)
+      : pipeline_(pipeline), dist_(dist) {}
 
   /// `progress` reports this rank's shard. With `strict`, a failed frame on any rank is an
   /// lcpr::Error (its message) on every rank, after the gathering.

@@ -120,8 +120,10 @@ const std::map<std::string, Setter>& setters() {
       {"channels_last", [](const Key& k, S& s, const P&) { s.channels_last = k.flag(); }},
       {"validate", [](const Key& k, S& s, const P&) { s.validate = k.flag(); }},
       {"strict", [](const Key& k, S& s, const P&) { s.strict = k.flag(); }},
-      {"checkpoint_every_steps", [](const Key& k, S& s, const P&) { s.checkpoint_every_steps = k.integer(); }},
-      {"checkpoint_every_minutes", [](const Key& k, S& s, const P&) { s.checkpoint_every_minutes = k.number(); }},
+      {"checkpoint_every_steps",
+       [](const Key& k, S& s, const P&) { s.checkpoint_every_steps = k.integer(); }},
+      {"checkpoint_every_minutes",
+       [](const Key& k, S& s, const P&) { s.checkpoint_every_minutes = k.number(); }},
       {"max_steps", [](const Key& k, S& s, const P&) { s.max_steps = k.integer(); }},
       {"keep_checkpoints", [](const Key& k, S& s, const P&) { s.keep_checkpoints = k.integer(); }},
       // Distributed (rank and world size come from the command line or --nproc).
@@ -133,10 +135,17 @@ const std::map<std::string, Setter>& setters() {
 }
 
 const std::set<std::string>& ignoredReferenceKeys() {
-  static const std::set<std::string> s = {"database_path", "train_query_path", "test_query_path",
-                                          "val_query_path", "info_path",       "num_workers_test",
-                                          "log",           "ckpt_dir",         "result_dir",
-                                          "cache_dir",     "log_dir"};
+  static const std::set<std::string> s = {"database_path",
+                                          "train_query_path",
+                                          "test_query_path",
+                                          "val_query_path",
+                                          "info_path",
+                                          "num_workers_test",
+                                          "log",
+                                          "ckpt_dir",
+                                          "result_dir",
+                                          "cache_dir",
+                                          "log_dir"};
   return s;
 }
 
@@ -170,7 +179,8 @@ void applyMap(const YAML::Node& map, const std::string& source, const std::files
 }  // namespace
 
 TrainConfigFile::Result TrainConfigFile::applyText(const std::string& text, const std::string& source,
-                                                   const std::filesystem::path& base, TrainSettings& settings) {
+                                                   const std::filesystem::path& base,
+                                                   TrainSettings& settings) {
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -35,8 +35,8 @@ class TrainConfigFile {
   /// Applies the file's keys on top of `settings`.
   static Result apply(const std::filesystem::path& path, TrainSettings& settings);
   /// The same from text; `source` names it in errors, `base` resolves relative paths.
-  static Result applyText(const std::string& text, const std::string& source, const std::filesystem::path& base,
-                          TrainSettings& settings);
+  static Result applyText(const std::string& text, const std::string& source,
+                          const std::filesystem::path& base, TrainSettings& settings);
 };
 
 }  // namespace lcpr

@@ -10,7 +10,8 @@ namespace lcpr {
 std::uint64_t TrainRng::below(std::uint64_t n) {
   if (n == 0) throw Error("TrainRng::below: empty range");
   // Accept draws below the largest multiple of n, so each residue is equally likely.
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t v = engine_();
   while (v >= limit) v = engine_();
   return v % n;

@@ -11,7 +11,9 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw Error("training: " + message);
 }
 
-bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+bool positive(double v) {
+  return v > 0.0 && std::isfinite(v);
+}
 
 }  // namespace
 
@@ -51,7 +53,8 @@ void TrainSettings::check() const {
           "checkpoint_every_minutes must be >= 0");
   require(max_steps >= 0, "max_steps must be >= 0");
   require(keep_checkpoints >= 0, "keep_checkpoints must be >= 0");
-  require(!(resume && !init.empty()), "--resume continues <out>/last.pth.tar; it cannot be combined with --init");
+  require(!(resume && !init.empty()),
+          "--resume continues <out>/last.pth.tar; it cannot be combined with --init");
   distributed.validate();
 }
 

@@ -20,18 +20,18 @@ struct TrainSettings {
   std::filesystem::path out;       ///< output folder: checkpoints/, last.pth.tar, metrics.jsonl
 
   // Network and its initialisation.
-  ModelConfig model;                   ///< variant, circular padding
-  InputResolution resolution;          ///< image and range-image sizes (paper: 256x704, 32x1056)
-  std::filesystem::path pretrained;    ///< torchvision ResNet-18 state dict ("": random initialisation)
-  std::filesystem::path init;          ///< start from this checkpoint's weights ("": none)
+  ModelConfig model;                 ///< variant, circular padding
+  InputResolution resolution;        ///< image and range-image sizes (paper: 256x704, 32x1056)
+  std::filesystem::path pretrained;  ///< torchvision ResNet-18 state dict ("": random initialisation)
+  std::filesystem::path init;        ///< start from this checkpoint's weights ("": none)
   /// With `init`: also continue its epoch count and learning-rate schedule (the reference's
   /// resume_path + resume_scheduler: true); otherwise epoch 1 with the initial learning rate.
   bool init_scheduler = false;
 
   // The protocol.
-  double positive_radius_m = 9.0;  ///< nonTrivPosDistThres: the positive lies within this, metres
-  double negative_radius_m = 18.0; ///< posDistThr: negatives lie beyond this, metres
-  TripletMiningSettings mining;    ///< nNegSample, nNeg * 10, nNeg, margin
+  double positive_radius_m = 9.0;   ///< nonTrivPosDistThres: the positive lies within this, metres
+  double negative_radius_m = 18.0;  ///< posDistThr: negatives lie beyond this, metres
+  TripletMiningSettings mining;     ///< nNegSample, nNeg * 10, nNeg, margin
 
   // Optimisation: Adam, StepLR stepped once per epoch.
   double lr = 1e-5;           ///< Adam's learning rate in epoch 1
@@ -48,15 +48,15 @@ struct TrainSettings {
   int accumulate = 1;
 
   // The run.
-  std::uint64_t seed = 1;    ///< LibTorch's generator (weight initialisation) and TrainRng (order, draws)
-  int threads = 0;           ///< LibTorch intra-op threads; 0: the cores available (divided among --nproc)
-  int loader_threads = 2;    ///< threads reading and preprocessing frames ahead of the network
-  int prefetch_steps = 2;    ///< training steps prepared ahead (bounds memory: 8 frames each)
-  int cache_batch = 4;       ///< frames per forward pass in the descriptor cache and validation
+  std::uint64_t seed = 1;      ///< LibTorch's generator (weight initialisation) and TrainRng (order, draws)
+  int threads = 0;             ///< LibTorch intra-op threads; 0: the cores available (divided among --nproc)
+  int loader_threads = 2;      ///< threads reading and preprocessing frames ahead of the network
+  int prefetch_steps = 2;      ///< training steps prepared ahead (bounds memory: 8 frames each)
+  int cache_batch = 4;         ///< frames per forward pass in the descriptor cache and validation
   bool optimise_cache = true;  ///< cache and validation with folded BatchNorm (within 1e-4; faster)
   bool channels_last = false;  ///< channels-last feature maps in the training forward/backward
-  bool validate = true;      ///< validation Recall@N after every epoch (needs val queries)
-  bool strict = false;       ///< a frame that cannot be read stops the run (default: reported, skipped)
+  bool validate = true;        ///< validation Recall@N after every epoch (needs val queries)
+  bool strict = false;         ///< a frame that cannot be read stops the run (default: reported, skipped)
   int checkpoint_every_steps = 0;  ///< also write last.pth.tar every N steps (0: only per epoch)
   /// Also write last.pth.tar mid-epoch once this many minutes have passed since the last
   /// checkpoint (0: never), so a killed run loses at most this much work. Where it happens does

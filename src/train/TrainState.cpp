@@ -36,7 +36,8 @@ std::vector<std::int64_t> int64s(const PyValue& v, const std::string& what) {
   return std::vector<std::int64_t>(p, p + c.numel());
 }
 
-std::vector<std::uint32_t> indices(const std::vector<std::int64_t>& v, std::size_t bound, const std::string& what) {
+std::vector<std::uint32_t> indices(const std::vector<std::int64_t>& v, std::size_t bound,
+                                   const std::string& what) {
   std::vector<std::uint32_t> out;
   out.reserve(v.size());
   for (std::int64_t x : v) {
@@ -52,8 +53,8 @@ Ragged raggedFrom(const PyValue& v, std::size_t count, std::size_t bound, const 
   const std::vector<std::uint32_t> values = indices(int64s(v.at("values"), what + " values"), bound, what);
   if (offsets.size() != count + 1 || offsets.front() != 0 ||
       offsets.back() != static_cast<std::int64_t>(values.size()))
-    throw Error(what + ": " + std::to_string(offsets.size()) + " offsets do not describe " + std::to_string(count) +
-                " lists of " + std::to_string(values.size()) + " values");
+    throw Error(what + ": " + std::to_string(offsets.size()) + " offsets do not describe " +
+                std::to_string(count) + " lists of " + std::to_string(values.size()) + " values");
   Ragged out(count);
   for (std::size_t i = 0; i < count; ++i) {
     if (offsets[i + 1] < offsets[i]) throw Error(what + ": offsets decrease");
@@ -197,8 +198,8 @@ TrainState TrainState::fromValue(const PyValue& value, const std::string& source
   try {
     if (value.at("format").asString() != "lcpr-train-state") throw Error("not an lcpr training state");
     if (value.at("format_version").asInt() != kFormatVersion)
-      throw Error("format version " + std::to_string(value.at("format_version").asInt()) + ", this lcpr reads " +
-                  std::to_string(kFormatVersion));
+      throw Error("format version " + std::to_string(value.at("format_version").asInt()) +
+                  ", this lcpr reads " + std::to_string(kFormatVersion));
     TrainState s;
     s.completed_epochs = value.at("completed_epochs").asInt();
     s.steps_done = value.at("steps_done").asInt();

@@ -2,10 +2,9 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "checkpoint/PyValue.hpp"
 #include "train/EpochPlan.hpp"
@@ -20,16 +19,16 @@ namespace lcpr {
 struct TrainState {
   static constexpr int kFormatVersion = 1;
 
-  std::int64_t completed_epochs = 0;  ///< epochs finished (the checkpoint's 'epoch')
-  std::int64_t steps_done = 0;        ///< optimiser steps finished in the epoch in progress
-  std::string rng_state;              ///< TrainRng after the last planned epoch
-  torch::Tensor torch_rng_state;      ///< LibTorch's default CPU generator (uint8)
-  NegativeCache negative_cache;       ///< one list per training query
-  std::optional<EpochPlan> plan;      ///< the epoch in progress (absent at an epoch boundary)
-  EpochTotals totals;                 ///< of the epoch in progress
+  std::int64_t completed_epochs = 0;                 ///< epochs finished (the checkpoint's 'epoch')
+  std::int64_t steps_done = 0;                       ///< optimiser steps finished in the epoch in progress
+  std::string rng_state;                             ///< TrainRng after the last planned epoch
+  torch::Tensor torch_rng_state;                     ///< LibTorch's default CPU generator (uint8)
+  NegativeCache negative_cache;                      ///< one list per training query
+  std::optional<EpochPlan> plan;                     ///< the epoch in progress (absent at an epoch boundary)
+  EpochTotals totals;                                ///< of the epoch in progress
   nlohmann::json history = nlohmann::json::array();  ///< one summary object per finished epoch
-  std::string fingerprint;            ///< the protocol settings (JSON); a resume must match them
-  std::string splits_digest;          ///< TrainingData::digest of the run
+  std::string fingerprint;    ///< the protocol settings (JSON); a resume must match them
+  std::string splits_digest;  ///< TrainingData::digest of the run
 
   /// The entry's value tree.
   PyValue toValue() const;

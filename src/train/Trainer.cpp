@@ -1,5 +1,7 @@
 #include "train/Trainer.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,7 +30,17 @@ namespace {
 namespace F = torch::nn::functional;
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// CPU seconds of the calling thread: with --threads 1 the network runs on it alone, so per step
+/// this is the step's compute time whatever else loads the machine.
+double threadCpuSeconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 std::string fixed(double v, int digits) {
   std::ostringstream s;
@@ -106,8 +118,9 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
   const std::filesystem::path last = settings_.out / "last.pth.tar";
   if (dist_.isMain()) {
     if (!settings_.resume && std::filesystem::exists(last))
-      throw Error::at(settings_.out.string(),
-                      "already holds a training run (last.pth.tar): --resume continues it; or choose another --out");
+      throw Error::at(
+          settings_.out.string(),
+          "already holds a training run (last.pth.tar): --resume continues it; or choose another --out");
     files_ = std::make_unique<CheckpointFiles>(settings_.out, settings_.keep_checkpoints);
   }
   if (settings_.resume) {
@@ -125,7 +138,9 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
 
 Trainer::~Trainer() = default;
 
-std::string Trainer::fingerprint() const { return protocolOf(settings_, dist_.worldSize()).dump(); }
+std::string Trainer::fingerprint() const {
+  return protocolOf(settings_, dist_.worldSize()).dump();
+}
 
 void Trainer::buildNetwork() {
   torch::manual_seed(settings_.seed);
@@ -133,14 +148,14 @@ void Trainer::buildNetwork() {
   if (!settings_.pretrained.empty()) {
     const ResNetInit::Report r = ResNetInit::applyFile(*net_, settings_.pretrained);
     if (dist_.isMain())
-      out_ << "initialised " << r.image_keys << " image-branch and " << r.lidar_keys << " LiDAR-branch entries from "
-           << settings_.pretrained.string() << "\n";
+      out_ << "initialised " << r.image_keys << " image-branch and " << r.lidar_keys
+           << " LiDAR-branch entries from " << settings_.pretrained.string() << "\n";
   }
   params_ = net_->parameters();
-  optimizer_ = std::make_unique<torch::optim::Adam>(
-      params_, torch::optim::AdamOptions(settings_.lr)
-                   .betas({settings_.adam_beta1, settings_.adam_beta2})
-                   .eps(settings_.adam_eps));
+  optimizer_ =
+      std::make_unique<torch::optim::Adam>(params_, torch::optim::AdamOptions(settings_.lr)
+                                                        .betas({settings_.adam_beta1, settings_.adam_beta2})
+                                                        .eps(settings_.adam_eps));
   schedule_ = std::make_unique<StepLrSchedule>(settings_.lr, settings_.lr_step_size, settings_.lr_gamma);
   if (settings_.init.empty()) return;
   const CheckpointReader::Result file = CheckpointReader::read(settings_.init);
@@ -170,8 +185,9 @@ void Trainer::restore() {
   const PyValue* optimizer = file.root.find("optimizer");
   const PyValue* train = file.root.find("lcpr_train");
   if (!optimizer || !train)
-    throw Error::at(src, "has no 'optimizer' / 'lcpr_train' state, so it cannot be resumed exactly "
-                         "(--init starts from its weights)");
+    throw Error::at(src,
+                    "has no 'optimizer' / 'lcpr_train' state, so it cannot be resumed exactly "
+                    "(--init starts from its weights)");
   TrainState state = TrainState::fromValue(*train, src, data_.train.size(), data_.database.size());
   if (state.fingerprint != state_.fingerprint) {
     const nlohmann::json was = nlohmann::json::parse(state.fingerprint, nullptr, false);
@@ -179,8 +195,8 @@ void Trainer::restore() {
     std::string diff;
     for (const auto& [k, v] : now.items())
       if (!was.is_object() || !was.contains(k) || was[k] != v)
-        diff += (diff.empty() ? "" : ", ") + k + " (was " + (was.is_object() && was.contains(k) ? was[k].dump() : "?") +
-                ", now " + v.dump() + ")";
+        diff += (diff.empty() ? "" : ", ") + k + " (was " +
+                (was.is_object() && was.contains(k) ? was[k].dump() : "?") + ", now " + v.dump() + ")";
     throw Error::at(src, "was written with other settings: " + diff);
   }
   if (state.splits_digest != state_.splits_digest)
@@ -218,12 +234,17 @@ void Trainer::reportFailures(const std::vector<FrameFailure>& failures, std::int
   if (!dist_.isMain()) return;
   for (const FrameFailure& f : failures) {
     std::cerr << "lcpr: warning: " << phase << ": frame " << f.token << " skipped: " << f.message << "\n";
-    logLine({{"kind", "frame_failure"}, {"phase", phase}, {"epoch", epoch}, {"step", step},
-             {"token", f.token}, {"message", f.message}});
+    logLine({{"kind", "frame_failure"},
+             {"phase", phase},
+             {"epoch", epoch},
+             {"step", step},
+             {"token", f.token},
+             {"message", f.message}});
   }
 }
 
-SharedDescriptors Trainer::describe(const std::vector<const SampleRecord*>& samples, const std::string& label) {
+SharedDescriptors Trainer::describe(const std::vector<const SampleRecord*>& samples,
+                                    const std::string& label) {
   std::unique_ptr<ProgressBar> bar;
   if (dist_.isMain()) {
     const std::size_t world = static_cast<std::size_t>(dist_.worldSize());
@@ -248,7 +269,8 @@ RecallAtN Trainer::validateInitial() {
 
 std::optional<RecallAtN> Trainer::validate(std::int64_t epoch) {
   if (data_.validation.empty()) return std::nullopt;
-  const std::string label = "epoch " + std::to_string(epoch) + "/" + std::to_string(settings_.epochs) + " validation";
+  const std::string label =
+      "epoch " + std::to_string(epoch) + "/" + std::to_string(settings_.epochs) + " validation";
   SharedDescriptors db = describe(data_.database, label + ": database");
   SharedDescriptors vq = describe(data_.validation, label + ": queries");
   reportFailures(db.failures, epoch, 0, "validation");
@@ -275,24 +297,30 @@ std::optional<RecallAtN> Trainer::validate(std::int64_t epoch) {
       query_xy.push_back(data_.validation_xy[i]);
     }
   if (query_xy.empty()) {
-    if (dist_.isMain()) std::cerr << "lcpr: warning: " << label << ": no validation frame could be described\n";
+    if (dist_.isMain())
+      std::cerr << "lcpr: warning: " << label << ": no validation frame could be described\n";
     return std::nullopt;
   }
   TopK top = index.search(rows.data(), query_xy.size(), static_cast<std::size_t>(kRecallNs.back()));
   for (std::int64_t& id : top.ids)
     if (id >= 0) id = db_ids[static_cast<std::size_t>(id)];
-  const RetrievalMatches matches = matchRetrievals(top, query_xy, data_.database_xy, settings_.positive_radius_m);
+  const RetrievalMatches matches =
+      matchRetrievals(top, query_xy, data_.database_xy, settings_.positive_radius_m);
   const RecallAtN recall = computeRecallAtN(matches, kRecallNs);
   fresh_database_ = std::move(db);
-  if (dist_.isMain()) out_ << label << ": " << recallText(recall) << " (" << recall.num_evaluated << " queries)\n";
+  if (dist_.isMain())
+    out_ << label << ": " << recallText(recall) << " (" << recall.num_evaluated << " queries)\n";
   return recall;
 }
 
 void Trainer::beginEpoch(std::int64_t epoch) {
   const auto t0 = Clock::now();
-  for (auto& g : optimizer_->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(schedule_->lr());
-  const std::string label = "epoch " + std::to_string(epoch) + "/" + std::to_string(settings_.epochs) + " cache";
-  SharedDescriptors db = fresh_database_ ? std::move(*fresh_database_) : describe(data_.database, label + ": database");
+  for (auto& g : optimizer_->param_groups())
+    static_cast<torch::optim::AdamOptions&>(g.options()).lr(schedule_->lr());
+  const std::string label =
+      "epoch " + std::to_string(epoch) + "/" + std::to_string(settings_.epochs) + " cache";
+  SharedDescriptors db =
+      fresh_database_ ? std::move(*fresh_database_) : describe(data_.database, label + ": database");
   fresh_database_.reset();
   const SharedDescriptors tq = describe(data_.train, label + ": training queries");
   reportFailures(db.failures, epoch, 0, "cache");
@@ -304,10 +332,10 @@ void Trainer::beginEpoch(std::int64_t epoch) {
   state_.steps_done = 0;
   if (dist_.isMain())
     out_ << "epoch " << epoch << "/" << settings_.epochs << ": lr " << schedule_->lr() << ", "
-         << plan.triplets.size() << " of " << plan.order.size() << " training queries used (skipped: "
-         << plan.skipped_no_violation << " no negative within the margin, " << plan.skipped_no_positive
-         << " no positive, " << plan.skipped_invalid_query << " unreadable); cache " << fixed(secondsSince(t0), 1)
-         << " s\n";
+         << plan.triplets.size() << " of " << plan.order.size()
+         << " training queries used (skipped: " << plan.skipped_no_violation
+         << " no negative within the margin, " << plan.skipped_no_positive << " no positive, "
+         << plan.skipped_invalid_query << " unreadable); cache " << fixed(secondsSince(t0), 1) << " s\n";
   state_.plan = std::move(plan);
 }
 
@@ -319,7 +347,8 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
   std::vector<TripletFrames> mine;
   for (std::int64_t s = state_.steps_done; s < steps; ++s)
     for (std::size_t a = 0; a < per_rank; ++a) {
-      const std::size_t i = static_cast<std::size_t>(s) * per_step + static_cast<std::size_t>(dist_.rank()) * per_rank + a;
+      const std::size_t i =
+          static_cast<std::size_t>(s) * per_step + static_cast<std::size_t>(dist_.rank()) * per_rank + a;
       if (i >= plan.triplets.size()) break;
       const PlannedTriplet& t = plan.triplets[i];
       TripletFrames f;
@@ -328,15 +357,16 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
       f.samples.push_back(data_.train[t.query]);
       mine.push_back(std::move(f));
     }
-  TripletPrefetcher prefetcher(pipeline_->preparer(), settings_.resolution, std::move(mine), settings_.loader_threads,
+  TripletPrefetcher prefetcher(pipeline_->preparer(), settings_.resolution, std::move(mine),
+                               settings_.loader_threads,
                                static_cast<std::size_t>(settings_.prefetch_steps) * per_rank);
   net_->train();
   net_->setChannelsLast(settings_.channels_last);
   std::unique_ptr<ProgressBar> bar;
   if (dist_.isMain())
-    bar = std::make_unique<ProgressBar>(out_, tty_, "epoch " + std::to_string(epoch) + "/" + std::to_string(settings_.epochs),
-                                        static_cast<std::size_t>(steps), "step",
-                                        static_cast<std::size_t>(state_.steps_done));
+    bar = std::make_unique<ProgressBar>(
+        out_, tty_, "epoch " + std::to_string(epoch) + "/" + std::to_string(settings_.epochs),
+        static_cast<std::size_t>(steps), "step", static_cast<std::size_t>(state_.steps_done));
   for (std::int64_t s = state_.steps_done; s < steps; ++s) {
     trainStep(epoch, s, steps, prefetcher);
     if (bar) {
@@ -353,12 +383,16 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
       }
     }
   }
-  if (bar) bar->finish(state_.totals.queries ? "loss " + fixed(state_.totals.loss_sum / state_.totals.queries, 4) : "");
+  if (bar)
+    bar->finish(state_.totals.queries ? "loss " + fixed(state_.totals.loss_sum / state_.totals.queries, 4)
+                                      : "");
   return true;
 }
 
-void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t steps, TripletPrefetcher& prefetcher) {
+void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t steps,
+                        TripletPrefetcher& prefetcher) {
   const auto t0 = Clock::now();
+  const double cpu0 = threadCpuSeconds();
   const std::size_t per_rank = static_cast<std::size_t>(settings_.accumulate);
   const std::size_t per_step = per_rank * static_cast<std::size_t>(dist_.worldSize());
   const std::size_t n = state_.plan->triplets.size();
@@ -367,7 +401,8 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
   std::vector<FrameFailure> failures;
   double wait = 0.0;
   for (std::size_t a = 0; a < per_rank; ++a) {
-    const std::size_t i = static_cast<std::size_t>(step) * per_step + static_cast<std::size_t>(dist_.rank()) * per_rank + a;
+    const std::size_t i =
+        static_cast<std::size_t>(step) * per_step + static_cast<std::size_t>(dist_.rank()) * per_rank + a;
     if (i >= n) break;
     const auto w0 = Clock::now();
     TripletInput in = prefetcher.next();
@@ -383,8 +418,8 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
     const torch::Tensor neg = d.narrow(0, 0, negs);
     const torch::Tensor pos = d.narrow(0, negs, 1).expand({negs, -1});
     const torch::Tensor query = d.narrow(0, negs + 1, 1).expand({negs, -1});
-    const torch::Tensor loss =
-        F::triplet_margin_loss(query, pos, neg, F::TripletMarginLossFuncOptions().margin(settings_.mining.margin));
+    const torch::Tensor loss = F::triplet_margin_loss(
+        query, pos, neg, F::TripletMarginLossFuncOptions().margin(settings_.mining.margin));
     const double value = loss.item<double>();
     if (std::isnan(value)) {  // the reference's "something wrong!!!": skipped before backward
       ++local.nan;
@@ -397,10 +432,12 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
   const StepCounts total = sync_->reduce(local);
   if (total.failed > 0) {
     std::vector<FrameFailure> all;
-    for (const std::string& text : dist_.allgatherText(encodeFrameFailures(failures))) decodeFrameFailures(text, all);
+    for (const std::string& text : dist_.allgatherText(encodeFrameFailures(failures)))
+      decodeFrameFailures(text, all);
     reportFailures(all, epoch, step + 1, "training");
     state_.totals.failed_frames += all.size();
-    if (settings_.strict) throw Error(all.empty() ? "a training frame could not be read" : all.front().message);
+    if (settings_.strict)
+      throw Error(all.empty() ? "a training frame could not be read" : all.front().message);
   }
   if (total.queries > 0) optimizer_->step();
   sync_->broadcastBuffers();
@@ -414,13 +451,19 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
   t.nan_losses += static_cast<std::size_t>(total.nan);
   t.step_seconds += seconds;
   state_.steps_done = step + 1;
-  nlohmann::json line = {{"kind", "step"},          {"epoch", epoch},
-                         {"step", step + 1},        {"steps", steps},
-                         {"queries", total.queries}, {"lr", schedule_->lr()},
-                         {"seconds", seconds},      {"wait_seconds", wait}};
+  nlohmann::json line = {{"kind", "step"},
+                         {"epoch", epoch},
+                         {"step", step + 1},
+                         {"steps", steps},
+                         {"queries", total.queries},
+                         {"lr", schedule_->lr()},
+                         {"seconds", seconds},
+                         {"wait_seconds", wait},
+                         {"main_thread_cpu_seconds", threadCpuSeconds() - cpu0}};
   line["loss"] = total.queries > 0 ? nlohmann::json(total.loss_sum / total.queries) : nlohmann::json(nullptr);
   logLine(line);
-  const bool by_steps = settings_.checkpoint_every_steps > 0 && (step + 1) % settings_.checkpoint_every_steps == 0;
+  const bool by_steps =
+      settings_.checkpoint_every_steps > 0 && (step + 1) % settings_.checkpoint_every_steps == 0;
   const bool by_time = settings_.checkpoint_every_minutes > 0.0 &&
                        secondsSince(last_checkpoint_time_) >= 60.0 * settings_.checkpoint_every_minutes;
   const bool stopping = settings_.max_steps > 0 && steps_this_run_ + 1 >= settings_.max_steps;
@@ -431,27 +474,29 @@ void Trainer::finishEpoch(std::int64_t epoch) {
   const double lr = schedule_->lr();
   const EpochPlan plan = std::move(*state_.plan);
   schedule_->step();
-  for (auto& g : optimizer_->param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(schedule_->lr());
+  for (auto& g : optimizer_->param_groups())
+    static_cast<torch::optim::AdamOptions&>(g.options()).lr(schedule_->lr());
   state_.completed_epochs = epoch;
   state_.plan.reset();
   state_.steps_done = 0;
   const auto t0 = Clock::now();
   const std::optional<RecallAtN> recall = settings_.validate ? validate(epoch) : std::nullopt;
   const EpochTotals t = state_.totals;
-  nlohmann::json summary = {{"kind", "epoch"},
-                            {"epoch", epoch},
-                            {"lr", lr},
-                            {"loss", t.queries ? nlohmann::json(t.loss_sum / t.queries) : nlohmann::json(nullptr)},
-                            {"queries", t.queries},
-                            {"steps", t.steps},
-                            {"training_queries", plan.order.size()},
-                            {"skipped_no_violation", plan.skipped_no_violation},
-                            {"skipped_no_positive", plan.skipped_no_positive},
-                            {"skipped_unreadable", plan.skipped_invalid_query + t.failed_triplets},
-                            {"nan_losses", t.nan_losses},
-                            {"failed_frames", t.failed_frames},
-                            {"mean_step_seconds", t.steps ? t.step_seconds / t.steps : 0.0},
-                            {"validation_seconds", recall ? secondsSince(t0) : 0.0}};
+  nlohmann::json summary = {
+      {"kind", "epoch"},
+      {"epoch", epoch},
+      {"lr", lr},
+      {"loss", t.queries ? nlohmann::json(t.loss_sum / t.queries) : nlohmann::json(nullptr)},
+      {"queries", t.queries},
+      {"steps", t.steps},
+      {"training_queries", plan.order.size()},
+      {"skipped_no_violation", plan.skipped_no_violation},
+      {"skipped_no_positive", plan.skipped_no_positive},
+      {"skipped_unreadable", plan.skipped_invalid_query + t.failed_triplets},
+      {"nan_losses", t.nan_losses},
+      {"failed_frames", t.failed_frames},
+      {"mean_step_seconds", t.steps ? t.step_seconds / t.steps : 0.0},
+      {"validation_seconds", recall ? secondsSince(t0) : 0.0}};
   if (recall) putRecall(summary, *recall);
   state_.history.push_back(summary);
   state_.totals = EpochTotals{};
@@ -487,13 +532,16 @@ void Trainer::writeCheckpoint(bool epoch_end) {
       files_->writeLast(bytes);
     checkpoint_failed_ = false;
     last_written_ = what;
-    logLine({{"kind", "checkpoint"}, {"epoch", state_.completed_epochs + (epoch_end ? 0 : 1)},
-             {"step", state_.steps_done}, {"path", (epoch_end ? files_->epochFile(state_.completed_epochs) : files_->last()).string()}});
+    logLine({{"kind", "checkpoint"},
+             {"epoch", state_.completed_epochs + (epoch_end ? 0 : 1)},
+             {"step", state_.steps_done},
+             {"path", (epoch_end ? files_->epochFile(state_.completed_epochs) : files_->last()).string()}});
   } catch (const Error& e) {
     checkpoint_failed_ = true;
     std::cerr << "lcpr: warning: checkpoint of " << what << " not written: " << e.what() << "; "
               << files_->last().string()
-              << (last_written_.empty() ? " does not exist yet" : " still holds " + last_written_ + ", intact")
+              << (last_written_.empty() ? " does not exist yet"
+                                        : " still holds " + last_written_ + ", intact")
               << "\n";
   }
 }
@@ -510,7 +558,8 @@ TrainResult Trainer::run(bool validate_initial) {
              {"lr", settings_.lr},
              {"lr_step_size", settings_.lr_step_size},
              {"lr_gamma", settings_.lr_gamma}});
-  if (validate_initial && !settings_.resume && state_.history.empty()) result.initial_recall = validateInitial();
+  if (validate_initial && !settings_.resume && state_.history.empty())
+    result.initial_recall = validateInitial();
   for (std::int64_t epoch = state_.completed_epochs + 1; epoch <= settings_.epochs; ++epoch) {
     if (!state_.plan) beginEpoch(epoch);
     if (!trainEpoch(epoch)) break;
@@ -523,7 +572,8 @@ TrainResult Trainer::run(bool validate_initial) {
   if (!state_.history.empty() && state_.history.back().contains("recall@1")) {
     RecallAtN r;
     r.ns = kRecallNs;
-    for (int n : kRecallNs) r.recall.push_back(state_.history.back()["recall@" + std::to_string(n)].get<double>() / 100.0);
+    for (int n : kRecallNs)
+      r.recall.push_back(state_.history.back()["recall@" + std::to_string(n)].get<double>() / 100.0);
     r.num_evaluated = state_.history.back().value("validation_queries", std::size_t{0});
     result.final_recall = r;
   }

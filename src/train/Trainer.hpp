@@ -6,10 +6,9 @@
 #include <filesystem>
 #include <iosfwd>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "core/RecallAtN.hpp"
 #include "model/LcprNet.hpp"
@@ -31,14 +30,14 @@ namespace lcpr {
 
 /// What a run achieved.
 struct TrainResult {
-  std::int64_t completed_epochs = 0;     ///< epochs finished, this run and any it resumed
-  nlohmann::json history;                ///< one summary per finished epoch (loss, Recall@N, times, counts)
+  std::int64_t completed_epochs = 0;  ///< epochs finished, this run and any it resumed
+  nlohmann::json history;             ///< one summary per finished epoch (loss, Recall@N, times, counts)
   std::optional<RecallAtN> initial_recall;  ///< validation before the first step (validate_initial)
   std::optional<RecallAtN> final_recall;    ///< validation after the last epoch
-  std::size_t failed_frames = 0;         ///< frames that failed in this invocation (reported and skipped)
-  bool checkpoint_failed = false;        ///< the last checkpoint could not be written
-  bool stopped_early = false;            ///< max_steps ended the run before its last epoch
-  std::filesystem::path last_checkpoint; ///< the newest checkpoint on disk
+  std::size_t failed_frames = 0;            ///< frames that failed in this invocation (reported and skipped)
+  bool checkpoint_failed = false;           ///< the last checkpoint could not be written
+  bool stopped_early = false;               ///< max_steps ended the run before its last epoch
+  std::filesystem::path last_checkpoint;    ///< the newest checkpoint on disk
 };
 
 /// The reference training protocol (LCPR_SPEC.md "Training"; tools/runner.py and

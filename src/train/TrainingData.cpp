@@ -8,11 +8,14 @@
 namespace lcpr {
 namespace {
 
-double asUsed(double v, bool f32) { return f32 ? static_cast<double>(static_cast<float>(v)) : v; }
+double asUsed(double v, bool f32) {
+  return f32 ? static_cast<double>(static_cast<float>(v)) : v;
+}
 
 }  // namespace
 
-TrainingData TrainingData::load(const std::filesystem::path& dataroot, const std::filesystem::path& splits_path) {
+TrainingData TrainingData::load(const std::filesystem::path& dataroot,
+                                const std::filesystem::path& splits_path) {
   TrainingData d;
   d.splits = SplitsFile::read(splits_path);
   NuScenesOptions options;
@@ -48,7 +51,8 @@ TrainingData TrainingData::load(const std::filesystem::path& dataroot, const std
   }
   if (d.database.empty()) throw Error::at(splits_path.string(), "no database sample to train against");
   if (d.train.empty())
-    throw Error::at(splits_path.string(), "no training query (a test-only location? see lcpr prepare --trains)");
+    throw Error::at(splits_path.string(),
+                    "no training query (a test-only location? see lcpr prepare --trains)");
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(roles)));
   d.digest = hex;

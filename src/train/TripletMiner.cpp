@@ -22,7 +22,8 @@ void TripletMiningSettings::validate() const {
   if (negative_samples < 0) throw Error("training: negative samples must be >= 0");
   if (closest_negatives < 1) throw Error("training: closest negatives must be >= 1");
   if (max_negatives < 1) throw Error("training: max negatives must be >= 1");
-  if (!(margin >= 0.0) || !std::isfinite(margin)) throw Error("training: the margin must be a finite number >= 0");
+  if (!(margin >= 0.0) || !std::isfinite(margin))
+    throw Error("training: the margin must be a finite number >= 0");
 }
 
 float descriptorDistance(const float* a, const float* b, std::size_t dim) {
@@ -69,10 +70,12 @@ MinedTriplet mineTriplet(const float* query, const DescriptorRows& database,
   for (std::uint32_t i : candidates)
     by_distance.emplace_back(descriptorDistance(query, database.row(i), database.dim), i);
   const std::size_t keep = std::min(by_distance.size(), static_cast<std::size_t>(settings.closest_negatives));
-  std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(keep), by_distance.end());
+  std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(keep),
+                    by_distance.end());
   // 4. Those violating the margin, at most max_negatives.
   const double limit = static_cast<double>(t.positive_distance) + settings.margin;
-  for (std::size_t k = 0; k < keep && t.negatives.size() < static_cast<std::size_t>(settings.max_negatives); ++k) {
+  for (std::size_t k = 0; k < keep && t.negatives.size() < static_cast<std::size_t>(settings.max_negatives);
+       ++k) {
     if (!(static_cast<double>(by_distance[k].first) < limit)) break;  // ascending: no later one violates
     t.negatives.push_back(by_distance[k].second);
     t.negative_distances.push_back(by_distance[k].first);

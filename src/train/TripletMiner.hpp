@@ -30,10 +30,10 @@ enum class MiningOutcome {
 /// The triplet of one query (database indices).
 struct MinedTriplet {
   MiningOutcome outcome = MiningOutcome::NoViolatingNegative;
-  std::int64_t positive = -1;            ///< the positive, -1 when there is none
-  float positive_distance = 0.0f;        ///< d(q, p), Euclidean
-  std::vector<std::uint32_t> negatives;  ///< the negatives, closest first (empty unless Used)
-  std::vector<float> negative_distances; ///< d(q, n) of each negative
+  std::int64_t positive = -1;             ///< the positive, -1 when there is none
+  float positive_distance = 0.0f;         ///< d(q, p), Euclidean
+  std::vector<std::uint32_t> negatives;   ///< the negatives, closest first (empty unless Used)
+  std::vector<float> negative_distances;  ///< d(q, n) of each negative
 
   bool used() const { return outcome == MiningOutcome::Used; }
 };

@@ -23,7 +23,9 @@ TripletPrefetcher::~TripletPrefetcher() {
   for (auto& w : workers_) w.join();
 }
 
-TripletInput TripletPrefetcher::next() { return queue_.take(); }
+TripletInput TripletPrefetcher::next() {
+  return queue_.take();
+}
 
 TripletInput TripletPrefetcher::prepare(const TripletFrames& t) const {
   const auto start = std::chrono::steady_clock::now();

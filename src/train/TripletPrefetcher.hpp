@@ -25,9 +25,9 @@ struct TripletFrames {
 
 /// One triplet's network input, prepared on a loader thread, or why it could not be.
 struct TripletInput {
-  std::optional<InputBatch> batch;      ///< (negatives + 2) frames; empty when a frame failed
-  std::vector<FrameFailure> failures;   ///< the frames that failed (index = position in the triplet)
-  double prepare_seconds = 0.0;         ///< loader time spent on it (reading, decoding, projecting)
+  std::optional<InputBatch> batch;     ///< (negatives + 2) frames; empty when a frame failed
+  std::vector<FrameFailure> failures;  ///< the frames that failed (index = position in the triplet)
+  double prepare_seconds = 0.0;        ///< loader time spent on it (reading, decoding, projecting)
 };
 
 /// Reads and preprocesses the training triplets on background threads, in training order, ahead

@@ -90,7 +90,8 @@ TEST(TripletMiner, PreviousEpochNegativesJoinTheCandidates) {
   const LineDescriptors db({0.2f, 0.3f, 1.5f, 2.0f});
   const float query[2] = {0.0f, 0.0f};
   // The draw alone holds no violating negative: skipped.
-  EXPECT_EQ(mineTriplet(query, db.rows(), {0}, {2, 3}, {}, settings()).outcome, MiningOutcome::NoViolatingNegative);
+  EXPECT_EQ(mineTriplet(query, db.rows(), {0}, {2, 3}, {}, settings()).outcome,
+            MiningOutcome::NoViolatingNegative);
   // The previous epoch's negative 1 makes the query usable.
   const MinedTriplet t = mineTriplet(query, db.rows(), {0}, {2, 3}, {1}, settings());
   ASSERT_TRUE(t.used());
@@ -104,14 +105,17 @@ TEST(TripletMiner, SkipRules) {
   const LineDescriptors db({0.2f, 0.3f, 2.0f});
   const float query[2] = {0.0f, 0.0f};
   EXPECT_EQ(mineTriplet(query, db.rows(), {}, {1, 2}, {}, settings()).outcome, MiningOutcome::NoPositive);
-  EXPECT_EQ(mineTriplet(query, db.rows(), {0}, {2}, {}, settings()).outcome, MiningOutcome::NoViolatingNegative);
+  EXPECT_EQ(mineTriplet(query, db.rows(), {0}, {2}, {}, settings()).outcome,
+            MiningOutcome::NoViolatingNegative);
   EXPECT_TRUE(mineTriplet(query, db.rows(), {0}, {2}, {}, settings()).negatives.empty());
   // No candidates at all.
-  EXPECT_EQ(mineTriplet(query, db.rows(), {0}, {}, {}, settings()).outcome, MiningOutcome::NoViolatingNegative);
+  EXPECT_EQ(mineTriplet(query, db.rows(), {0}, {}, {}, settings()).outcome,
+            MiningOutcome::NoViolatingNegative);
   // An invalid candidate is ignored.
   LineDescriptors bad = db;
   bad.valid[1] = 0;
-  EXPECT_EQ(mineTriplet(query, bad.rows(), {0}, {1}, {}, settings()).outcome, MiningOutcome::NoViolatingNegative);
+  EXPECT_EQ(mineTriplet(query, bad.rows(), {0}, {1}, {}, settings()).outcome,
+            MiningOutcome::NoViolatingNegative);
   // Indices outside the database are an error, not garbage.
   EXPECT_THROW(mineTriplet(query, db.rows(), {0}, {7}, {}, settings()), Error);
 }
@@ -149,7 +153,9 @@ struct LineWorld {
     }
   }
   DescriptorRows dbRows() const { return {db.data(), db_xy.size(), 2, nullptr}; }
-  DescriptorRows qRows(const std::uint8_t* valid = nullptr) const { return {q.data(), q_xy.size(), 2, valid}; }
+  DescriptorRows qRows(const std::uint8_t* valid = nullptr) const {
+    return {q.data(), q_xy.size(), 2, valid};
+  }
 };
 
 TEST(EpochPlan, MinesEveryQueryUpdatesTheCacheAndSkips) {
@@ -161,7 +167,8 @@ TEST(EpochPlan, MinesEveryQueryUpdatesTheCacheAndSkips) {
   TrainRng rng(7);
   const std::uint8_t valid[3] = {1, 0, 1};  // query 1's own frame failed
   const EpochPlan plan = planEpoch(w.dbRows(), w.qRows(valid), h, cache, rng, s);
-  EXPECT_EQ(std::set<std::uint32_t>(plan.order.begin(), plan.order.end()), (std::set<std::uint32_t>{0, 1, 2}));
+  EXPECT_EQ(std::set<std::uint32_t>(plan.order.begin(), plan.order.end()),
+            (std::set<std::uint32_t>{0, 1, 2}));
   EXPECT_EQ(plan.skipped_invalid_query, 1u);
   ASSERT_EQ(plan.triplets.size(), 2u);
   for (const PlannedTriplet& t : plan.triplets) {

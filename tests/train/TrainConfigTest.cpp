@@ -76,9 +76,10 @@ TEST(TrainConfigFile, DefaultsAreTheReferences) {
 
 TEST(TrainConfigFile, OwnKeysAndRelativePaths) {
   TrainSettings s;
-  TrainConfigFile::applyText("dataroot: world\nsplits: world/splits.json\nimage_size: [64, 192]\n"
-                             "range_size: [8, 288]\nepochs: 3\nseed: 9\nthreads: 1\nmax_steps: 4\n",
-                             "c.yaml", "/base", s);
+  TrainConfigFile::applyText(
+      "dataroot: world\nsplits: world/splits.json\nimage_size: [64, 192]\n"
+      "range_size: [8, 288]\nepochs: 3\nseed: 9\nthreads: 1\nmax_steps: 4\n",
+      "c.yaml", "/base", s);
   EXPECT_EQ(s.dataroot, "/base/world");
   EXPECT_EQ(s.splits, "/base/world/splits.json");
   EXPECT_EQ(s.resolution.range_width, 288);
@@ -98,7 +99,8 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(TrainConfigFile, BadKeysAndValuesAreOneClearError) {
-  EXPECT_EQ(errorOf("runner:\n  lr: 1e-5\n  nNegs: 6\n"), "bad.yaml:3: key 'nNegs': unknown key (README \"Training\" lists the keys)");
+  EXPECT_EQ(errorOf("runner:\n  lr: 1e-5\n  nNegs: 6\n"),
+            "bad.yaml:3: key 'nNegs': unknown key (README \"Training\" lists the keys)");
   EXPECT_EQ(errorOf("lr: fast\n"), "bad.yaml:1: key 'lr': expected a number");
   EXPECT_EQ(errorOf("resize: [256]\n"), "bad.yaml:1: key 'resize': expected [H, W]");
   EXPECT_EQ(errorOf("nNeg: [1, 2]\n"), "bad.yaml:1: key 'nNeg': expected an integer");

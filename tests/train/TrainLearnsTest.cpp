@@ -27,7 +27,8 @@ TEST(TrainLearns, ValidationRecallRisesWellAboveTheUntrainedNetwork) {
   TempDir dir;
   // One epoch of the reference protocol (37 steps of 1 query, 1 positive, <= 6 negatives) with a
   // learning rate 30x the reference's 1e-5, so that one epoch shows it.
-  const CommandResult r = runLcpr(trainArgs(w, dir / "run", "--epochs 1 --lr 3e-4 --seed 1 --validate-initial"));
+  const CommandResult r =
+      runLcpr(trainArgs(w, dir / "run", "--epochs 1 --lr 3e-4 --seed 1 --validate-initial"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const double before = recallAfter(r.output, "validation Recall@1 before training");
   const double after = recallAfter(r.output, "validation Recall@1 after epoch 1");

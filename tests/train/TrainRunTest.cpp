@@ -43,14 +43,15 @@ std::map<std::string, torch::Tensor> firstMomentsOf(const fs::path& checkpoint) 
 
 bool isBuffer(const std::string& name) {
   for (const char* s : {"running_mean", "running_var", "num_batches_tracked"})
-    if (name.size() >= std::strlen(s) && name.compare(name.size() - std::strlen(s), std::string::npos, s) == 0)
+    if (name.size() >= std::strlen(s) &&
+        name.compare(name.size() - std::strlen(s), std::string::npos, s) == 0)
       return true;
   return false;
 }
 
 /// The largest |a - b| over the entries (parameters only, or parameters and buffers).
-double maxDifference(const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b,
-                     bool with_buffers) {
+double maxDifference(const std::map<std::string, torch::Tensor>& a,
+                     const std::map<std::string, torch::Tensor>& b, bool with_buffers) {
   EXPECT_EQ(a.size(), b.size());
   double worst = 0.0;
   for (const auto& [name, t] : a) {
@@ -60,22 +61,26 @@ double maxDifference(const std::map<std::string, torch::Tensor>& a, const std::m
       ADD_FAILURE() << name << " missing";
       continue;
     }
-    worst = std::max(worst, (t.to(torch::kFloat64) - it->second.to(torch::kFloat64)).abs().max().item<double>());
+    worst =
+        std::max(worst, (t.to(torch::kFloat64) - it->second.to(torch::kFloat64)).abs().max().item<double>());
   }
   return worst;
 }
 
 /// How far the weights moved from `a` to `b` (to show a comparison is not between untouched weights).
-double movement(const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b) {
+double movement(const std::map<std::string, torch::Tensor>& a,
+                const std::map<std::string, torch::Tensor>& b) {
   return maxDifference(a, b, false);
 }
 
 /// Starts `lcpr <args>` (stdout/stderr to `log`) as a child we can SIGKILL.
 pid_t spawnLcpr(const std::string& args, const fs::path& log) {
-  const std::string cmd = "exec " + shellQuote(lcprBinary().string()) + " " + args + " > " + shellQuote(log.string()) + " 2>&1";
+  const std::string cmd =
+      "exec " + shellQuote(lcprBinary().string()) + " " + args + " > " + shellQuote(log.string()) + " 2>&1";
   const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
   pid_t pid = 0;
-  if (::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return -1;
+  if (::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
+    return -1;
   return pid;
 }
 
@@ -91,7 +96,8 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
   // Two epochs (the negative cache, the schedule and the RNG cross an epoch boundary), a
   // checkpoint every 3 steps; validation off to keep it short.
   // Three queries per step (5 steps an epoch) keeps it short and covers --accumulate.
-  const std::string common = "--epochs 2 --no-validate --checkpoint-every 3 --accumulate 3 --seed 3 --lr 1e-4";
+  const std::string common =
+      "--epochs 2 --no-validate --checkpoint-every 3 --accumulate 3 --seed 3 --lr 1e-4";
   const CommandResult full = runLcpr(trainArgs(w, dir / "full", common));
   ASSERT_EQ(full.exit_code, 0) << full.output;
 
@@ -126,8 +132,9 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
   const auto b = netOf(dir / "killed" / "last.pth.tar");
   const auto first = netOf(dir / "full" / "checkpoints" / "LCPR_epoch_1.pth.tar");
   const double diff = maxDifference(a, b, true);
-  std::printf("resumed vs uninterrupted: max |difference| %.3g over weights and buffers (epoch 1 -> 2 moved %.3g)\n",
-              diff, movement(first, a));
+  std::printf(
+      "resumed vs uninterrupted: max |difference| %.3g over weights and buffers (epoch 1 -> 2 moved %.3g)\n",
+      diff, movement(first, a));
   EXPECT_LE(diff, 1e-6);
   EXPECT_GT(movement(first, a), 1e-6);  // epoch 2 trained: the equality is not of untouched weights
   // The log of the resumed run reads as the uninterrupted one's: each step once.
@@ -158,9 +165,10 @@ TEST(TrainRun, TwoProcessesEqualOneAccumulatingTheSameTwoQueries) {
   const double gdiff = maxDifference(ga, gb, true);
   double gmax = 0.0;
   for (const auto& [k, t] : gb) gmax = std::max(gmax, t.abs().max().item<double>());
-  std::printf("world size 2 vs one process accumulating 2 queries: max |difference| of the weights %.3g, "
-              "of the averaged gradients' first moments %.3g (largest moment %.3g)\n",
-              diff, gdiff, gmax);
+  std::printf(
+      "world size 2 vs one process accumulating 2 queries: max |difference| of the weights %.3g, "
+      "of the averaged gradients' first moments %.3g (largest moment %.3g)\n",
+      diff, gdiff, gmax);
   EXPECT_LE(diff, 1e-5);
   EXPECT_LE(gdiff, 1e-5 * std::max(gmax, 1.0));
   EXPECT_GT(gmax, 1e-6);
@@ -183,7 +191,8 @@ TEST(TrainRun, ResNetInitAndTheCheckpointLoadsInPyTorch) {
       {(dir / "resnet18.pth").string()});
   ASSERT_EQ(made.exit_code, 0) << made.output;
   const CommandResult r = runLcpr(trainArgs(
-      w, dir / "run", "--epochs 1 --no-validate --max-steps 1 --pretrained " + shellQuote((dir / "resnet18.pth").string())));
+      w, dir / "run",
+      "--epochs 1 --no-validate --max-steps 1 --pretrained " + shellQuote((dir / "resnet18.pth").string())));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("image-branch and"), std::string::npos) << r.output;
   // A module with the reference's keys and shapes (parity/state_dict_keys.tsv), loaded strictly;
@@ -227,8 +236,8 @@ assert 0 < len(opt.state) <= n, (len(opt.state), n)
 print("ok", len(ck["net"]), "entries,", n, "parameters,", len(opt.state), "with Adam state, epoch", ck["epoch"])
 )PY";
   const CommandResult py = runPython(
-      script, {(dir / "run" / "last.pth.tar").string(), (sharedDir() / "parity" / "state_dict_keys.tsv").string(),
-               (dir / "resnet18.pth").string()});
+      script, {(dir / "run" / "last.pth.tar").string(),
+               (sharedDir() / "parity" / "state_dict_keys.tsv").string(), (dir / "resnet18.pth").string()});
   EXPECT_EQ(py.exit_code, 0) << py.output;
   EXPECT_NE(py.output.find("ok 573 entries"), std::string::npos) << py.output;
   std::printf("%s", py.output.c_str());
@@ -268,11 +277,13 @@ TEST(TrainCli, BadInputsAreOneClearLine) {
   const TrainWorld w = smallWorld();
   TempDir dir;
   writeText(dir / "bad_key.yaml", "runner:\n  nNegz: 6\n");
-  expectOneLineError(runLcpr(trainArgs(w, dir / "o1", "--config " + shellQuote((dir / "bad_key.yaml").string()))),
-                     "key 'nNegz': unknown key");
+  expectOneLineError(
+      runLcpr(trainArgs(w, dir / "o1", "--config " + shellQuote((dir / "bad_key.yaml").string()))),
+      "key 'nNegz': unknown key");
   writeText(dir / "bad_value.yaml", "lr: -1\n");
-  expectOneLineError(runLcpr(trainArgs(w, dir / "o2", "--config " + shellQuote((dir / "bad_value.yaml").string()))),
-                     "learning rate");
+  expectOneLineError(
+      runLcpr(trainArgs(w, dir / "o2", "--config " + shellQuote((dir / "bad_value.yaml").string()))),
+      "learning rate");
   expectOneLineError(runLcpr("train --dataroot " + shellQuote((dir / "nowhere").string()) + " --splits " +
                              shellQuote(w.splits.string()) + " --out " + shellQuote((dir / "o3").string())),
                      "nowhere");

@@ -20,7 +20,8 @@ struct TrainWorld {
 };
 
 /// The world `name` made by `synth_args` and `prepare_args` (regenerated when they change).
-inline TrainWorld trainWorld(const std::string& name, const std::string& synth_args, const std::string& prepare_args) {
+inline TrainWorld trainWorld(const std::string& name, const std::string& synth_args,
+                             const std::string& prepare_args) {
   namespace fs = std::filesystem;
   const fs::path root = binaryDir() / "test_train_worlds";
   fs::create_directories(root);
@@ -31,9 +32,11 @@ inline TrainWorld trainWorld(const std::string& name, const std::string& synth_a
   const fs::path marker = dir / "recipe.txt";
   if (!fs::exists(marker) || readText(marker) != recipe) {
     fs::remove_all(dir);
-    const CommandResult s = runLcpr("synth --quiet --out " + shellQuote((dir / "world").string()) + " " + synth_args);
-    const CommandResult p = runLcpr("prepare --trains --dataroot " + shellQuote((dir / "world").string()) + " --out " +
-                                    shellQuote((dir / "splits.json").string()) + " " + prepare_args);
+    const CommandResult s =
+        runLcpr("synth --quiet --out " + shellQuote((dir / "world").string()) + " " + synth_args);
+    const CommandResult p =
+        runLcpr("prepare --trains --dataroot " + shellQuote((dir / "world").string()) + " --out " +
+                shellQuote((dir / "splits.json").string()) + " " + prepare_args);
     if (s.exit_code != 0 || p.exit_code != 0) {
       ::close(fd);
       throw std::runtime_error("cannot make the test world " + name + ":\n" + s.output + p.output);
@@ -64,10 +67,11 @@ inline TrainWorld learningWorld() {
 
 /// `lcpr train` arguments at the tests' reduced resolution, one LibTorch thread (a shared CI
 /// machine: OpenMP threads that spin on busy cores are many times slower), into `out`.
-inline std::string trainArgs(const TrainWorld& w, const std::filesystem::path& out, const std::string& extra) {
-  return "train --dataroot " + shellQuote(w.dataroot.string()) + " --splits " + shellQuote(w.splits.string()) +
-         " --out " + shellQuote(out.string()) + " --image-size 32x64 --range-size 8x96 --threads 1 --loader-threads 1 " +
-         extra;
+inline std::string trainArgs(const TrainWorld& w, const std::filesystem::path& out,
+                             const std::string& extra) {
+  return "train --dataroot " + shellQuote(w.dataroot.string()) + " --splits " +
+         shellQuote(w.splits.string()) + " --out " + shellQuote(out.string()) +
+         " --image-size 32x64 --range-size 8x96 --threads 1 --loader-threads 1 " + extra;
 }
 
 }  // namespace lcpr::test
