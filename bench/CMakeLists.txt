@@ -42,3 +42,18 @@ target_compile_options(bench_checkpoint_io PRIVATE ${LCPR_WARNINGS})
 add_executable(bench_retrieval retrieval.cpp)
 target_compile_options(bench_retrieval PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_retrieval PRIVATE lcpr_retrieval CLI11::CLI11)
+
+# Raw files -> descriptors through DescriptorPipeline against the network alone (issue 7).
+add_executable(bench_streaming streaming.cpp)
+target_compile_options(bench_streaming PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(bench_streaming PRIVATE lcpr_pipeline lcpr_data lcpr_model CLI11::CLI11)
+if(LCPR_USE_PCH)
+  target_precompile_headers(bench_streaming PRIVATE <torch/torch.h>)
+endif()
+# bf16 vs fp32 and fast vs exact images, measured on the descriptor (issue 7).
+add_executable(bench_descriptor_quality descriptor_quality.cpp)
+target_compile_options(bench_descriptor_quality PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(bench_descriptor_quality PRIVATE lcpr_pipeline lcpr_data lcpr_model lcpr_core CLI11::CLI11)
+if(LCPR_USE_PCH)
+  target_precompile_headers(bench_descriptor_quality PRIVATE <torch/torch.h>)
+endif()

@@ -11,6 +11,9 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdlib>
+#include <string>
+#include <utility>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -60,22 +63,48 @@ std::vector<Samples> timeAlternately(const std::vector<std::function<void()>>& f
   return out;
 }
 
-/// A 3x3 convolution 128 -> 128 on 6 x 128 x 64 x 176 (image-branch-sized maps, 19.9 GFLOP).
-double largeConvGflops(int iterations) {
+/// A 3x3 convolution 128 -> 128 on 6 x 128 x 64 x 176 (image-branch-sized maps, 19.9 GFLOP), in
+/// float32 (NCHW, as nn::Conv2d) and in bfloat16 (channels-last, as the bf16 network runs it),
+/// timed alternately. Returns {fp32, bf16} GFLOP/s at the min (bf16 0 where it cannot run).
+std::pair<double, double> largeConvGflops(int iterations) {
   auto conv = torch::nn::Conv2d(torch::nn::Conv2dOptions(128, 128, 3).padding(1).bias(false));
   const torch::Tensor x = torch::randn({6, 128, 64, 176});
   const double flop = 2.0 * 128 * 128 * 9 * 6 * 64 * 176;
-  const auto t = timeAlternately({[&] { conv->forward(x); }}, 1, iterations);
-  return flop / (t[0].min() * 1e-3) / 1e9;
+  std::vector<std::function<void()>> fs = {[&] { conv->forward(x); }};
+  torch::Tensor x16, w16;
+  if (lcpr::cpuRunsBf16()) {
+    x16 = x.to(torch::kBFloat16).contiguous(at::MemoryFormat::ChannelsLast);
+    w16 = conv->weight.detach().to(torch::kBFloat16);
+    fs.push_back([&] { torch::conv2d(x16, w16, {}, 1, 1); });
+  }
+  const auto t = timeAlternately(fs, 1, iterations);
+  const double bf16 = t.size() > 1 ? flop / (t[1].min() * 1e-3) / 1e9 : 0.0;
+  return {flop / (t[0].min() * 1e-3) / 1e9, bf16};
+}
+
+/// The 1-, 5- and 15-minute load averages (other jobs on the machine), as `uptime` prints them.
+std::string loadText() {
+  double l[3] = {0, 0, 0};
+  if (getloadavg(l, 3) != 3) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f, %.2f, %.2f", l[0], l[1], l[2]);
+  return buf;
+}
+
+/// Smallest row-wise cosine of two B x D descriptor matrices.
+double minCosine(const torch::Tensor& a, const torch::Tensor& b) {
+  const torch::Tensor a64 = a.to(torch::kFloat64), b64 = b.to(torch::kFloat64);
+  return ((a64 * b64).sum(1) / (a64.norm(2, 1) * b64.norm(2, 1))).min().item<double>();
 }
 
 struct Options {
   int threads = 2, iterations = 10, warmup = 3, batch = 1;
   std::string variant = "lcpr";
+  std::string precision = "fp32";  ///< of the optimised network: fp32 | bf16 | auto
   bool circular = false, fold = false, channels_last = false, fast_attention = false, compare = false;
 };
 
-lcpr::LcprNet makeNet(const Options& o, bool optimised) {
+lcpr::LcprNet makeNet(const Options& o, bool optimised, lcpr::Precision precision = lcpr::Precision::Fp32) {
   lcpr::ModelConfig config;
   config.variant = lcpr::parseVariant(o.variant);
   config.circular_padding = o.circular;
@@ -85,6 +114,7 @@ lcpr::LcprNet makeNet(const Options& o, bool optimised) {
   if (optimised && o.fold) net->foldBatchNorm();
   if (optimised && o.channels_last) net->setChannelsLast(true);
   if (optimised && o.fast_attention) net->setFastAttention(true);
+  if (optimised) net->setPrecision(precision);
   return net;
 }
 
@@ -118,6 +148,10 @@ int main(int argc, char** argv) {
   bool all = false;
   app.add_flag("--optimised", all, "all three: --fold-bn --channels-last --fast-attention");
   app.add_flag("--compare", o.compare, "also time the plain network, alternating with the chosen options");
+  app.add_option("--precision", o.precision, "precision of the optimised network: fp32 | bf16 | auto");
+  bool compare_fp32 = false;
+  app.add_flag("--compare-fp32", compare_fp32,
+               "also time the same options in fp32, alternating (with --precision bf16)");
   CLI11_PARSE(app, argc, argv);
   if (all) o.fold = o.channels_last = o.fast_attention = true;
 
@@ -127,16 +161,23 @@ int main(int argc, char** argv) {
   const torch::Tensor images = torch::randn({o.batch, 6, 3, res.image_height, res.image_width});
   const torch::Tensor lidar = torch::randn({o.batch, 1, res.range_height, res.range_width});
 
+  const std::string load_before = loadText();
   torch::InferenceMode guard;
-  lcpr::LcprNet net = makeNet(o, true);
+  const lcpr::Precision precision = lcpr::parsePrecision(o.precision);
+  lcpr::LcprNet net = makeNet(o, true, precision);
   std::vector<std::function<void()>> runs = {[&] { net->forward(images, lidar); }};
-  lcpr::LcprNet plain{nullptr};
+  lcpr::LcprNet plain{nullptr}, fp32{nullptr};
   if (o.compare) {
     plain = makeNet(o, false);
     runs.push_back([&] { plain->forward(images, lidar); });
   }
+  const bool with_fp32 = compare_fp32 && net->precision() != lcpr::Precision::Fp32;
+  if (with_fp32) {
+    fp32 = makeNet(o, true, lcpr::Precision::Fp32);
+    runs.push_back([&] { fp32->forward(images, lidar); });
+  }
   const auto samples = timeAlternately(runs, o.warmup, o.iterations);
-  const double conv_gflops = largeConvGflops(5);
+  const auto [conv_gflops, conv_bf16_gflops] = largeConvGflops(5);
 
   std::printf("LCPR forward, variant %s%s, batch %d, %d threads, %d iterations after %d warm-up\n",
               o.variant.c_str(), o.circular ? " (circular padding)" : "", o.batch, o.threads, o.iterations,
@@ -145,8 +186,19 @@ int main(int argc, char** argv) {
   for (const auto& [on, name] : {std::pair{o.fold, "BN folded"}, std::pair{o.channels_last, "channels-last"},
                                  std::pair{o.fast_attention, "fast attention"}})
     if (on) label += (label.empty() ? "" : " + ") + std::string(name);
-  report(label.empty() ? "plain" : label.c_str(), samples[0], o);
-  if (o.compare) report("plain (alternating)", samples[1], o);
-  std::printf("  large 3x3 convolution (128->128 on 6x128x64x176), same run: %.0f GFLOP/s\n", conv_gflops);
+  label += " [" + lcpr::precisionName(net->precision()) + "]";
+  report(label.c_str(), samples[0], o);
+  std::size_t next = 1;
+  if (o.compare) report("plain (alternating)", samples[next++], o);
+  if (with_fp32) {
+    report("the same options [fp32] (alternating)", samples[next], o);
+    std::printf("  time ratio %s / fp32 at the min: %.3f, at the median: %.3f; descriptor cosine to fp32 %.6f\n",
+                lcpr::precisionName(net->precision()).c_str(), samples[0].min() / samples[next].min(),
+                samples[0].median() / samples[next].median(),
+                minCosine(net->forward(images, lidar), fp32->forward(images, lidar)));
+  }
+  std::printf("  large 3x3 convolution (128->128 on 6x128x64x176), same run: %.0f GFLOP/s fp32 NCHW", conv_gflops);
+  if (conv_bf16_gflops > 0) std::printf(", %.0f GFLOP/s bf16 channels-last", conv_bf16_gflops);
+  std::printf("\n  load average before: %s, after: %s\n", load_before.c_str(), loadText().c_str());
   return 0;
 }

@@ -37,17 +37,19 @@ torch::Tensor BasicBlockImpl::conv3x3(torch::nn::Conv2d& conv, const torch::Tens
   return conv->forward(padded(x));
 }
 
-void BasicBlockImpl::foldBatchNorm(bool on) {
-  folded1_ = on ? FoldedConv::fold(conv1, bn1) : FoldedConv{};
-  folded2_ = on ? FoldedConv::fold(conv2, bn2) : FoldedConv{};
+void BasicBlockImpl::foldBatchNorm(bool on, torch::ScalarType type) {
+  folded1_ = on ? FoldedConv::fold(conv1, bn1).to(type) : FoldedConv{};
+  folded2_ = on ? FoldedConv::fold(conv2, bn2).to(type) : FoldedConv{};
   folded_down_ = FoldedConv{};
-  if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_);
+  if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_).to(type);
 }
 
 torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) const {
   torch::Tensor out = folded1_.forward(padded(x)).relu_();
   out = folded2_.forward(padded(out));
-  return torch::_add_relu_(out, folded_down_.defined() ? folded_down_.forward(x) : x);  // one pass
+  const torch::Tensor identity = folded_down_.defined() ? folded_down_.forward(x) : x;
+  if (out.scalar_type() == torch::kFloat32) return torch::_add_relu_(out, identity);  // one pass
+  return out.add_(identity).relu_();  // LibTorch 1.13's _add_relu_ has no bfloat16 kernel
 }
 
 torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {

@@ -45,6 +45,13 @@ torch::Tensor FoldedConv::forward(const torch::Tensor& x) const {
   return torch::conv2d(x, weight, bias, stride, padding);
 }
 
+FoldedConv FoldedConv::to(torch::ScalarType type) const {
+  FoldedConv f = *this;
+  if (f.weight.defined()) f.weight = weight.to(type);
+  if (f.bias.defined()) f.bias = bias.to(type);
+  return f;
+}
+
 FoldedConv FoldedConv::fold(const torch::nn::Conv2d& conv, const torch::nn::BatchNorm2d& bn) {
   return foldConv(conv, bn);
 }

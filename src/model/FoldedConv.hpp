@@ -16,8 +16,10 @@ struct FoldedConv {
   std::vector<int64_t> padding;  ///< per spatial axis (zero padding)
 
   bool defined() const { return weight.defined(); }
-  /// conv'(x): x N x in x W (1-D) or N x in x H x W (2-D).
+  /// conv'(x): x N x in x W (1-D) or N x in x H x W (2-D), of the weights' dtype.
   torch::Tensor forward(const torch::Tensor& x) const;
+  /// A copy with the weight and bias in `type` (e.g. bfloat16 for reduced-precision inference).
+  FoldedConv to(torch::ScalarType type) const;
 
   /// Folds bn (in its current running statistics) into conv. The folded weights are computed in
   /// float64 and stored in float32.

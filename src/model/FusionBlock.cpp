@@ -13,6 +13,12 @@ FusionBlockImpl::FusionBlockImpl(int64_t channels, int64_t num_cameras, int64_t 
   atten = register_module("atten", MultiHeadAttention(channels, num_heads));
 }
 
+void FusionBlockImpl::foldBatchNorm(bool on, torch::ScalarType type) {
+  v_conv_i->foldBatchNorm(on, type);
+  v_conv_l->foldBatchNorm(on, type);
+  atten->setInferenceType(on ? type : torch::kFloat32);
+}
+
 std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::Tensor& image,
                                                                   const torch::Tensor& lidar) {
   const int64_t image_width = num_cameras_ * image.size(3);
@@ -21,7 +27,8 @@ std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::T
   const torch::Tensor seq_l = v_conv_l->forward(lidar);        // B x C x Wl
   const torch::Tensor joined = torch::cat({seq_i, seq_l}, 2);  // B x C x (N Wi + Wl), image first
   torch::Tensor fused;                                         // x + MHSA(x), B x C x (N Wi + Wl)
-  if (fast_attention_ && !torch::GradMode::is_enabled()) {
+  const bool reduced = joined.scalar_type() != torch::kFloat32;  // only the channel-major path has it
+  if ((fast_attention_ || reduced) && !torch::GradMode::is_enabled()) {
     fused = atten->forwardChannelMajor(joined).add_(joined);
   } else {
     const torch::Tensor tokens = joined.transpose(1, 2);  // B x L x C

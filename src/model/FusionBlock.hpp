@@ -22,6 +22,10 @@ struct FusionBlockImpl : torch::nn::Module {
 
   /// Inference only (no gradients): attention through MultiHeadAttention::forwardChannelMajor.
   void setFastAttention(bool on) { fast_attention_ = on; }
+  /// Folds both VertConvs' BatchNorms (VertConv::foldBatchNorm) and keeps the attention's weights
+  /// in `type` (MultiHeadAttention::setInferenceType). With a type other than float32 the inputs
+  /// must be of that type, and the attention always runs channel-major.
+  void foldBatchNorm(bool on, torch::ScalarType type = torch::kFloat32);
 
   VertConv v_conv_i{nullptr}, v_conv_l{nullptr};
   MultiHeadAttention atten{nullptr};

@@ -119,12 +119,16 @@ int64_t LcprNetImpl::checkInputs(const torch::Tensor& images, const torch::Tenso
 }
 
 void LcprNetImpl::foldBatchNorm(bool on) {
+  // The heads (v_conv_i/l, NetVLADs) stay float32 at every precision.
+  const torch::ScalarType backbone = precision_ == Precision::Bf16 ? torch::kBFloat16 : torch::kFloat32;
   for (const auto& m : modules(/*include_self=*/false)) {
-    if (auto* block = m->as<BasicBlock>()) block->foldBatchNorm(on);
-    if (auto* vconv = m->as<VertConv>()) vconv->foldBatchNorm(on);
+    if (auto* block = m->as<BasicBlock>()) block->foldBatchNorm(on, backbone);
+    if (auto* fusion = m->as<FusionBlock>()) fusion->foldBatchNorm(on, backbone);
     if (auto* vlad = m->as<NetVLADLoupe>()) vlad->foldBatchNorm(on);
   }
-  folded_stem_ = on && conv1_i ? FoldedConv::fold(conv1_i, bn1_i) : FoldedConv{};
+  if (v_conv_i) v_conv_i->foldBatchNorm(on);
+  if (v_conv_l) v_conv_l->foldBatchNorm(on);
+  folded_stem_ = on && conv1_i ? FoldedConv::fold(conv1_i, bn1_i).to(backbone) : FoldedConv{};
   folded_ = on;
 }
 
@@ -134,10 +138,29 @@ void LcprNetImpl::setFastAttention(bool on) {
   fast_attention_ = on;
 }
 
+void LcprNetImpl::setPrecision(Precision precision) {
+  const Precision resolved = resolvePrecision(precision);
+  if (resolved == Precision::Bf16 && !cpuRunsBf16())
+    throw Error::at("precision bf16", "this CPU lacks AVX-512 (BW, VL, DQ), which bfloat16 inference needs");
+  precision_ = resolved;
+  if (folded_) foldBatchNorm(true);
+}
+
 void LcprNetImpl::optimiseForInference() {
   foldBatchNorm(true);
   setChannelsLast(true);
   setFastAttention(true);
+}
+
+void LcprNetImpl::optimiseForInference(Precision precision) {
+  if (folded_) foldBatchNorm(false);  // fold once, below
+  setPrecision(precision);
+  optimiseForInference();
+}
+
+torch::ScalarType LcprNetImpl::computeType() const {
+  const bool reduced = precision_ == Precision::Bf16 && folded_ && !is_training() && !torch::GradMode::is_enabled();
+  return reduced ? torch::kBFloat16 : torch::kFloat32;
 }
 
 void LcprNetImpl::train(bool on) {
@@ -151,7 +174,10 @@ torch::Tensor LcprNetImpl::toMapLayout(const torch::Tensor& x) const {
 
 torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
   // Cameras folded into the batch: B x 6 x 3 x H x W -> 6B x 3 x H x W.
-  const torch::Tensor x = toMapLayout(images.reshape({-1, images.size(2), images.size(3), images.size(4)}));
+  const torch::Tensor cams = images.reshape({-1, images.size(2), images.size(3), images.size(4)});
+  // One pass: the compute type and the map layout together.
+  const torch::Tensor x = cams.to(computeType(), /*non_blocking=*/false, /*copy=*/false,
+                                  channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Preserve);
   const bool folded = folded_stem_.defined() && !is_training() && !torch::GradMode::is_enabled();
   torch::Tensor y = (folded ? folded_stem_.forward(x) : bn1_i->forward(conv1_i->forward(x))).relu_();
   y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));
@@ -159,7 +185,8 @@ torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
 }
 
 torch::Tensor LcprNetImpl::imageHead(const torch::Tensor& features) {
-  const torch::Tensor seq = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(features), kCameras));
+  const torch::Tensor x = features.to(torch::kFloat32);  // the heads run in float32 (no-op if it is)
+  const torch::Tensor seq = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(x), kCameras));
   return netvlad_i->forward(seq);
 }
 
@@ -167,10 +194,11 @@ torch::Tensor LcprNetImpl::lidarStem(const torch::Tensor& lidar) {
   if (channels_last_ && !torch::GradMode::is_enabled()) {
     // conv_l has one input channel: y[n, c, h, w] = w[c] x[n, h, w] + b[c], written straight into
     // channels-last memory (N x H x W x C) in one pass.
+    // In float32, rounded once to the compute type.
     const torch::Tensor w = conv_l->weight.view({-1}), b = conv_l->bias;
-    return torch::addcmul(b, lidar.permute({0, 2, 3, 1}), w).permute({0, 3, 1, 2});
+    return torch::addcmul(b, lidar.permute({0, 2, 3, 1}), w).permute({0, 3, 1, 2}).to(computeType());
   }
-  return toMapLayout(conv_l->forward(lidar));
+  return toMapLayout(conv_l->forward(lidar)).to(computeType());
 }
 
 torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch::Tensor& lidar) {
@@ -181,7 +209,7 @@ torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch:
   std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
   std::tie(x_i, x_l) = fusion4->forward(layer4_i->forward(x_i), layer4_l->forward(x_l));
   const torch::Tensor d_i = imageHead(x_i);                              // B x 128
-  const torch::Tensor d_l = netvlad_l->forward(v_conv_l->forward(x_l));  // B x 128
+  const torch::Tensor d_l = netvlad_l->forward(v_conv_l->forward(x_l.to(torch::kFloat32)));  // B x 128
   return torch::cat({d_i, d_l}, 1);
 }
 
@@ -194,7 +222,7 @@ torch::Tensor LcprNetImpl::forwardImageOnly(const torch::Tensor& images) {
 torch::Tensor LcprNetImpl::forwardLidarOnly(const torch::Tensor& lidar) {
   torch::Tensor x = lidarStem(lidar);
   x = layer4_l->forward(layer3_l->forward(layer2_l->forward(x)));
-  return netvlad_l->forward(v_conv_l->forward(x));
+  return netvlad_l->forward(v_conv_l->forward(x.to(torch::kFloat32)));
 }
 
 torch::Tensor LcprNetImpl::forward(const torch::Tensor& images, const torch::Tensor& lidar) {

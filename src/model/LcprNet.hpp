@@ -6,6 +6,7 @@
 #include "model/InputResolution.hpp"
 #include "model/ModelConfig.hpp"
 #include "model/NetVLADLoupe.hpp"
+#include "model/Precision.hpp"
 #include "model/VertConv.hpp"
 
 namespace lcpr {
@@ -53,8 +54,22 @@ struct LcprNetImpl : torch::nn::Module {
   void setFastAttention(bool on);
   bool fastAttention() const { return fast_attention_; }
 
-  /// All inference speed-ups at once: foldBatchNorm(), setChannelsLast(true), setFastAttention(true).
+  /// Inference precision (issue 7). Bf16 runs the stems, the ResNet stages and the four fusion
+  /// blocks in bfloat16 (oneDNN bf16 convolutions, float32 accumulation) and the heads
+  /// (v_conv_i/l, NetVLADs, ECA, normalisation) in float32; it takes effect on the folded path
+  /// (foldBatchNorm, in eval mode without gradients) and leaves every other path float32. Auto is
+  /// resolved here (resolvePrecision: Bf16 where the CPU has AVX512_BF16, else Fp32). Re-folds if
+  /// folded. The descriptor stays float32, within cosine 0.999 of the float32 one (tests). The
+  /// state dict is unchanged; train mode always runs float32.
+  void setPrecision(Precision precision);
+  /// The resolved precision (Fp32 or Bf16).
+  Precision precision() const { return precision_; }
+
+  /// All inference speed-ups at once, at precision(): foldBatchNorm(), setChannelsLast(true),
+  /// setFastAttention(true).
   void optimiseForInference();
+  /// setPrecision(precision), then optimiseForInference().
+  void optimiseForInference(Precision precision);
 
   /// Module::train, dropping folded BatchNorms when switching to train mode.
   void train(bool on = true) override;
@@ -91,6 +106,10 @@ struct LcprNetImpl : torch::nn::Module {
   bool folded_ = false;
   bool channels_last_ = false;
   bool fast_attention_ = false;
+  Precision precision_ = Precision::Fp32;
+  /// The dtype of the stems, stages and fusion blocks in this forward: bfloat16 on the folded
+  /// inference path at Precision::Bf16, else float32.
+  torch::ScalarType computeType() const;
   FoldedConv folded_stem_;  ///< conv1_i with bn1_i
 };
 TORCH_MODULE(LcprNet);

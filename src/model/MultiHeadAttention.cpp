@@ -40,14 +40,32 @@ torch::Tensor MultiHeadAttentionImpl::forward(const torch::Tensor& x) {
   return w_concat->forward(out);
 }
 
+void MultiHeadAttentionImpl::setInferenceType(torch::ScalarType type) {
+  typed_weights_.clear();
+  typed_biases_.clear();
+  if (type == torch::kFloat32) return;
+  torch::NoGradGuard no_grad;
+  for (const torch::nn::Linear& l : {w_q, w_k, w_v, w_concat}) {
+    typed_weights_.push_back(l->weight.view({l->weight.size(0), l->weight.size(1), 1, 1}).to(type));
+    typed_biases_.push_back(l->bias.to(type));
+  }
+}
+
 torch::Tensor MultiHeadAttentionImpl::forwardChannelMajor(const torch::Tensor& x) {
   const int64_t batch = x.size(0), d_model = x.size(1), length = x.size(2);
   const int64_t d_head = d_model / num_heads_;
-  const auto as1x1 = [&](const torch::nn::Linear& l) { return l->weight.view({d_model, d_model, 1, 1}); };
+  const bool typed = x.scalar_type() != torch::kFloat32;
+  TORCH_CHECK(!typed || (!typed_weights_.empty() && typed_weights_[0].scalar_type() == x.scalar_type()),
+              "attention input of type ", x.scalar_type(), " without setInferenceType(", x.scalar_type(), ")");
+  const torch::nn::Linear* linears[] = {&w_q, &w_k, &w_v, &w_concat};
+  const auto weight = [&](int i) {
+    return typed ? typed_weights_[i] : (*linears[i])->weight.view({d_model, d_model, 1, 1});
+  };
+  const auto bias = [&](int i) { return typed ? typed_biases_[i] : (*linears[i])->bias; };
   const torch::Tensor x4 = x.contiguous().view({batch, d_model, 1, length});
-  const torch::Tensor q = conv1x1(x4, as1x1(w_q), w_q->bias);  // B x C x 1 x L: per head d_head x L
-  const torch::Tensor k = conv1x1(x4, as1x1(w_k), w_k->bias);
-  const torch::Tensor v = conv1x1(x4, as1x1(w_v), w_v->bias);
+  const torch::Tensor q = conv1x1(x4, weight(0), bias(0));  // B x C x 1 x L: per head d_head x L
+  const torch::Tensor k = conv1x1(x4, weight(1), bias(1));
+  const torch::Tensor v = conv1x1(x4, weight(2), bias(2));
   torch::Tensor heads = torch::empty({batch, d_model, 1, length}, x.options());
   const double scale = std::sqrt(static_cast<double>(d_head));
   for (int64_t b = 0; b < batch; ++b) {
@@ -66,7 +84,7 @@ torch::Tensor MultiHeadAttentionImpl::forwardChannelMajor(const torch::Tensor& x
       heads[b].narrow(0, h * d_head, d_head).copy_(conv1x1(score.permute({0, 3, 1, 2}), v_weight, {})[0]);
     }
   }
-  return conv1x1(heads, as1x1(w_concat), w_concat->bias).view({batch, d_model, length});
+  return conv1x1(heads, weight(3), bias(3)).view({batch, d_model, length});
 }
 
 }  // namespace lcpr

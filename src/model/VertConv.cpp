@@ -46,11 +46,19 @@ torch::Tensor VertConvImpl::conv3(nn::Conv1d& c, const torch::Tensor& x) const {
   return c->forward(padded(x));
 }
 
-void VertConvImpl::foldBatchNorm(bool on) {
-  folded_reduce_ = on ? FoldedConv::fold(reduce0_, reduce1_) : FoldedConv{};
-  folded_conv0_ = on ? FoldedConv::fold(conv0_, conv1_) : FoldedConv{};
-  folded_conv3_ = on ? FoldedConv::fold(conv3_, conv4_) : FoldedConv{};
-  folded_out_ = on ? FoldedConv::fold(out0_, out1_) : FoldedConv{};
+void VertConvImpl::foldBatchNorm(bool on, torch::ScalarType type) {
+  folded_reduce_ = on ? FoldedConv::fold(reduce0_, reduce1_).to(type) : FoldedConv{};
+  folded_conv0_ = on ? FoldedConv::fold(conv0_, conv1_).to(type) : FoldedConv{};
+  folded_conv3_ = on ? FoldedConv::fold(conv3_, conv4_).to(type) : FoldedConv{};
+  folded_out_ = on ? FoldedConv::fold(out0_, out1_).to(type) : FoldedConv{};
+  typed_in0_ = typed_in2_ = FoldedConv{};
+  if (on && type != torch::kFloat32) {
+    torch::NoGradGuard no_grad;
+    typed_in0_.weight = in_conv0_->weight.to(type);
+    typed_in0_.bias = in_conv0_->bias.to(type);
+    typed_in2_.weight = in_conv2_->weight.to(type);
+    typed_in2_.bias = in_conv2_->bias.to(type);
+  }
 }
 
 torch::Tensor VertConvImpl::mixFolded(const torch::Tensor& x) const {
@@ -65,10 +73,16 @@ torch::Tensor VertConvImpl::compress(const torch::Tensor& x) {
   if (!torch::GradMode::is_enabled()) {
     // Inference: oneDNN for both 1x1 convolutions whatever the thread count (LibTorch sends 1x1
     // convolutions of small batches to its slower native kernel when single-threaded).
-    const auto conv = [](const torch::Tensor& in, const nn::Conv2d& c) {
-      return at::mkldnn_convolution(in, c->weight, c->bias, {0, 0}, {1, 1}, {1, 1}, 1);
+    const auto conv = [](const torch::Tensor& in, const torch::Tensor& w, const torch::Tensor& b) {
+      return at::mkldnn_convolution(in, w, b, {0, 0}, {1, 1}, {1, 1}, 1);
     };
-    const torch::Tensor y = conv(conv(x, in_conv0_).sigmoid_(), in_conv2_);
+    // Reduced precision: the weights' copies in the input's type (foldBatchNorm).
+    const bool typed = typed_in0_.defined() && x.scalar_type() == typed_in0_.weight.scalar_type();
+    const FoldedConv plain0{in_conv0_->weight, in_conv0_->bias, {}, {}};
+    const FoldedConv plain2{in_conv2_->weight, in_conv2_->bias, {}, {}};
+    const FoldedConv& c0 = typed ? typed_in0_ : plain0;
+    const FoldedConv& c2 = typed ? typed_in2_ : plain2;
+    const torch::Tensor y = conv(conv(x, c0.weight, c0.bias).sigmoid_(), c2.weight, c2.bias);
     // Channels-last maps: reduce the outer axis of the N x H x W x C view, whose result is laid
     // out as the input (30x faster than amax(2), which writes across the grain).
     if (y.size(1) > 1 && y.is_contiguous(at::MemoryFormat::ChannelsLast))

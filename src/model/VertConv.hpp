@@ -28,8 +28,10 @@ struct VertConvImpl : torch::nn::Module {
   torch::Tensor mix(const torch::Tensor& x);
 
   /// Folds the four BatchNorms into their 1-D convolutions for inference (eval mode only);
-  /// `false` drops the folded copies. Recompute after changing weights.
-  void foldBatchNorm(bool on);
+  /// `false` drops the folded copies. Recompute after changing weights. `type`: the dtype of the
+  /// folded weights and of input_conv's inference copies (bfloat16 for reduced precision; the
+  /// input must then be bfloat16 too).
+  void foldBatchNorm(bool on, torch::ScalarType type = torch::kFloat32);
 
   torch::nn::Sequential input_conv{nullptr}, reduce_conv{nullptr}, conv{nullptr}, out_conv{nullptr};
 
@@ -43,6 +45,8 @@ struct VertConvImpl : torch::nn::Module {
   torch::Tensor mixFolded(const torch::Tensor& x) const;
   bool circular_width_ = false;
   FoldedConv folded_reduce_, folded_conv0_, folded_conv3_, folded_out_;
+  /// input_conv's two 1x1 convolutions in the folded type, when that is not float32.
+  FoldedConv typed_in0_, typed_in2_;
 };
 TORCH_MODULE(VertConv);
 
