@@ -99,8 +99,9 @@ int precisionRun(const std::string& dataroot, int seed) {
     d[p] = set.descriptors;
   }
   const torch::Tensor c = cosines(d[lcpr::Precision::Bf16], d[lcpr::Precision::Fp32]);
-  std::printf("  bf16 vs fp32 descriptor cosine over %zu frames: min %.6f, mean %.6f, max abs difference %.3g\n",
-              samples.size(), c.min().item<double>(), c.mean().item<double>(),
+  std::printf("  bf16 vs fp32 descriptor cosine over %zu frames: min %.7f (1 - min %.3g), mean %.7f, max abs "
+              "difference %.3g\n",
+              samples.size(), c.min().item<double>(), 1 - c.min().item<double>(), c.mean().item<double>(),
               (d[lcpr::Precision::Bf16] - d[lcpr::Precision::Fp32]).abs().max().item<float>());
   for (lcpr::Precision p : {lcpr::Precision::Fp32, lcpr::Precision::Bf16}) {
     const lcpr::RecallAtN r = recallAt1(d[p], samples, log_of);
@@ -117,6 +118,11 @@ int precisionRun(const std::string& dataroot, int seed) {
     return std::get<1>(torch::cdist(x.index({torch::tensor(q)}), x.index({torch::tensor(db)})).min(1));
   };
   const double same = (top1(a) == top1(b)).to(torch::kFloat64).mean().item<double>();
+  // For scale: how different the frames' descriptors are from each other.
+  const torch::Tensor gram = torch::mm(a.to(torch::kFloat64), a.to(torch::kFloat64).t());
+  const torch::Tensor off = gram.masked_select(~torch::eye(a.size(0), torch::kBool));
+  std::printf("  for scale, fp32 cosine between different frames: min %.5f, median %.5f\n", off.min().item<double>(),
+              off.median().item<double>());
   std::printf("  queries whose top-1 database frame is the same in bf16 and fp32: %.2f %%\n", 100.0 * same);
   return 0;
 }
@@ -174,15 +180,18 @@ int keyframeRun(const fs::path& dir, int seed) {
     net->optimiseForInference(lcpr::Precision::Fp32);
     const torch::Tensor de = net->forward(in_exact.images, in_exact.lidar);
     const torch::Tensor df = net->forward(in_fast.images, in_fast.lidar);
-    std::printf("  weights seed %d: descriptor cosine fast vs exact (fp32) %.6f", s, cosines(df, de).item<double>());
+    // For scale: the same frame with every camera mirrored left-right (another view, same content).
+    const torch::Tensor mirrored = net->forward(in_exact.images.flip({4}), in_exact.lidar);
+    std::printf("  weights seed %d (fp32): 1 - cosine, fast vs exact images %.3g; for scale, mirrored vs exact images "
+                "%.3g\n",
+                s, 1 - cosines(df, de).item<double>(), 1 - cosines(mirrored, de).item<double>());
     if (lcpr::cpuRunsBf16()) {
       net->setPrecision(lcpr::Precision::Bf16);
       const torch::Tensor de16 = net->forward(in_exact.images, in_exact.lidar);
       const torch::Tensor df16 = net->forward(in_fast.images, in_fast.lidar);
-      std::printf("; bf16 exact vs fp32 exact %.6f; bf16 fast vs fp32 exact %.6f", cosines(de16, de).item<double>(),
-                  cosines(df16, de).item<double>());
+      std::printf("  weights seed %d: 1 - cosine to fp32 exact, bf16 exact %.3g, bf16 fast %.3g\n", s,
+                  1 - cosines(de16, de).item<double>(), 1 - cosines(df16, de).item<double>());
     }
-    std::printf("\n");
   }
   return 0;
 }

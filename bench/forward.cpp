@@ -78,8 +78,12 @@ std::pair<double, double> largeConvGflops(int iterations) {
     fs.push_back([&] { torch::conv2d(x16, w16, {}, 1, 1); });
   }
   const auto t = timeAlternately(fs, 1, iterations);
-  const double bf16 = t.size() > 1 ? flop / (t[1].min() * 1e-3) / 1e9 : 0.0;
-  return {flop / (t[0].min() * 1e-3) / 1e9, bf16};
+  // The larger of the wall-clock and the per-CPU-second rate over the threads: under load the
+  // wall clock loses time to other jobs; on one thread the CPU time does not.
+  const auto rate = [&](const Samples& s) {
+    return flop / (std::min(s.min(), s.minCpu() / at::get_num_threads()) * 1e-3) / 1e9;
+  };
+  return {rate(t[0]), t.size() > 1 ? rate(t[1]) : 0.0};
 }
 
 /// The 1-, 5- and 15-minute load averages (other jobs on the machine), as `uptime` prints them.
@@ -123,7 +127,8 @@ void report(const char* label, const Samples& s, const Options& o) {
   std::printf("  %-44s min %7.1f ms  median %7.1f ms  (CPU min %7.1f ms)", label, s.min(), s.median(),
               s.minCpu());
   if (o.variant == "lcpr")
-    std::printf("  -> %4.0f GFLOP/s (at the min)", frame_gflop * o.batch / (s.min() * 1e-3));
+    std::printf("  -> %4.0f GFLOP/s (at the min; %4.0f per CPU second)", frame_gflop * o.batch / (s.min() * 1e-3),
+                frame_gflop * o.batch / (s.minCpu() * 1e-3));
   std::printf("\n");
 }
 
@@ -192,10 +197,11 @@ int main(int argc, char** argv) {
   if (o.compare) report("plain (alternating)", samples[next++], o);
   if (with_fp32) {
     report("the same options [fp32] (alternating)", samples[next], o);
-    std::printf("  time ratio %s / fp32 at the min: %.3f, at the median: %.3f; descriptor cosine to fp32 %.6f\n",
+    std::printf("  time ratio %s / fp32: wall at the min %.3f, at the median %.3f, process CPU at the min %.3f; "
+                "descriptor 1 - cosine to fp32 %.3g\n",
                 lcpr::precisionName(net->precision()).c_str(), samples[0].min() / samples[next].min(),
-                samples[0].median() / samples[next].median(),
-                minCosine(net->forward(images, lidar), fp32->forward(images, lidar)));
+                samples[0].median() / samples[next].median(), samples[0].minCpu() / samples[next].minCpu(),
+                1 - minCosine(net->forward(images, lidar), fp32->forward(images, lidar)));
   }
   std::printf("  large 3x3 convolution (128->128 on 6x128x64x176), same run: %.0f GFLOP/s fp32 NCHW", conv_gflops);
   if (conv_bf16_gflops > 0) std::printf(", %.0f GFLOP/s bf16 channels-last", conv_bf16_gflops);

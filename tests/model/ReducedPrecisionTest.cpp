@@ -33,7 +33,9 @@ TEST(ReducedPrecision, NamesParseAndPrint) {
   EXPECT_EQ(resolvePrecision(Precision::Fp32), Precision::Fp32);
   EXPECT_EQ(resolvePrecision(Precision::Bf16), Precision::Bf16);
   EXPECT_EQ(resolvePrecision(Precision::Auto), cpuHasAvx512Bf16() ? Precision::Bf16 : Precision::Fp32);
-  if (cpuHasAvx512Bf16()) EXPECT_TRUE(cpuRunsBf16());
+  if (cpuHasAvx512Bf16()) {
+    EXPECT_TRUE(cpuRunsBf16());
+  }
 }
 
 TEST(ReducedPrecision, Bf16WithinCosine0999OnEveryParityCase) {
