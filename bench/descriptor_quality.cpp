@@ -50,7 +50,8 @@ torch::Tensor cosines(const torch::Tensor& a, const torch::Tensor& b) {
 lcpr::RecallAtN recallAt1(const torch::Tensor& d, const std::vector<const lcpr::SampleRecord*>& samples,
                           const std::vector<int>& log_of) {
   std::vector<int64_t> db, q;
-  for (std::size_t i = 0; i < samples.size(); ++i) (log_of[i] == 0 ? db : q).push_back(static_cast<int64_t>(i));
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    (log_of[i] == 0 ? db : q).push_back(static_cast<int64_t>(i));
   const torch::Tensor dbd = d.index({torch::tensor(db)}), qd = d.index({torch::tensor(q)});
   const torch::Tensor dist = torch::cdist(qd, dbd);  // queries x database, L2
   const torch::Tensor nearest = std::get<1>(dist.min(1));
@@ -58,7 +59,8 @@ lcpr::RecallAtN recallAt1(const torch::Tensor& d, const std::vector<const lcpr::
   for (std::size_t i = 0; i < q.size(); ++i) {
     const int64_t j = nearest[static_cast<int64_t>(i)].item<int64_t>();
     top.ids[i] = j;
-    top.distances[i] = dist[static_cast<int64_t>(i)][j].item<float>() * dist[static_cast<int64_t>(i)][j].item<float>();
+    top.distances[i] =
+        dist[static_cast<int64_t>(i)][j].item<float>() * dist[static_cast<int64_t>(i)][j].item<float>();
   }
   std::vector<lcpr::PlaceXY> qxy, dbxy;
   for (int64_t i : q) qxy.push_back({samples[i]->x, samples[i]->y});
@@ -81,8 +83,8 @@ int precisionRun(const std::string& dataroot, int seed) {
     const auto it = log_index.emplace(log, static_cast<int>(log_index.size())).first;
     log_of.push_back(it->second);
   }
-  std::printf("precision: %zu keyframes in %zu logs of %s; load average %s\n", samples.size(), log_index.size(),
-              dataroot.c_str(), loadText().c_str());
+  std::printf("precision: %zu keyframes in %zu logs of %s; load average %s\n", samples.size(),
+              log_index.size(), dataroot.c_str(), loadText().c_str());
   torch::manual_seed(seed);
   lcpr::LcprNet net;
   lcpr::DescriptorPipelineSettings ps;
@@ -99,21 +101,24 @@ int precisionRun(const std::string& dataroot, int seed) {
     d[p] = set.descriptors;
   }
   const torch::Tensor c = cosines(d[lcpr::Precision::Bf16], d[lcpr::Precision::Fp32]);
-  std::printf("  bf16 vs fp32 descriptor cosine over %zu frames: min %.7f (1 - min %.3g), mean %.7f, max abs "
-              "difference %.3g\n",
-              samples.size(), c.min().item<double>(), 1 - c.min().item<double>(), c.mean().item<double>(),
-              (d[lcpr::Precision::Bf16] - d[lcpr::Precision::Fp32]).abs().max().item<float>());
+  std::printf(
+      "  bf16 vs fp32 descriptor cosine over %zu frames: min %.7f (1 - min %.3g), mean %.7f, max abs "
+      "difference %.3g\n",
+      samples.size(), c.min().item<double>(), 1 - c.min().item<double>(), c.mean().item<double>(),
+      (d[lcpr::Precision::Bf16] - d[lcpr::Precision::Fp32]).abs().max().item<float>());
   for (lcpr::Precision p : {lcpr::Precision::Fp32, lcpr::Precision::Bf16}) {
     const lcpr::RecallAtN r = recallAt1(d[p], samples, log_of);
-    std::printf("  %s: Recall@1 %.2f %% (%zu of %zu evaluated queries; %zu without a positive within 9 m excluded)\n",
-                lcpr::precisionName(p).c_str(), 100.0 * r.at(1), r.correct[0], r.num_evaluated,
-                r.num_without_positive);
+    std::printf(
+        "  %s: Recall@1 %.2f %% (%zu of %zu evaluated queries; %zu without a positive within 9 m excluded)\n",
+        lcpr::precisionName(p).c_str(), 100.0 * r.at(1), r.correct[0], r.num_evaluated,
+        r.num_without_positive);
   }
   // Do the two precisions retrieve the same database frame?
   const torch::Tensor& a = d[lcpr::Precision::Fp32];
   const torch::Tensor& b = d[lcpr::Precision::Bf16];
   std::vector<int64_t> db, q;
-  for (std::size_t i = 0; i < samples.size(); ++i) (log_of[i] == 0 ? db : q).push_back(static_cast<int64_t>(i));
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    (log_of[i] == 0 ? db : q).push_back(static_cast<int64_t>(i));
   const auto top1 = [&](const torch::Tensor& x) {
     return std::get<1>(torch::cdist(x.index({torch::tensor(q)}), x.index({torch::tensor(db)})).min(1));
   };
@@ -121,8 +126,8 @@ int precisionRun(const std::string& dataroot, int seed) {
   // For scale: how different the frames' descriptors are from each other.
   const torch::Tensor gram = torch::mm(a.to(torch::kFloat64), a.to(torch::kFloat64).t());
   const torch::Tensor off = gram.masked_select(~torch::eye(a.size(0), torch::kBool));
-  std::printf("  for scale, fp32 cosine between different frames: min %.5f, median %.5f\n", off.min().item<double>(),
-              off.median().item<double>());
+  std::printf("  for scale, fp32 cosine between different frames: min %.5f, median %.5f\n",
+              off.min().item<double>(), off.median().item<double>());
   std::printf("  queries whose top-1 database frame is the same in bf16 and fp32: %.2f %%\n", 100.0 * same);
   return 0;
 }
@@ -134,7 +139,8 @@ int keyframeRun(const fs::path& dir, int seed) {
     const std::string name = e.path().filename().string();
     if (name.find("__LIDAR_TOP__") != std::string::npos) lidar = e.path();
     for (std::size_t c = 0; c < lcpr::kNumCameras; ++c)
-      if (name.find("__" + std::string(lcpr::kCameraChannels[c]) + "__") != std::string::npos) cams[c] = e.path();
+      if (name.find("__" + std::string(lcpr::kCameraChannels[c]) + "__") != std::string::npos)
+        cams[c] = e.path();
   }
   lcpr::FramePreparerSettings exact_s, fast_s;
   fast_s.loader.cameras.jpeg_scale_denom = 2;
@@ -168,8 +174,9 @@ int keyframeRun(const fs::path& dir, int seed) {
     max_all = std::max(max_all, mx);
     sum_all += sum;
   }
-  std::printf("  all six           max |diff| %3d, mean |diff| %.3f, values differing %.1f %% (of %zu u8 values)\n",
-              max_all, sum_all / total, 100.0 * differing / total, total);
+  std::printf(
+      "  all six           max |diff| %3d, mean |diff| %.3f, values differing %.1f %% (of %zu u8 values)\n",
+      max_all, sum_all / total, 100.0 * differing / total, total);
   const lcpr::InputBatch in_exact = lcpr::InputBatch::fromFrame(exact.cameras, exact.range);
   const lcpr::InputBatch in_fast = lcpr::InputBatch::fromFrame(fast.cameras, fast.range);
   for (int s = seed; s < seed + 3; ++s) {
@@ -182,9 +189,11 @@ int keyframeRun(const fs::path& dir, int seed) {
     const torch::Tensor df = net->forward(in_fast.images, in_fast.lidar);
     // For scale: the same frame with every camera mirrored left-right (another view, same content).
     const torch::Tensor mirrored = net->forward(in_exact.images.flip({4}), in_exact.lidar);
-    std::printf("  weights seed %d (fp32): 1 - cosine, fast vs exact images %.3g; for scale, mirrored vs exact images "
-                "%.3g\n",
-                s, 1 - cosines(df, de).item<double>(), 1 - cosines(mirrored, de).item<double>());
+    std::printf(
+        "  weights seed %d (fp32): 1 - cosine, fast vs exact images %.3g; for scale, mirrored vs exact "
+        "images "
+        "%.3g\n",
+        s, 1 - cosines(df, de).item<double>(), 1 - cosines(mirrored, de).item<double>());
     if (lcpr::cpuRunsBf16()) {
       net->setPrecision(lcpr::Precision::Bf16);
       const torch::Tensor de16 = net->forward(in_exact.images, in_exact.lidar);
@@ -204,11 +213,13 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_descriptor_quality: bf16 vs fp32 and fast vs exact images, on the descriptor"};
   std::string dataroot, keyframe;
   int seed = 0, threads = 2;
-  app.add_option("--precision-dataroot", dataroot, "nuScenes-format dataroot for the bf16 vs fp32 comparison");
+  app.add_option("--precision-dataroot", dataroot,
+                 "nuScenes-format dataroot for the bf16 vs fp32 comparison");
   app.add_option("--keyframe", keyframe, "folder with one keyframe's six JPEGs and LIDAR_TOP .pcd.bin");
   app.add_option("--seed", seed, "weights seed");
   app.add_option("--threads", threads, "intra-op threads")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, also into a file
   at::set_num_threads(threads);
   try {
     int rc = 0;

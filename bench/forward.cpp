@@ -11,12 +11,12 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cstdlib>
-#include <string>
-#include <utility>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "model/LcprNet.hpp"
@@ -127,8 +127,8 @@ void report(const char* label, const Samples& s, const Options& o) {
   std::printf("  %-44s min %7.1f ms  median %7.1f ms  (CPU min %7.1f ms)", label, s.min(), s.median(),
               s.minCpu());
   if (o.variant == "lcpr")
-    std::printf("  -> %4.0f GFLOP/s (at the min; %4.0f per CPU second)", frame_gflop * o.batch / (s.min() * 1e-3),
-                frame_gflop * o.batch / (s.minCpu() * 1e-3));
+    std::printf("  -> %4.0f GFLOP/s (at the min; %4.0f per CPU second)",
+                frame_gflop * o.batch / (s.min() * 1e-3), frame_gflop * o.batch / (s.minCpu() * 1e-3));
   std::printf("\n");
 }
 
@@ -197,13 +197,15 @@ int main(int argc, char** argv) {
   if (o.compare) report("plain (alternating)", samples[next++], o);
   if (with_fp32) {
     report("the same options [fp32] (alternating)", samples[next], o);
-    std::printf("  time ratio %s / fp32: wall at the min %.3f, at the median %.3f, process CPU at the min %.3f; "
-                "descriptor 1 - cosine to fp32 %.3g\n",
-                lcpr::precisionName(net->precision()).c_str(), samples[0].min() / samples[next].min(),
-                samples[0].median() / samples[next].median(), samples[0].minCpu() / samples[next].minCpu(),
-                1 - minCosine(net->forward(images, lidar), fp32->forward(images, lidar)));
+    std::printf(
+        "  time ratio %s / fp32: wall at the min %.3f, at the median %.3f, process CPU at the min %.3f; "
+        "descriptor 1 - cosine to fp32 %.3g\n",
+        lcpr::precisionName(net->precision()).c_str(), samples[0].min() / samples[next].min(),
+        samples[0].median() / samples[next].median(), samples[0].minCpu() / samples[next].minCpu(),
+        1 - minCosine(net->forward(images, lidar), fp32->forward(images, lidar)));
   }
-  std::printf("  large 3x3 convolution (128->128 on 6x128x64x176), same run: %.0f GFLOP/s fp32 NCHW", conv_gflops);
+  std::printf("  large 3x3 convolution (128->128 on 6x128x64x176), same run: %.0f GFLOP/s fp32 NCHW",
+              conv_gflops);
   if (conv_bf16_gflops > 0) std::printf(", %.0f GFLOP/s bf16 channels-last", conv_bf16_gflops);
   std::printf("\n  load average before: %s, after: %s\n", load_before.c_str(), loadText().c_str());
   return 0;

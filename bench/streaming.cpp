@@ -26,7 +26,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 std::string loadText() {
   double l[3] = {0, 0, 0};
@@ -56,17 +58,21 @@ int main(int argc, char** argv) {
 
   CLI::App app{"bench_streaming: raw files -> descriptors, streamed, against the network alone"};
   Options o;
-  app.add_option("--dataroot", o.dataroot, "a nuScenes-format dataroot (e.g. written by lcpr synth)")->required();
+  app.add_option("--dataroot", o.dataroot, "a nuScenes-format dataroot (e.g. written by lcpr synth)")
+      ->required();
   app.add_option("--frames", o.frames, "keyframes per pass (the first N)")->check(CLI::PositiveNumber);
-  app.add_option("--rounds", o.rounds, "alternating rounds of (network alone, streamed)")->check(CLI::PositiveNumber);
+  app.add_option("--rounds", o.rounds, "alternating rounds of (network alone, streamed)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--threads", o.threads, "intra-op threads of the network")->check(CLI::PositiveNumber);
   app.add_option("--loader-threads", o.loader_threads, "pipeline loader threads")->check(CLI::PositiveNumber);
   app.add_option("--camera-threads", o.camera_threads, "threads per frame over the six cameras")
       ->check(CLI::PositiveNumber);
-  app.add_option("--prefetch", o.prefetch, "frames buffered ahead of the network")->check(CLI::PositiveNumber);
+  app.add_option("--prefetch", o.prefetch, "frames buffered ahead of the network")
+      ->check(CLI::PositiveNumber);
   app.add_option("--precision", o.precision, "fp32 | bf16 | auto");
   app.add_flag("--fast-images", o.fast_images, "1/2 DCT-scaled JPEG decode (the fast image path)");
   CLI11_PARSE(app, argc, argv);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, also into a file
 
   at::set_num_threads(o.threads);
   lcpr::NuScenesOptions nopt;
@@ -111,11 +117,12 @@ int main(int argc, char** argv) {
   const auto streaming = [&] { streamed = pipeline.describe(samples); };
 
   networkAlone();  // warm-up (oneDNN primitive creation, allocator)
-  std::printf("bench_streaming: %zu frames of %s, precision %s, %s images, %d network threads, %d loader "
-              "thread(s) x %d camera thread(s), prefetch %d; load average %s\n",
-              samples.size(), o.dataroot.c_str(), lcpr::precisionName(net->precision()).c_str(),
-              o.fast_images ? "fast (1/2 DCT)" : "exact", o.threads, o.loader_threads, o.camera_threads,
-              o.prefetch, loadText().c_str());
+  std::printf(
+      "bench_streaming: %zu frames of %s, precision %s, %s images, %d network threads, %d loader "
+      "thread(s) x %d camera thread(s), prefetch %d; load average %s\n",
+      samples.size(), o.dataroot.c_str(), lcpr::precisionName(net->precision()).c_str(),
+      o.fast_images ? "fast (1/2 DCT)" : "exact", o.threads, o.loader_threads, o.camera_threads, o.prefetch,
+      loadText().c_str());
   std::printf("  preparing the frames alone, one thread after another (untimed part): %.1f ms a frame\n",
               1e3 * prepare_s / samples.size());
   std::vector<double> t_alone, t_stream;
@@ -126,15 +133,17 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     streaming();
     t_stream.push_back(secondsSince(t0));
-    std::printf("  round %d: network alone %.1f ms a frame, streamed %.1f ms a frame, ratio %.3f (load %s)\n", r,
-                1e3 * t_alone.back() / samples.size(), 1e3 * t_stream.back() / samples.size(),
+    std::printf("  round %d: network alone %.1f ms a frame, streamed %.1f ms a frame, ratio %.3f (load %s)\n",
+                r, 1e3 * t_alone.back() / samples.size(), 1e3 * t_stream.back() / samples.size(),
                 t_stream.back() / t_alone.back(), loadText().c_str());
   }
   const float diff = (streamed.descriptors - alone).abs().max().item<float>();
-  std::printf("  median: network alone %.1f ms a frame, streamed %.1f ms a frame, ratio %.3f; best rounds %.3f\n",
-              1e3 * median(t_alone) / samples.size(), 1e3 * median(t_stream) / samples.size(),
-              median(t_stream) / median(t_alone),
-              *std::min_element(t_stream.begin(), t_stream.end()) / *std::min_element(t_alone.begin(), t_alone.end()));
+  std::printf(
+      "  median: network alone %.1f ms a frame, streamed %.1f ms a frame, ratio %.3f; best rounds %.3f\n",
+      1e3 * median(t_alone) / samples.size(), 1e3 * median(t_stream) / samples.size(),
+      median(t_stream) / median(t_alone),
+      *std::min_element(t_stream.begin(), t_stream.end()) /
+          *std::min_element(t_alone.begin(), t_alone.end()));
   std::printf("  streamed descriptors vs the network alone: max abs difference %.3g, %zu failures\n", diff,
               streamed.failures.size());
   return 0;

@@ -24,9 +24,9 @@ std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::T
   const int64_t image_width = num_cameras_ * image.size(3);
   const int64_t lidar_width = lidar.size(3);
   const torch::Tensor seq_i = v_conv_i->mix(panoramaFromCameras(v_conv_i->compress(image), num_cameras_));
-  const torch::Tensor seq_l = v_conv_l->forward(lidar);        // B x C x Wl
-  const torch::Tensor joined = torch::cat({seq_i, seq_l}, 2);  // B x C x (N Wi + Wl), image first
-  torch::Tensor fused;                                         // x + MHSA(x), B x C x (N Wi + Wl)
+  const torch::Tensor seq_l = v_conv_l->forward(lidar);          // B x C x Wl
+  const torch::Tensor joined = torch::cat({seq_i, seq_l}, 2);    // B x C x (N Wi + Wl), image first
+  torch::Tensor fused;                                           // x + MHSA(x), B x C x (N Wi + Wl)
   const bool reduced = joined.scalar_type() != torch::kFloat32;  // only the channel-major path has it
   if ((fast_attention_ || reduced) && !torch::GradMode::is_enabled()) {
     fused = atten->forwardChannelMajor(joined).add_(joined);

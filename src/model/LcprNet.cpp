@@ -159,7 +159,8 @@ void LcprNetImpl::optimiseForInference(Precision precision) {
 }
 
 torch::ScalarType LcprNetImpl::computeType() const {
-  const bool reduced = precision_ == Precision::Bf16 && folded_ && !is_training() && !torch::GradMode::is_enabled();
+  const bool reduced =
+      precision_ == Precision::Bf16 && folded_ && !is_training() && !torch::GradMode::is_enabled();
   return reduced ? torch::kBFloat16 : torch::kFloat32;
 }
 
@@ -176,8 +177,9 @@ torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
   // Cameras folded into the batch: B x 6 x 3 x H x W -> 6B x 3 x H x W.
   const torch::Tensor cams = images.reshape({-1, images.size(2), images.size(3), images.size(4)});
   // One pass: the compute type and the map layout together.
-  const torch::Tensor x = cams.to(computeType(), /*non_blocking=*/false, /*copy=*/false,
-                                  channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Preserve);
+  const torch::Tensor x =
+      cams.to(computeType(), /*non_blocking=*/false, /*copy=*/false,
+              channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Preserve);
   const bool folded = folded_stem_.defined() && !is_training() && !torch::GradMode::is_enabled();
   torch::Tensor y = (folded ? folded_stem_.forward(x) : bn1_i->forward(conv1_i->forward(x))).relu_();
   y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));
@@ -208,7 +210,7 @@ torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch:
   std::tie(x_i, x_l) = fusion2->forward(layer2_i->forward(x_i), layer2_l->forward(x_l));
   std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
   std::tie(x_i, x_l) = fusion4->forward(layer4_i->forward(x_i), layer4_l->forward(x_l));
-  const torch::Tensor d_i = imageHead(x_i);                              // B x 128
+  const torch::Tensor d_i = imageHead(x_i);                                                  // B x 128
   const torch::Tensor d_l = netvlad_l->forward(v_conv_l->forward(x_l.to(torch::kFloat32)));  // B x 128
   return torch::cat({d_i, d_l}, 1);
 }

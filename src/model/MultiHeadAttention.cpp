@@ -56,7 +56,8 @@ torch::Tensor MultiHeadAttentionImpl::forwardChannelMajor(const torch::Tensor& x
   const int64_t d_head = d_model / num_heads_;
   const bool typed = x.scalar_type() != torch::kFloat32;
   TORCH_CHECK(!typed || (!typed_weights_.empty() && typed_weights_[0].scalar_type() == x.scalar_type()),
-              "attention input of type ", x.scalar_type(), " without setInferenceType(", x.scalar_type(), ")");
+              "attention input of type ", x.scalar_type(), " without setInferenceType(", x.scalar_type(),
+              ")");
   const torch::nn::Linear* linears[] = {&w_q, &w_k, &w_v, &w_concat};
   const auto weight = [&](int i) {
     return typed ? typed_weights_[i] : (*linears[i])->weight.view({d_model, d_model, 1, 1});

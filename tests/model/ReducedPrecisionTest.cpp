@@ -134,7 +134,8 @@ TEST(ReducedPrecision, Bf16AblationsGiveUnitDescriptorsCloseToFp32) {
     net->optimiseForInference(Precision::Bf16);
     const torch::Tensor d16 = net->forward(images, lidar);
     const double cosine = minCosine(d32, d16);
-    std::printf("[bf16] %s (64x128 images, 32x256 range): cosine to fp32 %.6f\n", variantName(v).c_str(), cosine);
+    std::printf("[bf16] %s (64x128 images, 32x256 range): cosine to fp32 %.6f\n", variantName(v).c_str(),
+                cosine);
     EXPECT_GE(cosine, kMinCosine) << variantName(v);
   }
 }
