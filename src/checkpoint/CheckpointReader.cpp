@@ -132,6 +132,7 @@ CheckpointReader::Result CheckpointReader::parseZip(const std::uint8_t* data, st
     const std::string name = prefix + "data/" + ref.key;
     const ZipReader::Entry* rec = zip.find(name);
     if (!rec) throw Error::at(source, "storage record '" + name + "' is missing");
+    zip.requireStored(*rec);  // its size is then bounded by the file, so allocating it is safe
     if (rec->size != storageBytes(ref, source))
       throw Error::at(source, "storage record '" + name + "' has " + std::to_string(rec->size) +
                                   " bytes, but the pickle declares " + std::to_string(ref.numel) + " x " +

@@ -153,12 +153,17 @@ const ZipReader::Entry* ZipReader::find(std::string_view name) const {
   return nullptr;
 }
 
+void ZipReader::requireStored(const Entry& e) const {
+  if (e.method != 0)
+    throw Error::at(source_, "zip entry '" + e.name + "': compressed (method " + std::to_string(e.method) +
+                                 "): torch.save writes stored entries only; re-save the checkpoint with "
+                                 "torch.save");
+}
+
 void ZipReader::extract(const Entry& e, void* dst) const {
+  requireStored(e);  // a stored entry's size was checked against the file by locateData
   auto* out = static_cast<std::uint8_t*>(dst);
   try {
-    if (e.method != 0)
-      throw Error("compressed (method " + std::to_string(e.method) +
-                  "): torch.save writes stored entries only; re-save the checkpoint with torch.save");
     if (e.size > 0) std::memcpy(out, data_ + e.data_offset, static_cast<std::size_t>(e.size));
     if (crcOf(out, e.size) != e.crc32) throw Error("CRC-32 mismatch (the file is corrupt)");
   } catch (const Error& err) {
@@ -167,6 +172,7 @@ void ZipReader::extract(const Entry& e, void* dst) const {
 }
 
 std::vector<std::uint8_t> ZipReader::read(const Entry& e) const {
+  requireStored(e);  // before allocating what a compressed entry declares
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(e.size));
   extract(e, bytes.data());
   return bytes;

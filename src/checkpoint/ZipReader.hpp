@@ -39,6 +39,9 @@ class ZipReader {
   const std::vector<Entry>& entries() const { return entries_; }
   /// The entry of that exact name, or nullptr.
   const Entry* find(std::string_view name) const;
+  /// Throws lcpr::Error unless the entry is stored (uncompressed), so that its size is bounded
+  /// by the file. Call it before allocating e.size bytes: a compressed entry may declare anything.
+  void requireStored(const Entry& e) const;
   /// Writes the entry's e.size bytes to dst and checks its CRC-32. Throws lcpr::Error (also for a
   /// compressed entry).
   void extract(const Entry& e, void* dst) const;

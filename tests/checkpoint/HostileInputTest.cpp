@@ -295,6 +295,45 @@ TEST(HostileInput, ZipForgeries) {
   EXPECT_ERROR(errorOf(z64), "zip64");
 }
 
+// A central directory entry i with its uncompressed size moved to a zip64 extra field.
+Bytes withZip64Size(const Zip& z, std::size_t i, std::uint64_t size) {
+  Bytes b = z.bytes;
+  const std::size_t name_len =
+      static_cast<std::uint8_t>(b[z.central[i] + 28]) |
+      (static_cast<std::size_t>(static_cast<std::uint8_t>(b[z.central[i] + 29])) << 8);
+  Bytes extra;
+  putLe(extra, 0x0001, 2);
+  putLe(extra, 8, 2);
+  putLe(extra, size, 8);
+  b.insert(z.central[i] + 46 + name_len, extra);
+  patchLe(b, z.central[i] + 24, 0xffffffffu, 4);
+  patchLe(b, z.central[i] + 30, extra.size(), 2);
+  const std::size_t eocd = z.eocd + extra.size();
+  std::uint64_t cd_size = 0;
+  for (int k = 0; k < 4; ++k)
+    cd_size |= std::uint64_t{static_cast<std::uint8_t>(b[eocd + 12 + k])} << (8 * k);
+  patchLe(b, eocd + 12, cd_size + extra.size(), 4);
+  return b;
+}
+
+TEST(HostileInput, CompressedEntriesAllocateNothingBeforeTheyAreRefused) {
+  // A compressed entry's declared size is not bounded by the file: it must be refused before
+  // anything of that size is allocated (2^62 bytes would throw std::length_error, not an lcpr::Error).
+  const Zip z = makeZip({{"archive/data.pkl", "\x80\x02N."}, {"archive/version", "3\n"}});
+  ASSERT_EQ(errorOf(withZip64Size(z, 0, 4)), "");  // the helper itself is sound
+  Bytes huge = withZip64Size(z, 0, std::uint64_t{1} << 62);
+  patchLe(huge, z.central[0] + 10, 8, 2);  // deflate
+  EXPECT_ERROR(errorOf(huge), "'archive/data.pkl': compressed (method 8)");
+  // The same for a storage record whose size agrees with what the pickle declares.
+  const Bytes t = tensorPickle(long1(std::int64_t{1} << 60), int1(0), int1(4) + "\x85", int1(1) + "\x85");
+  const Zip zs = makeZip({{"archive/data.pkl", kProto + t + "."},
+                          {"archive/data/0", Bytes(16, '\0')},
+                          {"archive/version", "3\n"}});
+  Bytes storage = withZip64Size(zs, 1, std::uint64_t{1} << 62);  // 2^60 float32
+  patchLe(storage, zs.central[1] + 10, 8, 2);
+  EXPECT_ERROR(errorOf(storage), "'archive/data/0': compressed (method 8)");
+}
+
 }  // namespace
 }  // namespace lcpr
 
