@@ -316,8 +316,11 @@ PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, 
   tokens.expectEnd("tokens");
   const nlohmann::json settings =
       parseJson(in.getBytes(json_bytes, "settings"), static_cast<std::size_t>(json_bytes), name);
-  if (!settings.is_object() || settings.value("format", "") != "lcpr place database" ||
-      !settings.contains("index") || !settings.contains("model") || !settings["model"].is_object()) {
+  // (json::value() would throw a type_error of its own for a "format" that is not a string.)
+  const auto format = settings.is_object() ? settings.find("format") : settings.end();
+  if (!settings.is_object() || format == settings.end() || !format->is_string() ||
+      *format != "lcpr place database" || !settings.contains("index") || !settings.contains("model") ||
+      !settings["model"].is_object()) {
     throw Error::at(name, "settings JSON lacks format/index/model");
   }
   const PlaceIndexSettings index_settings = indexSettingsFrom(settings["index"], name);

@@ -301,6 +301,17 @@ TEST(PlaceDatabaseFile, ForgedSettingsAreCaught) {
   EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"Flat"}})"))
                 .find("missing"),
             std::string::npos);
+  // Fields of the wrong JSON type are errors of the file, not JSON library exceptions.
+  EXPECT_NE(loadError(withJson(R"({"format":1,"model":{},"index":{"factory":"Flat",)" + index + "}}"))
+                .find("lacks format"),
+            std::string::npos);
+  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":7,)" + index +
+                               "}}"))
+                .find("factory"),
+            std::string::npos);
+  EXPECT_NE(
+      loadError(withJson(R"({"format":"lcpr place database","model":{},"index":[1,2]})")).find("factory"),
+      std::string::npos);
   // The untouched JSON loads (the helper itself is sound).
   std::vector<std::uint8_t> b = smallImage("Flat");
   EXPECT_NO_THROW(PlaceDatabase::parse(b.data(), b.size(), "good"));
