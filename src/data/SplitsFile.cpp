@@ -231,13 +231,21 @@ void SplitsFile::write(const std::filesystem::path& path) const {
 }
 
 SplitsFile SplitsFile::read(const std::filesystem::path& path) {
-  const std::string file = path.string();
   const std::vector<std::uint8_t> bytes = readFileBytes(path);
+  return parse(bytes.data(), bytes.size(), path.string());
+}
+
+SplitsFile SplitsFile::parse(const std::uint8_t* data, std::size_t size, const std::string& file) {
   Json doc;
   try {
-    doc = Json::parse(bytes.begin(), bytes.end());
+    doc = Json::parse(data, data + size);
   } catch (const Json::parse_error& e) {
     throw Error::at(file, JsonTableReader::malformedJson(e.byte, e.what()));
+  } catch (const Json::exception& e) {
+    // A number literal beyond double is nlohmann's out_of_range.406, which has no byte offset.
+    const std::string what = e.what();
+    const auto close = what.find("] ");
+    throw Error::at(file, "malformed JSON: " + (close == std::string::npos ? what : what.substr(close + 2)));
   }
   const Reader r(file);
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != kFormat)

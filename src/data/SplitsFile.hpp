@@ -51,6 +51,8 @@ struct SplitsFile {
   /// format version, a missing or mistyped field, an unknown role, a duplicate token, a non-finite
   /// position or counts that disagree with the entries are errors naming the file.
   static SplitsFile read(const std::filesystem::path& path);
+  /// The same over the bytes of a file in memory; `name` names it in errors.
+  static SplitsFile parse(const std::uint8_t* data, std::size_t size, const std::string& name);
 };
 
 }  // namespace lcpr

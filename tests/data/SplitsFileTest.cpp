@@ -151,6 +151,23 @@ TEST_F(SplitsFileErrors, MissingOrMistypedFields) {
                   {"settings", "'validation_seed' must be a non-negative integer"});
 }
 
+TEST_F(SplitsFileErrors, HostileJson) {
+  // A literal beyond double is an error of the file (nlohmann reports it as out_of_range, not as
+  // a parse_error).
+  expectReadError(replaced("\"x\":0.0,", "\"x\":1e400,"), {"number overflow parsing '1e400'"});
+  expectReadError(
+      replaced("\"timestamp\":" + std::to_string(kT0) + ",", "\"timestamp\":100000000000000000000000,"),
+      {"samples[0]", "field 'timestamp' must be an integer"});
+  expectReadError(
+      replaced("\"timestamp\":" + std::to_string(kT0) + ",", "\"timestamp\":9223372036854775808,"),
+      {"samples[0]", "field 'timestamp' is out of range"});
+  expectReadError(replaced("\"versions\": [\"v1.0-trainval\"]",
+                           "\"versions\":" + std::string(100000, '[') + std::string(100000, ']')),
+                  {"field 'versions' must be an array of strings"});
+  expectReadError("", {"malformed JSON at byte offset 0"});
+  expectReadError(std::string("\x93NUMPY\x01\x00\xff\xfe", 10), {"malformed JSON at byte offset 0"});
+}
+
 TEST_F(SplitsFileErrors, CountsThatDisagreeAndDuplicates) {
   expectReadError(replaced("\"role\":\"database\"", "\"role\":\"test\""), {"counts", "disagree"});
   const std::string t0 = NuScenesFixture::sampleToken("scene-1", 0),
