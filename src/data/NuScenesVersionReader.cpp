@@ -38,6 +38,27 @@ void insertUnique(Map& map, const std::string& token, typename Map::mapped_type 
   if (!map.emplace(token, std::move(value)).second) row.fail("token appears twice in the table");
 }
 
+// sample_data.filename, e.g. "samples/CAM_FRONT/n015-...jpg": a table from a stranger must not
+// make lcpr open files outside the dataroot (an absolute path, "..", or a device like /dev/zero,
+// which would be read forever).
+const std::string& relativeFilename(const JsonRow& row) {
+  const std::string& name = row.string("filename");
+  const fs::path p(name);
+  bool inside = !name.empty() && p.is_relative() && name.find('\0') == std::string::npos;
+  for (const fs::path& part : p) inside = inside && part != "..";
+  if (!inside) row.fail("field 'filename' must be a relative path inside the dataroot, not '" + name + "'");
+  return name;
+}
+
+// Image width / height of a sample_data row: 0 (LiDAR) up to what a JPEG can hold.
+int imageSide(const JsonRow& row, const char* key) {
+  if (!row.has(key)) return 0;
+  const std::int64_t v = row.integer(key);
+  if (v < 0 || v > 65535)
+    row.fail("field '" + std::string(key) + "' is " + std::to_string(v) + ", not 0..65535");
+  return static_cast<int>(v);
+}
+
 void checkFile(const SampleRecord& rec, const SensorRecord& s) {
   std::error_code ec;
   if (!fs::is_regular_file(s.path, ec))
@@ -227,10 +248,10 @@ void NuScenesVersionReader::readSampleData() {
                " key frame (sample_data " + f.sample_data_token + ")");
     f.channel = cs->second.channel;
     f.sample_data_token = row.string("token");
-    f.path = (options_.dataroot / row.string("filename")).string();
+    f.path = (options_.dataroot / relativeFilename(row)).string();
     f.timestamp = row.integer("timestamp");
-    f.width = row.has("width") ? static_cast<int>(row.integer("width")) : 0;
-    f.height = row.has("height") ? static_cast<int>(row.integer("height")) : 0;
+    f.width = imageSide(row, "width");
+    f.height = imageSide(row, "height");
     f.calibration = cs->second.sensor;
     auto head = ego_refs_head_.try_emplace(row.string("ego_pose_token"), -1).first;
     ego_refs_.push_back(

@@ -265,6 +265,27 @@ TEST_F(NuScenesDatasetTest, MissingFieldAndWrongType) {
   loadError({tablePath("v1.0-test", "ego_pose"), "not a unit quaternion"});
 }
 
+TEST_F(NuScenesDatasetTest, FileNamesStayInsideTheDatarootAndImageSizesAreSane) {
+  const std::string sd = NuScenesFixture::sampleDataToken("scene-9101", 1, "CAM_FRONT");
+  const std::string good = test.row("sample_data", sd)["filename"];
+  // /dev/zero would be read forever; anything outside the dataroot is not the dataset's to name.
+  for (const char* bad : {"/dev/zero", "../../../../etc/passwd", "samples/../../outside.jpg", ""}) {
+    test.row("sample_data", sd)["filename"] = bad;
+    loadError(
+        {tablePath("v1.0-test", "sample_data"), "token " + sd,
+         "field 'filename' must be a relative path inside the dataroot, not '" + std::string(bad) + "'"});
+  }
+  test.row("sample_data", sd)["filename"] = good;
+  test.row("sample_data", sd)["width"] = 4294967296LL + 1600;  // would wrap to 1600 as an int
+  loadError(
+      {tablePath("v1.0-test", "sample_data"), "token " + sd, "field 'width' is 4294968896, not 0..65535"});
+  test.row("sample_data", sd)["width"] = 1600;
+  test.row("sample_data", sd)["height"] = -900;
+  loadError({tablePath("v1.0-test", "sample_data"), "field 'height' is -900, not 0..65535"});
+  test.row("sample_data", sd)["height"] = 900;
+  EXPECT_NO_THROW(load());
+}
+
 TEST_F(NuScenesDatasetTest, NonFiniteNumber) {
   write();
   const std::string sd = NuScenesFixture::sampleDataToken("scene-9101", 1, "LIDAR_TOP");
