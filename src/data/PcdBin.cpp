@@ -10,6 +10,9 @@ namespace lcpr {
 static_assert(sizeof(float) == 4, "float32 required");
 
 PointCloud PcdBin::parse(const std::uint8_t* data, std::size_t size, const std::string& source) {
+  // No nuScenes sweep is empty; an empty file is a failed copy, and would give an empty range
+  // image without a word.
+  if (size == 0) throw Error::at(source, "empty file (0 points): not a LiDAR sweep");
   if (size % kBytesPerPoint != 0)
     throw Error::at(source, "size " + std::to_string(size) +
                                 " bytes is not a multiple of 20 (float32 x 5 per point): not a nuScenes .pcd.bin");

@@ -13,8 +13,9 @@ namespace lcpr {
 struct PcdBin {
   static constexpr std::size_t kBytesPerPoint = 20;
 
-  /// Parses a sweep. `source` names the file in errors: a size that is not a multiple of 20 bytes
-  /// is an error. Non-finite values are kept (the projection drops and counts them).
+  /// Parses a sweep. `source` names the file in errors: an empty file or a size that is not a
+  /// multiple of 20 bytes is an error. Non-finite values are kept (the projection drops and
+  /// counts them).
   static PointCloud parse(const std::uint8_t* data, std::size_t size, const std::string& source);
   static PointCloud read(const std::filesystem::path& path);
 

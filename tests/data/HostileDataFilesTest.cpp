@@ -1,0 +1,89 @@
+// Sensor files and tables from strangers (issue 5): every reader of the data layer turns empty,
+// truncated, random, mislabelled, forged-size and non-finite input into an lcpr::Error naming
+// the file (or into a documented, counted result), never a crash, a hang or a huge allocation.
+// The per-reader tests next to this file cover the ordinary malformed cases; these are the ones
+// a fuzzer or an attacker would try.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/Error.hpp"
+#include "core/RangeProjection.hpp"
+#include "data/JpegCodec.hpp"
+#include "data/JsonTableReader.hpp"
+#include "data/NpyArray.hpp"
+#include "data/PcdBin.hpp"
+#include "support/ErrorMatchers.hpp"
+
+namespace lcpr {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+Bytes randomBytes(std::size_t n, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  Bytes b(n);
+  for (auto& x : b) x = static_cast<std::uint8_t>(rng());
+  return b;
+}
+
+Bytes textBytes(const std::string& s) {
+  return Bytes(s.begin(), s.end());
+}
+
+// Every reader here either parses or throws lcpr::Error naming `name`; nothing else escapes.
+template <typename Parse>
+void parsesOrNamesTheFile(const Bytes& b, const std::string& name, Parse parse) {
+  try {
+    parse(b);
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(name, 0), 0u) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
+// ---- .pcd.bin ------------------------------------------------------------------------------
+
+TEST(HostilePcdBin, EmptyAndTruncatedSweepsAreErrors) {
+  // A sweep with no points is a failed copy, not a scene with nothing in it: the range image
+  // would be silently empty.
+  test::expectError([] { PcdBin::parse(nullptr, 0, "empty.pcd.bin"); }, {"empty.pcd.bin", "empty"});
+  const Bytes b(20 * 3 + 7, 0);
+  test::expectError([&] { PcdBin::parse(b.data(), b.size(), "cut.pcd.bin"); },
+                    {"cut.pcd.bin", "size 67 bytes is not a multiple of 20"});
+}
+
+TEST(HostilePcdBin, RandomAndNonFiniteValuesAreCountedNeverProjectedWrongly) {
+  const RangeProjection projection;
+  std::vector<float> special = {std::numeric_limits<float>::quiet_NaN(),
+                                std::numeric_limits<float>::infinity(),
+                                -std::numeric_limits<float>::infinity(),
+                                std::numeric_limits<float>::max(),
+                                -std::numeric_limits<float>::max(),
+                                std::numeric_limits<float>::denorm_min(),
+                                1e30f,
+                                -0.0f,
+                                3.0f};
+  PointCloud cloud;
+  for (float x : special)
+    for (float y : special)
+      for (float z : special) cloud.data.insert(cloud.data.end(), {x, y, z, 0.0f, 0.0f});
+  const Bytes file = PcdBin::serialize(cloud);
+  for (const Bytes& b : {file, randomBytes(20 * 5000, 7)}) {
+    const PointCloud c = PcdBin::parse(b.data(), b.size(), "odd.pcd.bin");
+    const RangeProjectionResult r = projection.project(c);
+    EXPECT_EQ(r.points_in, c.size());
+    EXPECT_EQ(r.projected + r.dropped_non_finite + r.dropped_close_box + r.dropped_out_of_range, r.points_in);
+    for (float v : r.image.data) EXPECT_TRUE(v == -1.0f || (v >= 0.0f && v <= 80.0f)) << v;
+  }
+  // x, y or z NaN / inf: 9^3 - 6^3 points.
+  EXPECT_EQ(projection.project(cloud).dropped_non_finite, 729u - 216u);
+}
+
+}  // namespace
+}  // namespace lcpr
