@@ -22,6 +22,9 @@ TjHandle makeDecompressor() {
 }
 
 constexpr unsigned char kSoi0 = 0xFF, kSoi1 = 0xD8;
+// PIL refuses images above 2 * Image.MAX_IMAGE_PIXELS (DecompressionBombError); so do we, before
+// allocating: a 65535 x 65535 header in a 200-byte file must not cost 12 GiB.
+constexpr std::uint64_t kMaxPixels = 2 * 89478485ull;
 
 void checkMagic(const std::uint8_t* data, std::size_t size, const std::string& source) {
   if (size < 4 || data[0] != kSoi0 || data[1] != kSoi1)
@@ -49,6 +52,10 @@ std::pair<int, int> JpegCodec::decodedSize(const std::uint8_t* data, std::size_t
   const auto [w, hgt] = readSize(data, size, source);
   if (w <= 0 || hgt <= 0 || w > 65535 || hgt > 65535)
     throw Error::at(source, "JPEG has an invalid size " + std::to_string(w) + "x" + std::to_string(hgt));
+  if (static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(hgt) > kMaxPixels)
+    throw Error::at(source, "JPEG of " + std::to_string(w) + "x" + std::to_string(hgt) +
+                                " pixels exceeds the " + std::to_string(kMaxPixels) +
+                                "-pixel limit (PIL's decompression-bomb limit)");
   return {TJSCALED(w, (tjscalingfactor{1, scale_denom})), TJSCALED(hgt, (tjscalingfactor{1, scale_denom}))};
 }
 

@@ -19,7 +19,8 @@ struct JpegCodec {
                         int scale_denom = 1);
   static ImageU8 decodeFile(const std::filesystem::path& path, int scale_denom = 1);
 
-  /// Width and height the decode at 1/scale_denom produces (checks the header as decode does).
+  /// Width and height the decode at 1/scale_denom produces (checks the header as decode does:
+  /// an image of more than 2 x 89478485 pixels is an error, as in PIL).
   static std::pair<int, int> decodedSize(const std::uint8_t* data, std::size_t size,
                                          const std::string& source, int scale_denom = 1);
   /// decode() into a caller buffer of decodedSize() width * height * 3 bytes (RGB, HWC), for

@@ -85,5 +85,59 @@ TEST(HostilePcdBin, RandomAndNonFiniteValuesAreCountedNeverProjectedWrongly) {
   EXPECT_EQ(projection.project(cloud).dropped_non_finite, 729u - 216u);
 }
 
+// ---- JPEG ----------------------------------------------------------------------------------
+
+// A small real JPEG whose SOF0 header then declares width x height.
+Bytes jpegDeclaring(int width, int height) {
+  ImageU8 img(16, 16, 3, 128);
+  Bytes b = JpegCodec::encode(img, 90);
+  for (std::size_t i = 0; i + 8 < b.size(); ++i) {
+    if (b[i] == 0xFF && b[i + 1] == 0xC0) {
+      b[i + 5] = static_cast<std::uint8_t>(height >> 8);
+      b[i + 6] = static_cast<std::uint8_t>(height & 0xff);
+      b[i + 7] = static_cast<std::uint8_t>(width >> 8);
+      b[i + 8] = static_cast<std::uint8_t>(width & 0xff);
+      return b;
+    }
+  }
+  ADD_FAILURE() << "no SOF0 marker";
+  return b;
+}
+
+TEST(HostileJpeg, EmptyWrongMagicAndRandomBytes) {
+  test::expectError([] { JpegCodec::decode(nullptr, 0, "empty.jpg"); }, {"empty.jpg", "not a JPEG file"});
+  const Bytes png = textBytes("\x89PNG\r\n\x1a\n....");
+  test::expectError([&] { JpegCodec::decode(png.data(), png.size(), "a.png"); },
+                    {"a.png", "not a JPEG file"});
+  for (std::uint32_t seed = 0; seed < 50; ++seed) {
+    Bytes b = randomBytes(64 + seed * 37, seed);
+    if (seed % 2 == 0) b[0] = 0xFF, b[1] = 0xD8;  // past the magic
+    for (int scale : {1, 2, 4, 8})
+      parsesOrNamesTheFile(b, "r.jpg",
+                           [&](const Bytes& x) { JpegCodec::decode(x.data(), x.size(), "r.jpg", scale); });
+  }
+}
+
+TEST(HostileJpeg, EveryTruncationIsAnErrorAtEveryScale) {
+  const Bytes good = JpegCodec::encode(ImageU8(24, 40, 3, 90), 85);
+  ASSERT_NO_THROW(JpegCodec::decode(good.data(), good.size(), "good.jpg"));
+  for (std::size_t n = 0; n + 2 < good.size(); n += 3)
+    for (int scale : {1, 8})
+      EXPECT_THROW(JpegCodec::decode(good.data(), n, "cut.jpg", scale), Error) << n << " bytes";
+}
+
+TEST(HostileJpeg, HugeAndZeroDeclaredSizesAllocateNothing) {
+  // 65500 x 65500 x 3 would be 12 GiB; PIL refuses more than 2 x 89478485 pixels, and so do we.
+  const Bytes huge = jpegDeclaring(65500, 65500);
+  test::expectError([&] { JpegCodec::decode(huge.data(), huge.size(), "bomb.jpg"); },
+                    {"bomb.jpg", "65500x65500", "exceeds the 178956970-pixel limit"});
+  test::expectError([&] { JpegCodec::decodedSize(huge.data(), huge.size(), "bomb.jpg", 8); },
+                    {"bomb.jpg", "exceeds"});
+  const Bytes at_limit = jpegDeclaring(13377, 13377);  // 178,944,129 pixels: allowed, then truncated
+  EXPECT_EQ(JpegCodec::decodedSize(at_limit.data(), at_limit.size(), "big.jpg", 8).first, 1673);
+  const Bytes zero = jpegDeclaring(0, 16);
+  EXPECT_THROW(JpegCodec::decode(zero.data(), zero.size(), "zero.jpg"), Error);
+}
+
 }  // namespace
 }  // namespace lcpr
