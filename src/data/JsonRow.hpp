@@ -57,6 +57,7 @@ class JsonRow {
   // Building (JsonTableReader).
   Field& addField(const std::string& key);
   Field* lastField() { return count_ ? &fields_[count_ - 1] : nullptr; }
+  std::size_t fieldCount() const { return count_; }
   void reset(std::size_t index) {
     count_ = 0;
     index_ = index;

@@ -16,6 +16,15 @@ namespace {
 
 using Json = nlohmann::json;
 
+// Bounds that keep memory constant on a hostile table (the real tables have at most 15 fields a
+// row and arrays of at most 3 x 3 numbers): fields beyond kMaxFields are an error, numbers beyond
+// kMaxArrayNumbers are not kept (the field then fits no shape a getter asks for), and nesting
+// deeper than kMaxDepth is an error (nlohmann's SAX parser itself is iterative).
+constexpr std::size_t kMaxFields = 1024;
+constexpr std::size_t kMaxArrayNumbers = 64;
+constexpr int kMaxDepth = 1 << 16;
+constexpr int kMaxCount = 1 << 30;  // element counts saturate here (never overflow an int)
+
 // The file, read in 1 MiB chunks with read(2). nlohmann's FILE* adapter costs a locked fgetc
 // per byte and its istream adapter a virtual call per byte; an iterator over our own buffer
 // keeps the parser's inner loop to a compare and an increment.
@@ -105,7 +114,12 @@ class TableSax {
   }
   bool binary(Json::binary_t&) { return scalar(JsonRow::Kind::Null); }
   bool key(Json::string_t& k) {
-    if (depth_ == 2) row_.addField(k);
+    if (depth_ == 2) {
+      if (row_.fieldCount() >= kMaxFields)
+        throw Error::at(name_, "row " + std::to_string(rows_) + " has more than " +
+                                   std::to_string(kMaxFields) + " fields");
+      row_.addField(k);
+    }
     return true;
   }
   bool start_object(std::size_t) {
@@ -116,7 +130,7 @@ class TableSax {
       element(false);
       if (array_) array_->numeric = false;
     }
-    ++depth_;
+    deeper();
     return true;
   }
   bool end_object() {
@@ -130,7 +144,7 @@ class TableSax {
     if (depth_ == 1) rowIsNotAnObject("an array");
     if (depth_ == 2) startArrayField();
     if (depth_ >= 3) element(true);
-    ++depth_;
+    deeper();
     return true;
   }
   bool end_array() {
@@ -176,24 +190,32 @@ class TableSax {
     if (array_) array_->numeric = false;
     return nullptr;
   }
+  void deeper() {
+    if (++depth_ > kMaxDepth)
+      throw Error::at(name_, "row " + std::to_string(rows_) + " is nested deeper than " +
+                                 std::to_string(kMaxDepth) + " levels");
+  }
   [[noreturn]] void rowIsNotAnObject(const char* what) {
     throw Error::at(name_, "row " + std::to_string(rows_) + " is " + what + ", not an object");
   }
   bool inArray() const { return array_ != nullptr && depth_ >= 3; }
   bool leafNumber(double v) {
     element(false);
-    array_->numbers.push_back(v);
+    if (array_->numbers.size() < kMaxArrayNumbers)
+      array_->numbers.push_back(v);
+    else
+      array_->numeric = false;  // longer than any array the tables hold
     return true;
   }
   // Bookkeeping for one element of an array field: `depth_` is the depth it sits at.
   void element(bool is_array) {
     if (!array_) return;  // inside an object-valued field: ignored
     if (depth_ == 3) {
-      ++array_->outer;
+      if (array_->outer < kMaxCount) ++array_->outer;
       (is_array ? saw_arrays_ : saw_scalars_) = true;
       inner_count_ = 0;
     } else if (depth_ == 4) {
-      ++inner_count_;
+      if (inner_count_ < kMaxCount) ++inner_count_;
       if (is_array) array_->numeric = false;
     } else {
       array_->numeric = false;

@@ -139,5 +139,54 @@ TEST(HostileJpeg, HugeAndZeroDeclaredSizesAllocateNothing) {
   EXPECT_THROW(JpegCodec::decode(zero.data(), zero.size(), "zero.jpg"), Error);
 }
 
+// ---- JSON tables ---------------------------------------------------------------------------
+
+std::size_t tableRows(const Bytes& b) {
+  return JsonTableReader::forEachRow(
+      b.data(), b.size(), [](const JsonRow& r) { (void)r.where(); }, "t.json");
+}
+
+TEST(HostileJsonTable, EmptyRandomAndDeeplyNested) {
+  test::expectError([] { tableRows({}); }, {"t.json", "malformed JSON at byte offset 0"});
+  for (std::uint32_t seed = 0; seed < 50; ++seed)
+    parsesOrNamesTheFile(randomBytes(200, seed), "t.json", [](const Bytes& b) { tableRows(b); });
+  // A million nested arrays inside a row: no recursion, an error.
+  const std::string deep = "[{\"a\": " + std::string(1000000, '[') + std::string(1000000, ']') + "}]";
+  test::expectError([&] { tableRows(textBytes(deep)); }, {"t.json", "row 0 is nested deeper than"});
+  const std::string top = std::string(1000000, '[') + std::string(1000000, ']');
+  test::expectError([&] { tableRows(textBytes(top)); }, {"t.json", "row 0 is an array, not an object"});
+}
+
+TEST(HostileJsonTable, HugeRowsAndArraysKeepMemoryBounded) {
+  // A row with 100k fields, an array field with a million numbers: no unbounded buffers.
+  std::string wide = "[{";
+  for (int i = 0; i < 100000; ++i) wide += "\"k" + std::to_string(i) + "\": 0,";
+  wide += "\"token\": \"t\"}]";
+  test::expectError([&] { tableRows(textBytes(wide)); }, {"t.json", "row 0 has more than 1024 fields"});
+  std::string longer = "[{\"token\": \"t\", \"translation\": [";
+  for (int i = 0; i < 1000000; ++i) longer += "1,";
+  longer += "1]}]";
+  const Bytes b = textBytes(longer);
+  JsonTableReader::forEachRow(
+      b.data(), b.size(),
+      [](const JsonRow& r) {
+        test::expectError([&] { r.numbers<3>("translation"); }, {"must be an array of 3 numbers"});
+      },
+      "t.json");
+}
+
+TEST(HostileJsonTable, OverflowingNumbersAreErrorsOrNotIntegers) {
+  test::expectError([] { tableRows(textBytes("[{\"x\": 1e400}]")); },
+                    {"t.json", "number overflow parsing '1e400'"});
+  test::expectError([] { tableRows(textBytes("[{\"x\": NaN}]")); }, {"t.json", "malformed JSON"});
+  const Bytes big = textBytes("[{\"token\": \"a\", \"timestamp\": 123456789012345678901234567890}]");
+  JsonTableReader::forEachRow(
+      big.data(), big.size(),
+      [](const JsonRow& r) {
+        test::expectError([&] { r.integer("timestamp"); }, {"'timestamp' must be an integer, not a number"});
+      },
+      "t.json");
+}
+
 }  // namespace
 }  // namespace lcpr
