@@ -188,5 +188,32 @@ TEST(HostileJsonTable, OverflowingNumbersAreErrorsOrNotIntegers) {
       "t.json");
 }
 
+// ---- .npy ----------------------------------------------------------------------------------
+
+TEST(HostileNpy, RandomBytesAfterTheMagicAndHugeShapes) {
+  for (std::uint32_t seed = 0; seed < 200; ++seed) {
+    Bytes b = randomBytes(16 + seed, seed);
+    const char magic[] = "\x93NUMPY\x01\x00";
+    std::copy(magic, magic + 8, b.begin());
+    parsesOrNamesTheFile(b, "r.npy",
+                         [](const Bytes& x) { parseNpy(x.data(), x.size(), "r.npy").toFloat64(); });
+  }
+  // A shape whose element count is 2^64 / 8 + ... (no overflow to a small size), and one of 2^40
+  // elements in a 100-byte file: errors before anything is allocated.
+  auto withShape = [](const std::string& shape) {
+    std::string h = "{'descr': '<f8', 'fortran_order': False, 'shape': " + shape + ", }";
+    h.append((64 - (10 + h.size() + 1) % 64) % 64, ' ');  // data aligned to 64, as NumPy writes
+    h += '\n';
+    std::string s = std::string("\x93NUMPY\x01\x00", 8);
+    s += static_cast<char>(h.size() & 0xff);
+    s += static_cast<char>(h.size() >> 8);
+    return textBytes(s + h + std::string(16, '\0'));
+  };
+  const Bytes wrap = withShape("(2305843009213693952, 8)");  // 2^61 x 8 x 8 bytes = 2^67
+  test::expectError([&] { parseNpy(wrap.data(), wrap.size(), "wrap.npy"); }, {"wrap.npy", "overflows"});
+  const Bytes big = withShape("(1099511627776,)");
+  test::expectError([&] { parseNpy(big.data(), big.size(), "big.npy"); }, {"big.npy", "the file has 16"});
+}
+
 }  // namespace
 }  // namespace lcpr
