@@ -24,11 +24,31 @@ if(CCACHE_PROGRAM)
 endif()
 
 # Warnings apply to our own targets only (third-party headers are included as SYSTEM).
-set(LCPR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+set(_lcpr_shadow -Wshadow=local)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(_lcpr_shadow -Wshadow-uncaptured-local)  # clang's name for GCC's -Wshadow=local
+endif()
+set(LCPR_WARNINGS -Wall -Wextra -Wpedantic ${_lcpr_shadow} -Wnon-virtual-dtor)
+
+if(LCPR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LCPR_BUILD_FUZZERS needs clang (libFuzzer): CXX=clang++-14 CC=clang-14 cmake ...")
+  endif()
+  set(LCPR_SANITIZE ON CACHE BOOL "" FORCE)  # the fuzzers run under ASan + UBSan
+endif()
 
 if(LCPR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # What every sanitized test (and the lcpr processes it starts) runs with: any report halts the
+  # process with exit code 86, so that a sanitizer failure of a CLI child is never mistaken for
+  # lcpr's own exit 1. Leak checking stays on. LibTorch, FAISS's BLAS and libjpeg-turbo are
+  # Debian's uninstrumented builds: their heap goes through ASan's malloc, their code is not
+  # checked; none of them needed an option or a suppression (fuzz/README.md).
+  set(LCPR_SANITIZER_ENV
+      "ASAN_OPTIONS=halt_on_error=1:exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1"
+      "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86"
+      "LSAN_OPTIONS=exitcode=86")
 endif()
 
 find_package(Threads REQUIRED)

@@ -1,11 +1,21 @@
 # lcpr: two commands for a fresh Debian 12 machine.
-#   make demo   installs what is missing, builds, runs the main job on the synthetic default
-#   make test   installs what is missing, builds, runs every test
+#   make demo            installs what is missing, builds, runs the main job on the synthetic default
+#   make test            installs what is missing, builds, runs every test
+# Reliability (issue 5), in a second build folder with clang, ASan + UBSan and the fuzz targets:
+#   make test-sanitize   every test under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make fuzz            every libFuzzer target for FUZZ_SECONDS (default 60) each
 BUILD ?= build
+SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
+FUZZ_SECONDS ?= 60
+FUZZ_JOBS ?= 1
+# -O1: faster to compile than -O3 and reports stay readable; -g1: line numbers in reports.
+# Asserts stay on (no NDEBUG). No benchmarks (they measure nothing under sanitizers).
+SANITIZE_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DLCPR_BUILD_FUZZERS=ON -DLCPR_BUILD_BENCHMARKS=OFF
 
-.PHONY: all setup build test demo clean format bench fuzz
+.PHONY: all setup build test demo clean format bench sanitize-build test-sanitize fuzz
 
 all: build
 
@@ -24,8 +34,20 @@ test: build
 demo: build
 	./scripts/demo.sh $(BUILD)
 
+$(SANITIZE_BUILD)/build.ninja:
+	CXX=clang++-14 CC=clang-14 cmake -S . -B $(SANITIZE_BUILD) -G Ninja $(SANITIZE_CMAKE_FLAGS) $(CMAKE_FLAGS)
+
+sanitize-build: setup $(SANITIZE_BUILD)/build.ninja
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+
+test-sanitize: sanitize-build
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3600
+
+fuzz: sanitize-build
+	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(FUZZ_JOBS) ./scripts/fuzz.sh $(SANITIZE_BUILD)
+
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -37,7 +37,12 @@ function(lcpr_add_test)
   if(T_TORCH AND LCPR_USE_PCH)
     target_precompile_headers(${T_NAME} PRIVATE <torch/torch.h>)
   endif()
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 120
-    PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "LCPR_SHARED_DIR=${LCPR_SHARED_DIR};LCPR_BINARY_DIR=${CMAKE_BINARY_DIR};LCPR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  set(_env "LCPR_SHARED_DIR=${LCPR_SHARED_DIR};LCPR_BINARY_DIR=${CMAKE_BINARY_DIR};LCPR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  set(_discovery 120)
+  if(LCPR_SANITIZE)
+    list(APPEND _env ${LCPR_SANITIZER_ENV})
+    set(_discovery 600)  # listing the tests starts LibTorch under ASan
+  endif()
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT ${_discovery}
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${_env}")
 endfunction()

@@ -1,21 +1,38 @@
-# libFuzzer targets (clang-14, -fsanitize=fuzzer,address,undefined). Each fuzz/<name>.cpp
-# becomes fuzz_<name>.
+# libFuzzer targets (clang only; LCPR_BUILD_FUZZERS turns on LCPR_SANITIZE, so every target and
+# the layers it reads with run under ASan + UBSan). Each fuzz/<name>.cpp becomes fuzz_<name>;
+# `make fuzz` (scripts/fuzz.sh) runs each on its seed corpus fuzz/corpus/<name>/.
+#
+#   CXX=clang++-14 CC=clang-14 cmake -S . -B build-sanitize -G Ninja -DLCPR_BUILD_FUZZERS=ON
+#   cmake --build build-sanitize --target fuzz_nuscenes_table
+#   ./build-sanitize/fuzz/fuzz_nuscenes_table -max_total_time=60 fuzz/corpus/nuscenes_table
+#
+# Coverage instrumentation (-fsanitize=fuzzer-no-link) for the layers the readers live in, so
+# libFuzzer is guided by our code. The same libraries serve the sanitizer build's tests: the ASan
+# runtime provides no-op coverage callbacks for executables linked without libFuzzer.
+foreach(_lib lcpr_core lcpr_data lcpr_checkpoint lcpr_retrieval)
+  get_target_property(_type ${_lib} TYPE)
+  if(NOT _type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_options(${_lib} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endforeach()
 
-# Configure with clang and the sanitizers, e.g.
-#   CXX=clang++-14 CC=clang-14 cmake -S . -B build-fuzz -G Ninja -DLCPR_BUILD_FUZZERS=ON -DLCPR_SANITIZE=ON
-#   cmake --build build-fuzz --target fuzz_nuscenes_table && ./build-fuzz/fuzz/fuzz_nuscenes_table -max_total_time=60
-add_executable(fuzz_nuscenes_table nuscenes_table.cpp)
-target_compile_options(fuzz_nuscenes_table PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_nuscenes_table PRIVATE -fsanitize=fuzzer)
-target_link_libraries(fuzz_nuscenes_table PRIVATE lcpr_data)
-# The place database and .npy readers (retrieval and data layers). Seed corpora: corpus/db (the
-# first byte of each input selects "reseal the checksums first"), corpus/npy.
-# Coverage instrumentation for the layers these readers live in (the fuzz build is clang-only).
-foreach(_lib lcpr_core lcpr_data lcpr_retrieval)
-  target_compile_options(${_lib} PRIVATE -fsanitize=fuzzer-no-link)
-endforeach()
-foreach(_name place_database npy)
-  add_executable(fuzz_${_name} ${_name}.cpp)
-  target_compile_options(fuzz_${_name} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${_name} PRIVATE lcpr_retrieval lcpr_data -fsanitize=fuzzer)
-endforeach()
+# lcpr_add_fuzzer(<name> <libraries...>)
+function(lcpr_add_fuzzer name)
+  add_executable(fuzz_${name} ${name}.cpp)
+  target_compile_options(fuzz_${name} PRIVATE ${LCPR_WARNINGS} -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARGN} -fsanitize=fuzzer)
+  set_property(GLOBAL APPEND PROPERTY LCPR_FUZZERS fuzz_${name})
+endfunction()
+
+lcpr_add_fuzzer(pcd_bin lcpr_data lcpr_core)                 # .pcd.bin + range projection
+lcpr_add_fuzzer(jpeg lcpr_data)                              # JPEG decode (libjpeg-turbo)
+lcpr_add_fuzzer(nuscenes_table lcpr_data)                    # one JSON table, every row getter
+lcpr_add_fuzzer(nuscenes_dataset lcpr_data)                  # a version folder's seven tables
+lcpr_add_fuzzer(splits_file lcpr_data)                       # lcpr prepare's splits file
+lcpr_add_fuzzer(npy lcpr_data)                               # .npy arrays
+lcpr_add_fuzzer(place_database lcpr_retrieval lcpr_data)     # the place database file
+lcpr_add_fuzzer(checkpoint_unpickler lcpr_checkpoint)        # one pickle
+lcpr_add_fuzzer(checkpoint_container lcpr_checkpoint)        # a whole torch.save file
+
+get_property(_fuzzers GLOBAL PROPERTY LCPR_FUZZERS)
+add_custom_target(fuzzers DEPENDS ${_fuzzers})

@@ -17,7 +17,7 @@ PACKAGES=(
   # CLI and logging
   libcli11-dev libspdlog-dev libfmt-dev
   # tests, benchmarks, fuzzing and sanitizers
-  libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev
+  libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
   # tests that need files written by PyTorch itself (run with /usr/bin/python3)
   python3 python3-torch python3-torchvision python3-numpy
 )

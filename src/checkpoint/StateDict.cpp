@@ -60,7 +60,7 @@ std::unordered_map<std::string, std::int64_t> metadataVersions(const PyValue& sd
 }
 
 struct Problems {
-  std::vector<std::string> missing, unexpected, mismatched, not_tensor;
+  std::vector<std::string> missing, unexpected, mismatched, not_tensor, not_finite;
 
   static void list(std::string& out, const char* what, const std::vector<std::string>& items) {
     if (items.empty()) return;
@@ -74,6 +74,7 @@ struct Problems {
     list(out, "unexpected", unexpected);
     list(out, "mis-shaped (checkpoint vs model)", mismatched);
     list(out, "not a tensor", not_tensor);
+    list(out, "not finite (NaN or inf)", not_finite);
     return out;
   }
 };
@@ -176,6 +177,10 @@ StateDict::LoadReport StateDict::load(torch::nn::Module& module, const PyValue& 
     if (dst.dim() == 0 && src.dim() == 1 && src.numel() >= 1) src = src[0];  // PyTorch 0.3 files
     if (src.sizes() != dst.sizes()) {
       problems.mismatched.push_back(key + " " + shapeText(src.sizes()) + " vs " + shapeText(dst.sizes()));
+      continue;
+    }
+    if (src.is_floating_point() && !torch::isfinite(src).all().item<bool>()) {
+      problems.not_finite.push_back(key);
       continue;
     }
     if (src.scalar_type() != dst.scalar_type())

@@ -34,8 +34,8 @@ class StateDict {
   /// and buffers, as load_state_dict: shapes must match exactly (a 0-d entry may come as a 1-element
   /// 1-d one, as in PyTorch 0.3 files); dtypes are converted; 'module.' prefixes are stripped when
   /// every key has one; BatchNorm counters missing from pre-version-2 state dicts become 0. All
-  /// problems (missing, unexpected, mis-shaped, not a tensor) are listed in one lcpr::Error naming
-  /// `source`, and then nothing is copied.
+  /// problems (missing, unexpected, mis-shaped, not a tensor, floating-point values that are NaN
+  /// or inf) are listed in one lcpr::Error naming `source`, and then nothing is copied.
   static LoadReport load(torch::nn::Module& module, const PyValue& checkpoint, const std::string& source,
                          const LoadOptions& options = {});
   /// Reads a checkpoint file (zip or legacy) and loads it.

@@ -1,5 +1,6 @@
 #include "cli/PlaceInputs.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -38,7 +39,11 @@ std::vector<PlaceXY> readPositions(const std::filesystem::path& path) {
   const std::vector<double> v = a.toFloat64();
   const std::size_t cols = static_cast<std::size_t>(a.shape[1]);
   std::vector<PlaceXY> xy(static_cast<std::size_t>(a.shape[0]));
-  for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = {v[i * cols], v[i * cols + 1]};
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    xy[i] = {v[i * cols], v[i * cols + 1]};
+    if (!std::isfinite(xy[i].x) || !std::isfinite(xy[i].y))
+      throw Error::at(path.string(), "position " + std::to_string(i) + " is not finite");
+  }
   return xy;
 }
 

@@ -59,7 +59,11 @@ void writeFileAtomic(const std::filesystem::path& path, const void* data, std::s
     ::unlink(tmp.c_str());
     throw Error::at(path.string(), "fsync failed (" + why + "); the previous file, if any, is intact");
   }
-  ::close(fd);
+  if (::close(fd) != 0) {  // NFS and some FUSE file systems report a failed write only here
+    const std::string why = errnoText();
+    ::unlink(tmp.c_str());
+    throw Error::at(path.string(), "close failed (" + why + "); the previous file, if any, is intact");
+  }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = errnoText();
     ::unlink(tmp.c_str());

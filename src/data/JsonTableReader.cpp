@@ -1,8 +1,10 @@
 #include "data/JsonTableReader.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <iterator>
@@ -30,13 +32,21 @@ constexpr int kMaxCount = 1 << 30;  // element counts saturate here (never overf
 // keeps the parser's inner loop to a compare and an increment.
 class ChunkedFile {
  public:
-  ChunkedFile(const std::filesystem::path& path, std::string name) : name_(std::move(name)), buf_(1 << 20) {
+  ChunkedFile(const std::filesystem::path& path, std::string name) : name_(std::move(name)) {
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) {
       const int e = errno;
       throw Error::at(
           name_, e == ENOENT ? "table file is missing" : std::string("cannot open: ") + std::strerror(e));
     }
+    // A buffer no larger than the file (most tables are a few KiB), not zero-filled: 13 tables
+    // of 1 MiB each were most of the time of loading a small dataset.
+    struct stat st {};
+    std::size_t n = kChunk;
+    if (::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) < kChunk)
+      n = std::max<std::size_t>(static_cast<std::size_t>(st.st_size) + 1, 4096);
+    buf_.reset(new char[n]);
+    size_ = n;
   }
   ~ChunkedFile() { ::close(fd_); }
   ChunkedFile(const ChunkedFile&) = delete;
@@ -45,16 +55,18 @@ class ChunkedFile {
   /// Refills the buffer; returns the number of bytes read, 0 at the end of the file.
   std::size_t fill() {
     for (;;) {
-      const ssize_t n = ::read(fd_, buf_.data(), buf_.size());
+      const ssize_t n = ::read(fd_, buf_.get(), size_);
       if (n >= 0) return static_cast<std::size_t>(n);
       if (errno != EINTR) throw Error::at(name_, std::string("read failed: ") + std::strerror(errno));
     }
   }
-  const char* data() const { return buf_.data(); }
+  const char* data() const { return buf_.get(); }
 
  private:
   std::string name_;
-  std::vector<char> buf_;
+  static constexpr std::size_t kChunk = 1 << 20;
+  std::unique_ptr<char[]> buf_;
+  std::size_t size_ = 0;
   int fd_ = -1;
 };
 

@@ -107,6 +107,35 @@ TEST(StateDictLoad, EveryProblemIsListedAndNothingIsCopied) {
   EXPECT_TRUE(torch::equal(before, StateDict::of(*m).at("bn1_i.weight").asTensor()));
 }
 
+TEST(StateDictLoad, NonFiniteWeightsAreNamedAndNothingIsCopied) {
+  // A diverged run's checkpoint (NaN / inf weights) would give NaN descriptors that the place
+  // database refuses much later; loading it is the error, naming the tensors.
+  auto m = test::keyedModule(smallKeys(), 9);
+  PyValue sd = StateDict::of(*m);
+  const at::Tensor before = sd.at("bn1_i.weight").asTensor().clone();
+  PyValue::Dict d = sd.asDict();
+  for (auto& [k, v] : d.items) {
+    if (k.asString() == "conv1_i.weight" || k.asString() == "bn1_i.running_var") {
+      at::Tensor t = v.asTensor().clone();
+      t.view(-1)[5] = k.asString() == "conv1_i.weight" ? NAN : INFINITY;
+      v = PyValue::tensor(t);
+    } else if (k.asString() == "bn1_i.weight") {
+      v = PyValue::tensor(v.asTensor() + 1);
+    }
+  }
+  auto target = test::keyedModule(smallKeys(), 9);
+  try {
+    StateDict::load(*target, PyValue::dict(d), "diverged.pth");
+    FAIL() << "loaded non-finite weights";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("diverged.pth"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("2 not finite (NaN or inf): conv1_i.weight, bn1_i.running_var"), std::string::npos)
+        << msg;
+  }
+  EXPECT_TRUE(torch::equal(before, StateDict::of(*target).at("bn1_i.weight").asTensor()));
+}
+
 TEST(StateDictLoad, NonStrictReportsMissingAndUnexpectedButNotShapes) {
   auto m = test::keyedModule(smallKeys(), 9);
   StateDict::LoadOptions o;

@@ -153,3 +153,27 @@ TEST_F(PrepareCommand, BrokenChainAndMissingCamera) {
 
 }  // namespace
 }  // namespace lcpr::test
+
+namespace lcpr::test {
+namespace {
+
+// Tables from strangers (issue 5): empty, binary, a sensor file name that points outside the
+// dataroot, an overflowing number; each a one-line error naming the table, nothing written.
+TEST_F(PrepareCommand, HostileTablesAreOneLineErrorsNamingTheTable) {
+  writeText(table("v1.0-trainval", "sample"), "");
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-trainval", "sample"), "malformed JSON at byte offset 0"});
+  write();
+  writeText(table("v1.0-test", "scene"), std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16));
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-test", "scene"), "malformed JSON at byte offset 0"});
+  const std::string sd = NuScenesFixture::sampleDataToken("scene-3", 0, "CAM_BACK");
+  test.row("sample_data", sd)["filename"] = "/dev/zero";
+  write();
+  expectOneLineError(prepare("boston-seaport"),
+                     {table("v1.0-test", "sample_data"), "token " + sd,
+                      "field 'filename' must be a relative path inside the dataroot, not '/dev/zero'"});
+}
+
+}  // namespace
+}  // namespace lcpr::test

@@ -91,6 +91,60 @@ TEST(ProjectCommand, BadInputsAreOneLineErrorsNamingTheFile) {
   EXPECT_FALSE(fs::exists(dir / "r.f32"));
 }
 
+// Hostile sweeps (issue 5): empty, a folder, random bytes of a sweep's size class, and one whose
+// points are all NaN / inf (which is not an error: they are dropped and counted).
+TEST(ProjectCommand, HostileSweepsAreOneLineErrorsOrCountedDrops) {
+  TempDir dir;
+  const auto out = " --out " + shellQuote((dir / "r.f32").string());
+  writeBytes(dir / "empty.pcd.bin", "", 0);
+  expectOneLineError(runLcpr("project --lidar " + shellQuote((dir / "empty.pcd.bin").string()) + out),
+                     "empty.pcd.bin: empty file (0 points)");
+  fs::create_directories(dir / "folder.pcd.bin");
+  expectOneLineError(runLcpr("project --lidar " + shellQuote((dir / "folder.pcd.bin").string()) + out),
+                     "folder.pcd.bin: read failed: Is a directory");
+  std::vector<float> bad(5 * 64, std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < bad.size(); i += 2) bad[i] = std::numeric_limits<float>::infinity();
+  writeBytes(dir / "nan.pcd.bin", bad.data(), bad.size() * sizeof(float));
+  const auto r = runLcpr("project --lidar " + shellQuote((dir / "nan.pcd.bin").string()) + out);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("non-finite 64"), std::string::npos) << r.output;
+}
+
+// A real JPEG whose SOF0 header is rewritten to declare width x height.
+std::vector<char> jpegDeclaring(const fs::path& real, int width, int height) {
+  std::vector<char> b = readBytes(real);
+  for (std::size_t i = 0; i + 8 < b.size(); ++i) {
+    if (static_cast<unsigned char>(b[i]) == 0xFF && static_cast<unsigned char>(b[i + 1]) == 0xC0) {
+      b[i + 5] = static_cast<char>(height >> 8), b[i + 6] = static_cast<char>(height & 0xff);
+      b[i + 7] = static_cast<char>(width >> 8), b[i + 8] = static_cast<char>(width & 0xff);
+      return b;
+    }
+  }
+  ADD_FAILURE() << "no SOF0 marker in " << real;
+  return b;
+}
+
+TEST(ImagesCommand, HostileJpegsAreOneLineErrorsNamingTheFile) {
+  TempDir dir;
+  const fs::path real = keyframeDir() / (std::string(kPrefix) + "CAM_BACK__1532402927637525.jpg");
+  const std::vector<char> bomb = jpegDeclaring(real, 65000, 65000);  // 12 GiB if it were decoded
+  writeBytes(dir / "bomb.jpg", bomb.data(), bomb.size());
+  std::vector<char> noise = readBytes(real);
+  for (std::size_t i = 2000; i < noise.size(); ++i) noise[i] = static_cast<char>((i * 2654435761u) >> 13);
+  writeBytes(dir / "noise.jpg", noise.data(), noise.size());
+  writeBytes(dir / "empty.jpg", "", 0);
+  const std::string out = " --out " + shellQuote((dir / "i.u8").string()) + " --size 64x176";
+  const std::pair<const char*, const char*> cases[] = {{"bomb.jpg", "exceeds the 178956970-pixel limit"},
+                                                       {"noise.jpg", "corrupt or truncated JPEG"},
+                                                       {"empty.jpg", "not a JPEG file"}};
+  for (const auto& [name, problem] : cases) {
+    std::string cams = cameraArgs();
+    cams = cams.substr(0, cams.rfind(' ')) + " " + shellQuote((dir / name).string());  // CAM_FRONT_LEFT
+    expectOneLineError(runLcpr("images --cameras" + cams + out), (dir / name).string() + ": " + problem);
+  }
+  EXPECT_FALSE(fs::exists(dir / "i.u8"));
+}
+
 // The reference preprocessing itself (LCPR's img_transforms: torchvision Resize((256, 704)),
 // ToTensor, Normalize) on the same six files.
 const char* kReferenceTransform = R"(

@@ -1,6 +1,9 @@
 // `lcpr index` and `lcpr query` end to end on .npy files, and their errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "data/NpyArray.hpp"
@@ -115,6 +118,64 @@ TEST(IndexQueryCli, BadInputsExitOneWithTheFile) {
               "bad magic");
   ASSERT_EQ(test::runLcpr(f.indexArgs("ok.lcprdb")).exit_code, 0);
   expectError(test::runLcpr("query --db " + f.p("ok.lcprdb") + " --descriptors " + f.p("xy.npy")), "dim 2");
+}
+
+// Hostile inputs (issue 5): NaN / inf values, wrong dtypes and shapes, forged databases; each a
+// one-line error naming the file that holds the problem.
+TEST(IndexQueryCli, HostileFilesExitOneNamingTheFile) {
+  CliFixture f;
+  const auto expectError = [](const test::CommandResult& r, const std::string& needle) {
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+  };
+  const auto index = [&](const std::string& descriptors, const std::string& positions) {
+    return test::runLcpr("index --descriptors " + f.p(descriptors) + " --tokens " + f.p("tokens.txt") +
+                         " --positions " + f.p(positions) + " --out " + f.p("o.lcprdb"));
+  };
+  std::vector<float> nan_db = f.db;
+  nan_db[7 * 256 + 3] = std::numeric_limits<float>::quiet_NaN();
+  writeNpy(f.tmp / "nan.npy", nan_db, {f.n, 256});
+  expectError(index("nan.npy", "xy.npy"), (f.tmp / "nan.npy").string() + ": ");
+  std::vector<double> inf_xy(2 * f.n, 1.0);
+  inf_xy[2 * 11 + 1] = -std::numeric_limits<double>::infinity();
+  writeNpy(f.tmp / "inf_xy.npy", inf_xy, {f.n, 2});
+  expectError(index("db.npy", "inf_xy.npy"), (f.tmp / "inf_xy.npy").string() + ": position 11 is not finite");
+  writeNpy(f.tmp / "flat.npy", f.db, {f.n * 256});  // 1-D: a wrong shape
+  expectError(index("flat.npy", "xy.npy"),
+              (f.tmp / "flat.npy").string() + ": descriptors must be an N x dim");
+  std::vector<std::int64_t> ints(f.n * 256, 1);
+  writeNpy(f.tmp / "ints.npy", ints, {f.n, 256});
+  expectError(index("ints.npy", "xy.npy"), (f.tmp / "ints.npy").string() + ": descriptors must be float32");
+  EXPECT_FALSE(std::filesystem::exists(f.tmp / "o.lcprdb"));
+
+  ASSERT_EQ(test::runLcpr(f.indexArgs("ok.lcprdb")).exit_code, 0);
+  const auto query = [&](const std::string& db, const std::string& descriptors) {
+    return test::runLcpr("query --db " + f.p(db) + " --descriptors " + f.p(descriptors));
+  };
+  std::vector<float> inf_q = f.queries;
+  inf_q[3 * 256] = std::numeric_limits<float>::infinity();
+  writeNpy(f.tmp / "inf_q.npy", inf_q, {f.nq, 256});
+  expectError(query("ok.lcprdb", "inf_q.npy"), (f.tmp / "inf_q.npy").string() + ": ");
+  test::writeText(f.tmp / "empty.lcprdb", "");
+  expectError(query("empty.lcprdb", "q.npy"),
+              (f.tmp / "empty.lcprdb").string() + ": not an lcpr place database");
+  // Consistent checksums around absurd declared sizes: 2^40 entries.
+  std::vector<std::uint8_t> huge = PlaceDatabase::load(f.tmp / "ok.lcprdb").serialize();
+  const std::uint64_t n = std::uint64_t{1} << 40;
+  std::memcpy(huge.data() + 16, &n, 8);
+  PlaceDatabase::resealChecksums(huge);
+  test::writeBytes(f.tmp / "huge.lcprdb", huge.data(), huge.size());
+  expectError(query("huge.lcprdb", "q.npy"), (f.tmp / "huge.lcprdb").string() + ": 1099511627776 entries");
+  // Random bytes behind a valid magic.
+  std::vector<std::uint8_t> noise(4096);
+  for (std::size_t i = 0; i < noise.size(); ++i)
+    noise[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 11);
+  std::memcpy(noise.data(), "LCPRPLDB\x01\x00\x00\x00", 12);
+  test::writeBytes(f.tmp / "noise.lcprdb", noise.data(), noise.size());
+  expectError(query("noise.lcprdb", "q.npy"),
+              (f.tmp / "noise.lcprdb").string() + ": header checksum mismatch");
 }
 
 }  // namespace

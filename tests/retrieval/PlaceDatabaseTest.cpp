@@ -9,6 +9,8 @@
 #include "core/Error.hpp"
 #include "retrieval/PlaceDatabase.hpp"
 #include "retrieval/SyntheticDescriptors.hpp"
+#include "support/ErrorMatchers.hpp"
+#include "support/FileSizeLimit.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr {
@@ -169,6 +171,26 @@ std::string loadError(const std::vector<std::uint8_t>& bytes) {
 
 std::vector<std::uint8_t> smallImage(const std::string& factory) {
   return makeDatabase(factory, 40, 8).serialize();
+}
+
+TEST(PlaceDatabaseFile, AFullDiskLeavesThePreviousFileIntact) {
+  test::TempDir tmp;
+  const std::filesystem::path path = tmp / "places.lcprdb";
+  makeDatabase("Flat", 40, 8).save(path);
+  const std::vector<char> before = test::readBytes(path);
+  const PlaceDatabase bigger = makeDatabase("HNSW8", 3000, 64);  // about 1 MB
+  {
+    const test::FileSizeLimit full(128 * 1024);
+    test::expectError([&] { bigger.save(path); },
+                      {path.string(), "write failed", "the previous file, if any, is intact"});
+  }
+  EXPECT_EQ(test::readBytes(path), before);
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(tmp.path())) files += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 1u) << "a temporary file was left behind";
+  EXPECT_EQ(PlaceDatabase::load(path).size(), 40u);
+  bigger.save(path);
+  EXPECT_EQ(PlaceDatabase::load(path).size(), 3000u);
 }
 
 TEST(PlaceDatabaseFile, EveryFlippedByteIsAnError) {
