@@ -134,9 +134,10 @@ TEST(ImagesCommand, HostileJpegsAreOneLineErrorsNamingTheFile) {
   writeBytes(dir / "noise.jpg", noise.data(), noise.size());
   writeBytes(dir / "empty.jpg", "", 0);
   const std::string out = " --out " + shellQuote((dir / "i.u8").string()) + " --size 64x176";
-  const std::pair<const char*, const char*> cases[] = {{"bomb.jpg", "exceeds the 178956970-pixel limit"},
-                                                       {"noise.jpg", "corrupt or truncated JPEG"},
-                                                       {"empty.jpg", "not a JPEG file"}};
+  const std::pair<const char*, const char*> cases[] = {
+      {"bomb.jpg", "JPEG of 65000x65000 pixels exceeds the 178956970-pixel limit"},
+      {"noise.jpg", "corrupt or truncated JPEG"},
+      {"empty.jpg", "not a JPEG file"}};
   for (const auto& [name, problem] : cases) {
     std::string cams = cameraArgs();
     cams = cams.substr(0, cams.rfind(' ')) + " " + shellQuote((dir / name).string());  // CAM_FRONT_LEFT
