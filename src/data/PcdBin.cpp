@@ -14,8 +14,9 @@ PointCloud PcdBin::parse(const std::uint8_t* data, std::size_t size, const std::
   // image without a word.
   if (size == 0) throw Error::at(source, "empty file (0 points): not a LiDAR sweep");
   if (size % kBytesPerPoint != 0)
-    throw Error::at(source, "size " + std::to_string(size) +
-                                " bytes is not a multiple of 20 (float32 x 5 per point): not a nuScenes .pcd.bin");
+    throw Error::at(source,
+                    "size " + std::to_string(size) +
+                        " bytes is not a multiple of 20 (float32 x 5 per point): not a nuScenes .pcd.bin");
   PointCloud cloud;
   cloud.data.resize(size / sizeof(float));
   if (size > 0) std::memcpy(cloud.data.data(), data, size);  // x86-64 and aarch64 are little-endian
