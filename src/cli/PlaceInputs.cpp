@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/Error.hpp"
+#include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
 #include "data/NpyArray.hpp"
 
@@ -60,12 +61,7 @@ std::vector<std::string> readTokens(const std::filesystem::path& path) {
   const std::string text(bytes.begin(), bytes.end());
   std::vector<std::string> tokens;
   if (path.extension() == ".json") {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      throw Error::at(path.string(), std::string("not JSON: ") + e.what());
-    }
+    const nlohmann::json j = parseBoundedJson(text.data(), text.size(), path.string());
     if (!j.is_array()) throw Error::at(path.string(), "tokens must be a JSON array of strings");
     for (const auto& t : j) {
       if (!t.is_string()) throw Error::at(path.string(), "tokens must be a JSON array of strings");
@@ -86,12 +82,8 @@ std::vector<std::string> readTokens(const std::filesystem::path& path) {
 
 nlohmann::json readJsonObject(const std::filesystem::path& path) {
   const std::vector<std::uint8_t> bytes = readFileBytes(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(bytes.begin(), bytes.end());
-  } catch (const nlohmann::json::exception& e) {
-    throw Error::at(path.string(), std::string("not JSON: ") + e.what());
-  }
+  // One level less than the database's bound: the file stores them inside {"model": ...}.
+  nlohmann::json j = parseBoundedJson(bytes.data(), bytes.size(), path.string(), kMaxJsonDepth - 1);
   if (!j.is_object()) throw Error::at(path.string(), "must hold a JSON object");
   return j;
 }

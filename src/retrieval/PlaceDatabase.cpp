@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/Error.hpp"
+#include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
 #include "retrieval/ByteReader.hpp"
 #include "retrieval/ByteWriter.hpp"
@@ -35,7 +36,6 @@ constexpr char kMagic[8] = {'L', 'C', 'P', 'R', 'P', 'L', 'D', 'B'};
 constexpr std::size_t kHeaderBytes = 64;
 constexpr std::size_t kMaxTokenBytes = 4096;
 constexpr int kMaxDim = 65536;
-constexpr int kMaxJsonDepth = 32;
 
 std::uint32_t crc32Of(const std::uint8_t* data, std::size_t size) {
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -141,6 +141,10 @@ PlaceDatabase::PlaceDatabase(PlaceIndex index, std::vector<PlaceRecord> records,
 
 void PlaceDatabase::setModelSettings(nlohmann::json settings) {
   if (!settings.is_object()) throw Error::at("place database", "model settings must be a JSON object");
+  // The file nests them one level down ({"model": ...}) and reads it back with kMaxJsonDepth.
+  if (boundedJsonDepth(settings, kMaxJsonDepth - 1) > kMaxJsonDepth - 1)
+    throw Error::at("place database",
+                    "model settings nested deeper than " + std::to_string(kMaxJsonDepth - 1));
   model_settings_ = std::move(settings);
 }
 

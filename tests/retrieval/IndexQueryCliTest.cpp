@@ -178,5 +178,50 @@ TEST(IndexQueryCli, HostileFilesExitOneNamingTheFile) {
               (f.tmp / "noise.lcprdb").string() + ": header checksum mismatch");
 }
 
+// A full disk while `lcpr index` writes (issue 5), in a child process: RLIMIT_FSIZE (`ulimit -f`,
+// in the shell's blocks of 512 or 1024 bytes) makes every write past 1 block fail with EFBIG as
+// ENOSPC would; SIGXFSZ, which would kill lcpr instead, is ignored (`trap`, inherited by exec).
+// No privileges needed. The previous database stays byte-identical and loadable.
+TEST(IndexQueryCli, AFullDiskKeepsThePreviousDatabase) {
+  CliFixture f;
+  ASSERT_EQ(test::runLcpr(f.indexArgs("places.lcprdb")).exit_code, 0);
+  const std::vector<char> before = test::readBytes(f.tmp / "places.lcprdb");
+  ASSERT_GT(before.size(), 4096u);
+  const test::CommandResult r =
+      test::run("trap '' XFSZ; ulimit -f 1; " + shellQuote(test::lcprBinary().string()) + " " +
+                f.indexArgs("places.lcprdb") + " --append");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find((f.tmp / "places.lcprdb").string() + ": write failed (File too large)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("the previous file, if any, is intact"), std::string::npos) << r.output;
+  EXPECT_EQ(test::readBytes(f.tmp / "places.lcprdb"), before);
+  EXPECT_EQ(PlaceDatabase::load(f.tmp / "places.lcprdb").size(), f.n);
+  for (const auto& e : std::filesystem::directory_iterator(f.tmp.path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+}
+
+// Settings and token files nested 300000 deep: nlohmann parses them, and copying the result
+// used to overflow the stack (a segfault); now a one-line error naming the file.
+TEST(IndexQueryCli, DeeplyNestedSettingsAndTokensAreErrors) {
+  CliFixture f;
+  test::writeText(f.tmp / "deep.json",
+                  "{\"a\": " + std::string(300000, '[') + std::string(300000, ']') + "}");
+  test::writeText(f.tmp / "deep_tokens.json", std::string(300000, '[') + std::string(300000, ']'));
+  const test::CommandResult s = test::runLcpr(
+      "index --descriptors " + f.p("db.npy") + " --tokens " + f.p("tokens.txt") + " --positions " +
+      f.p("xy.npy") + " --settings " + f.p("deep.json") + " --out " + f.p("o.lcprdb"));
+  EXPECT_EQ(s.exit_code, 1) << s.output;
+  EXPECT_EQ(s.output, "lcpr: error: " + (f.tmp / "deep.json").string() + ": JSON nested deeper than 31\n");
+  const test::CommandResult t =
+      test::runLcpr("index --descriptors " + f.p("db.npy") + " --tokens " + f.p("deep_tokens.json") +
+                    " --positions " + f.p("xy.npy") + " --out " + f.p("o.lcprdb"));
+  EXPECT_EQ(t.exit_code, 1) << t.output;
+  EXPECT_EQ(t.output,
+            "lcpr: error: " + (f.tmp / "deep_tokens.json").string() + ": JSON nested deeper than 32\n");
+  EXPECT_FALSE(std::filesystem::exists(f.tmp / "o.lcprdb"));
+}
+
 }  // namespace
 }  // namespace lcpr

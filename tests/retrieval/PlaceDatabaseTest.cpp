@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/Error.hpp"
+#include "data/BoundedJson.hpp"
 #include "retrieval/PlaceDatabase.hpp"
 #include "retrieval/SyntheticDescriptors.hpp"
 #include "support/ErrorMatchers.hpp"
@@ -191,6 +192,23 @@ TEST(PlaceDatabaseFile, AFullDiskLeavesThePreviousFileIntact) {
   EXPECT_EQ(PlaceDatabase::load(path).size(), 40u);
   bigger.save(path);
   EXPECT_EQ(PlaceDatabase::load(path).size(), 3000u);
+}
+
+TEST(PlaceDatabaseFile, ModelSettingsAsDeepAsTheFileAllowsAndNoDeeper) {
+  // The file keeps the model settings inside {"model": ...} and reads it back with a depth bound;
+  // settings that could be stored but not loaded again (or whose copy overflows the stack) are
+  // refused when they are set.
+  nlohmann::json deepest = 1;
+  for (int i = 0; i < kMaxJsonDepth - 1; ++i) deepest = nlohmann::json{{"k", deepest}};
+  PlaceDatabase db = makeDatabase("Flat", 10, 8);
+  db.setModelSettings(deepest);
+  const std::vector<std::uint8_t> bytes = db.serialize();
+  EXPECT_EQ(PlaceDatabase::parse(bytes.data(), bytes.size(), "deep.lcprdb").modelSettings(), deepest);
+  test::expectError(
+      [&] {
+        db.setModelSettings(nlohmann::json{{"k", deepest}});
+      },
+      {"model settings nested deeper than 31"});
 }
 
 TEST(PlaceDatabaseFile, EveryFlippedByteIsAnError) {
