@@ -43,7 +43,9 @@ sanitize-build: setup $(SANITIZE_BUILD)/build.ninja
 test-sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3600
 
-fuzz: sanitize-build
+# Only the fuzz targets and the layers they read with (not the tests).
+fuzz: setup $(SANITIZE_BUILD)/build.ninja
+	cmake --build $(SANITIZE_BUILD) --target fuzzers -j $(JOBS)
 	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(FUZZ_JOBS) ./scripts/fuzz.sh $(SANITIZE_BUILD)
 
 format:

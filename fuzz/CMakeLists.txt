@@ -33,6 +33,9 @@ lcpr_add_fuzzer(npy lcpr_data)                               # .npy arrays
 lcpr_add_fuzzer(place_database lcpr_retrieval lcpr_data)     # the place database file
 lcpr_add_fuzzer(checkpoint_unpickler lcpr_checkpoint)        # one pickle
 lcpr_add_fuzzer(checkpoint_container lcpr_checkpoint)        # a whole torch.save file
+# `lcpr index`'s token list and settings JSON: the reader lives in the CLI, compiled in here.
+lcpr_add_fuzzer(place_inputs lcpr_retrieval lcpr_data)
+target_sources(fuzz_place_inputs PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/PlaceInputs.cpp)
 
 get_property(_fuzzers GLOBAL PROPERTY LCPR_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${_fuzzers})
