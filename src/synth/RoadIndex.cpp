@@ -148,8 +148,10 @@ GroundSample RoadIndex::at(double x, double y, double footprint) const {
 }
 
 GroundSample RoadIndex::lotGround(double x, double y, double footprint) const {
-  const auto ix = static_cast<std::uint64_t>(std::floor(x / kLotCell)),
-             iy = static_cast<std::uint64_t>(std::floor(y / kLotCell));
+  // Through int64: a negative double converted straight to uint64 is undefined behaviour
+  // (UBSan); int64 -> uint64 wraps, the same bits the x86-64 conversion happened to give.
+  const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x / kLotCell))),
+             iy = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(y / kLotCell)));
   const std::uint64_t h = hashOf(seed_, 0x107ull, ix, iy);
   const double tint = 0.85 + 0.3 * unitFromHash(mix64(h));
   const double n = textureNoise(seed_ ^ 0x6A, x, y, 0.5, footprint);
