@@ -10,6 +10,9 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
+# Extra ctest arguments for the sanitized run, e.g. "-LE model" to leave out the model layer's
+# 25 tests (40 % of the sanitized test time; BENCHMARKS.md "CI time"). Default: every test.
+SANITIZE_CTEST_ARGS ?=
 # -O1: faster to compile than -O3 and reports stay readable; -g1: line numbers in reports.
 # Asserts stay on (no NDEBUG). No benchmarks (they measure nothing under sanitizers).
 SANITIZE_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
@@ -41,7 +44,7 @@ sanitize-build: setup $(SANITIZE_BUILD)/build.ninja
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
 test-sanitize: sanitize-build
-	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3600
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3600 $(SANITIZE_CTEST_ARGS)
 
 # Only the fuzz targets and the layers they read with (not the tests).
 fuzz: setup $(SANITIZE_BUILD)/build.ninja
