@@ -7,8 +7,11 @@
 #include <random>
 
 #include "core/Error.hpp"
+#include "data/BoundedJson.hpp"
 #include "retrieval/PlaceDatabase.hpp"
 #include "retrieval/SyntheticDescriptors.hpp"
+#include "support/ErrorMatchers.hpp"
+#include "support/FileSizeLimit.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr {
@@ -171,6 +174,43 @@ std::vector<std::uint8_t> smallImage(const std::string& factory) {
   return makeDatabase(factory, 40, 8).serialize();
 }
 
+TEST(PlaceDatabaseFile, AFullDiskLeavesThePreviousFileIntact) {
+  test::TempDir tmp;
+  const std::filesystem::path path = tmp / "places.lcprdb";
+  makeDatabase("Flat", 40, 8).save(path);
+  const std::vector<char> before = test::readBytes(path);
+  const PlaceDatabase bigger = makeDatabase("HNSW8", 3000, 64);  // about 1 MB
+  {
+    const test::FileSizeLimit full(128 * 1024);
+    test::expectError([&] { bigger.save(path); },
+                      {path.string(), "write failed", "the previous file, if any, is intact"});
+  }
+  EXPECT_EQ(test::readBytes(path), before);
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(tmp.path())) files += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 1u) << "a temporary file was left behind";
+  EXPECT_EQ(PlaceDatabase::load(path).size(), 40u);
+  bigger.save(path);
+  EXPECT_EQ(PlaceDatabase::load(path).size(), 3000u);
+}
+
+TEST(PlaceDatabaseFile, ModelSettingsAsDeepAsTheFileAllowsAndNoDeeper) {
+  // The file keeps the model settings inside {"model": ...} and reads it back with a depth bound;
+  // settings that could be stored but not loaded again (or whose copy overflows the stack) are
+  // refused when they are set.
+  nlohmann::json deepest = 1;
+  for (int i = 0; i < kMaxJsonDepth - 1; ++i) deepest = nlohmann::json{{"k", deepest}};
+  PlaceDatabase db = makeDatabase("Flat", 10, 8);
+  db.setModelSettings(deepest);
+  const std::vector<std::uint8_t> bytes = db.serialize();
+  EXPECT_EQ(PlaceDatabase::parse(bytes.data(), bytes.size(), "deep.lcprdb").modelSettings(), deepest);
+  test::expectError(
+      [&] {
+        db.setModelSettings(nlohmann::json{{"k", deepest}});
+      },
+      {"model settings nested deeper than 31"});
+}
+
 TEST(PlaceDatabaseFile, EveryFlippedByteIsAnError) {
   for (const char* factory : {"Flat", "HNSW8", "IVF4,PQ2x4"}) {
     const std::vector<std::uint8_t> good = smallImage(factory);
@@ -301,6 +341,17 @@ TEST(PlaceDatabaseFile, ForgedSettingsAreCaught) {
   EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":"Flat"}})"))
                 .find("missing"),
             std::string::npos);
+  // Fields of the wrong JSON type are errors of the file, not JSON library exceptions.
+  EXPECT_NE(loadError(withJson(R"({"format":1,"model":{},"index":{"factory":"Flat",)" + index + "}}"))
+                .find("lacks format"),
+            std::string::npos);
+  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":{"factory":7,)" + index +
+                               "}}"))
+                .find("factory"),
+            std::string::npos);
+  EXPECT_NE(
+      loadError(withJson(R"({"format":"lcpr place database","model":{},"index":[1,2]})")).find("factory"),
+      std::string::npos);
   // The untouched JSON loads (the helper itself is sound).
   std::vector<std::uint8_t> b = smallImage("Flat");
   EXPECT_NO_THROW(PlaceDatabase::parse(b.data(), b.size(), "good"));
