@@ -15,5 +15,9 @@ void addSynthCommand(CLI::App& app);
 void addCheckpointInfoCommand(CLI::App& app);
 void addIndexCommand(CLI::App& app);
 void addQueryCommand(CLI::App& app);
+void addEvalCommand(CLI::App& app);
+void addDescribeCommand(CLI::App& app);
+void addLoopsCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

@@ -1,8 +1,10 @@
-// lcpr index: builds (or extends) a place database file from descriptors and sample metadata.
+// lcpr index: builds (or extends) a place database file from descriptors and sample metadata, or
+// from a splits role described with a checkpoint (--checkpoint --dataroot --splits).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "cli/Commands.hpp"
+#include "cli/ModelOptions.hpp"
 #include "cli/PlaceInputs.hpp"
 #include "core/Error.hpp"
 #include "retrieval/PlaceDatabase.hpp"
@@ -13,6 +15,9 @@ namespace {
 
 struct IndexOptions {
   std::string descriptors, tokens, positions, timestamps, settings, out;
+  ModelOptions model;
+  std::string dataroot, splits, role = "database";
+  bool quiet = false;
   std::string factory = "Flat";
   int ef_search = 0, ef_construction = 0, nprobe = 0;
   bool append = false;
@@ -27,13 +32,28 @@ PlaceIndexSettings indexSettings(const IndexOptions& o) {
   return s;
 }
 
+PlaceInputs gatherInputs(const IndexOptions& o) {
+  if (!o.model.checkpoints.empty()) {
+    if (!o.descriptors.empty() || !o.tokens.empty() || !o.positions.empty()) {
+      throw Error("lcpr index: give either --descriptors/--tokens/--positions or --checkpoint/--dataroot/--splits");
+    }
+    PlaceInputs in = placeInputsFromModel(o.model, o.dataroot, o.splits, o.role, o.quiet);
+    if (!o.settings.empty()) in.model_settings["user"] = readJsonObject(o.settings);
+    return in;
+  }
+  if (o.descriptors.empty() || o.tokens.empty() || o.positions.empty()) {
+    throw Error("lcpr index: give --descriptors, --tokens and --positions (or --checkpoint, --dataroot and --splits)");
+  }
+  return placeInputsFromFiles(o.descriptors, o.tokens, o.positions, o.timestamps, o.settings);
+}
+
 void runIndex(const IndexOptions& o) {
-  PlaceInputs in = placeInputsFromFiles(o.descriptors, o.tokens, o.positions, o.timestamps, o.settings);
+  PlaceInputs in = gatherInputs(o);
   PlaceDatabase db = [&] {
     if (!o.append) return PlaceDatabase(in.dim, indexSettings(o), in.model_settings);
     PlaceDatabase existing = PlaceDatabase::load(o.out);
     if (existing.dim() != in.dim) {
-      throw Error::at(o.descriptors, "descriptors have dim " + std::to_string(in.dim) + ", the database " +
+      throw Error::at(o.out, "new descriptors have dim " + std::to_string(in.dim) + ", the database " +
                                          std::to_string(existing.dim()));
     }
     return existing;
@@ -42,7 +62,7 @@ void runIndex(const IndexOptions& o) {
   try {
     db.add(in.descriptors.data(), in.records);
   } catch (const Error& e) {
-    throw Error::at(o.descriptors, e.what());
+    throw Error::at(o.descriptors.empty() ? o.splits : o.descriptors, e.what());
   }
   db.save(o.out);
   std::cout << "lcpr index: " << db.size() << " places (dim " << db.dim() << ", index "
@@ -54,9 +74,9 @@ void runIndex(const IndexOptions& o) {
 void addIndexCommand(CLI::App& app) {
   auto o = std::make_shared<IndexOptions>();
   auto* cmd = app.add_subcommand("index", "Build a place database from descriptors and sample metadata");
-  cmd->add_option("--descriptors", o->descriptors, "N x dim descriptors (.npy, float32)")->required();
-  cmd->add_option("--tokens", o->tokens, "N sample tokens: one per line, or a .json array")->required();
-  cmd->add_option("--positions", o->positions, "N x 2 positions x, y in metres (.npy)")->required();
+  cmd->add_option("--descriptors", o->descriptors, "N x dim descriptors (.npy, float32)");
+  cmd->add_option("--tokens", o->tokens, "N sample tokens: one per line, or a .json array");
+  cmd->add_option("--positions", o->positions, "N x 2 positions x, y in metres (.npy)");
   cmd->add_option("--timestamps", o->timestamps, "N timestamps in microseconds (.npy, int64)");
   cmd->add_option("--settings", o->settings, "JSON object describing the model and preprocessing");
   cmd->add_option("--out", o->out, "the database file to write")->required();
@@ -66,6 +86,11 @@ void addIndexCommand(CLI::App& app) {
   cmd->add_option("--ef-construction", o->ef_construction, "HNSW build candidates (default 40)");
   cmd->add_option("--nprobe", o->nprobe, "IVF lists scanned per query (default 32)");
   cmd->add_flag("--append", o->append, "add to the existing database --out instead of starting a new one");
+  addModelOptions(cmd, o->model, false, false);
+  cmd->add_option("--dataroot", o->dataroot, "with --checkpoint: the dataroot of the splits' samples");
+  cmd->add_option("--splits", o->splits, "with --checkpoint: describe the samples of --role of this splits file");
+  cmd->add_option("--role", o->role, "with --splits: database, train, val, test, dropped or all")->capture_default_str();
+  cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o] { runIndex(*o); });
 }
 

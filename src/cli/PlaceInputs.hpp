@@ -1,12 +1,13 @@
 #pragma once
-// What `lcpr index` puts into a place database, gathered from files. Today the descriptors come
-// from a .npy file; the `--checkpoint --dataroot` form computes them with the model and fills the
-// same struct, so the database code does not change.
+// What `lcpr index` puts into a place database: descriptors from a .npy file with their tokens and
+// positions, or (the `--checkpoint --dataroot --splits` form) computed with the model from a
+// splits role; both fill the same struct, so the database code does not change.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "cli/ModelOptions.hpp"
 #include "core/PlaceXY.hpp"
 #include "retrieval/PlaceRecord.hpp"
 
@@ -36,5 +37,12 @@ PlaceInputs placeInputsFromFiles(const std::filesystem::path& descriptors,
                                  const std::filesystem::path& tokens, const std::filesystem::path& positions,
                                  const std::filesystem::path& timestamps,
                                  const std::filesystem::path& model_settings);
+
+/// The samples of `role` of a splits file described by the checkpoint of `model` (exactly one):
+/// descriptors, tokens, the splits' positions, timestamps, and model_settings saying which
+/// checkpoint, variant and sizes made them. Unreadable frames are skipped (listed on stderr)
+/// unless model.strict. Implemented in ModelPlaceInputs.cpp (LibTorch).
+PlaceInputs placeInputsFromModel(const ModelOptions& model, const std::string& dataroot, const std::string& splits,
+                                 const std::string& role, bool quiet);
 
 }  // namespace lcpr::cli

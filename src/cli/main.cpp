@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
   lcpr::cli::addCheckpointInfoCommand(app);
   lcpr::cli::addIndexCommand(app);
   lcpr::cli::addQueryCommand(app);
+  lcpr::cli::addEvalCommand(app);
+  lcpr::cli::addDescribeCommand(app);
+  lcpr::cli::addLoopsCommand(app);
+  lcpr::cli::addBenchCommand(app);
 
   try {
     app.parse(argc, argv);

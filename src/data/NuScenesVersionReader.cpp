@@ -128,6 +128,7 @@ void NuScenesVersionReader::readScenes() {
     s.first = row.string("first_sample_token");
     s.last = row.string("last_sample_token");
     s.nbr_samples = row.integer("nbr_samples");
+    if (row.has("description")) s.description = row.string("description");
     s.row = row.index();
     const auto log = logs_.find(s.log_token);
     if (log == logs_.end()) row.fail("log_token '" + s.log_token + "' is not in " + display("log"));
@@ -287,7 +288,7 @@ void NuScenesVersionReader::assemble(NuScenesDataset& out) {
     if (!scene.wanted) continue;
     out.scenes.push_back({scene.token, scene.name, scene.log_token, scene.logfile, scene.location, version_,
                           base_ + static_cast<std::size_t>(samples_[scene.chain.front()].kept),
-                          scene.chain.size()});
+                          scene.chain.size(), scene.description});
     for (std::uint32_t s : scene.chain) {
       const SampleRow& row = samples_[s];
       SampleRecord& rec = out.samples[base_ + static_cast<std::size_t>(row.kept)];

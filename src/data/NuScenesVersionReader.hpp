@@ -35,6 +35,7 @@ class NuScenesVersionReader {
     std::int64_t nbr_samples = 0;
     std::size_t row = 0;
     std::string logfile, location;
+    std::string description;  ///< the scene's free-text description ("" if the row has none)
     bool wanted = false;
     std::vector<std::uint32_t> chain;  ///< its samples along `next` (wanted scenes only)
   };

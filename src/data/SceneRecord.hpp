@@ -14,6 +14,7 @@ struct SceneRecord {
   std::string version;           ///< the table folder, e.g. "v1.0-trainval"
   std::size_t first_sample = 0;  ///< index of its first sample in NuScenesDataset::samples
   std::size_t num_samples = 0;   ///< its keyframes, along `next`
+  std::string description;       ///< the scene table's description, e.g. "Night, big street" ("" if none)
 };
 
 }  // namespace lcpr

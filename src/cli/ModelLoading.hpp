@@ -1,0 +1,44 @@
+#pragma once
+// Building networks and pipelines from ModelOptions (LibTorch).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/ModelOptions.hpp"
+#include "model/LcprNet.hpp"
+#include "pipeline/DescriptorPipeline.hpp"
+
+namespace lcpr::cli {
+
+/// A network with its weights, and what loading them said.
+struct LoadedModel {
+  LcprNet net{nullptr};
+  std::string checkpoint;  ///< the file ("" for random initialisation)
+  nlohmann::json info = nlohmann::json::object();  ///< layout, epoch, prefix stripped, file size
+};
+
+/// The variant whose state-dict keys a checkpoint holds (fusion blocks: lcpr; only the image
+/// branch: lcpr-i; only the LiDAR branch: lcpr-l). Throws lcpr::Error naming the file otherwise.
+Variant detectVariant(const std::string& checkpoint);
+
+/// Reads a checkpoint into a new network of `variant` ("" = detectVariant) and the padding
+/// option, strictly (StateDict::loadFile). Throws lcpr::Error naming the file.
+LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding);
+/// A network with the reference's random initialisation (for timing only).
+LoadedModel randomModel(const std::string& variant, bool circular_padding);
+
+/// The checkpoint(s) of the options: one model per --checkpoint, --variant once for all or once
+/// per checkpoint. Throws lcpr::Error for a count mismatch.
+std::vector<LoadedModel> loadModels(const ModelOptions& options);
+
+/// Sizes, batch, loader threads and strictness of the options (validated against the variant).
+DescriptorPipelineSettings pipelineSettings(const ModelOptions& options);
+
+/// LibTorch's intra-op threads: the option, or every core for 0. Returns the count used.
+int applyThreads(int threads);
+
+/// {"checkpoint", "variant", "circular_padding", "image_size", "range_size"}: what a place
+/// database records about the descriptors it holds.
+nlohmann::json modelSettingsJson(const LoadedModel& model, const ModelOptions& options);
+
+}  // namespace lcpr::cli

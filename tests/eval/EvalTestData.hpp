@@ -1,0 +1,68 @@
+#pragma once
+// Data for the evaluation tests: a tiny synthetic dataset (generated in the test with the synth
+// library: day and night drives over the same streets), its splits, and checkpoints of randomly
+// initialised networks written with our CheckpointWriter.
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <string>
+
+#include "checkpoint/ReferenceCheckpoint.hpp"
+#include "checkpoint/StateDict.hpp"
+#include "data/NuScenesDataset.hpp"
+#include "data/SplitsFile.hpp"
+#include "model/LcprNet.hpp"
+#include "synth/SynthGenerator.hpp"
+
+namespace lcpr::test {
+
+/// The reduced resolution of the tests: 64 x 192 camera images, 8 x 288 range image.
+inline const char* kTestImageSize = "64x192";
+inline const char* kTestRangeSize = "8x288";
+
+/// One location, 3 logs (the third at night) x 2 scenes (one stretch, there and back) x `frames`
+/// keyframes, 192 x 108 camera images; splits with every non-database sample a test query.
+struct SynthEvalData {
+  std::filesystem::path dataroot, splits;
+  std::string location = "synth-city-a";
+
+  static SynthEvalData make(const std::filesystem::path& dir, int frames = 3) {
+    SynthEvalData d;
+    d.dataroot = dir / "synth";
+    d.splits = dir / "splits.json";
+    synth::SynthSettings s;
+    s.out = d.dataroot;
+    s.locations = {d.location};
+    s.logs = 3;
+    s.scenes = 2;
+    s.frames = frames;
+    s.width = 192;
+    s.height = 108;
+    s.city_size = 400.0;
+    s.threads = 2;
+    synth::SynthGenerator::run(s);
+    NuScenesOptions opts;
+    opts.dataroot = d.dataroot;
+    SplitSettings split;
+    split.location_trains = false;
+    SplitsFile::make(NuScenesDataset::load(opts), d.location, split).write(d.splits);
+    return d;
+  }
+};
+
+/// A randomly initialised network (the reference's initialisation, seeded) in a checkpoint of the
+/// reference layout.
+inline void writeRandomCheckpoint(const std::filesystem::path& path, Variant variant, std::uint64_t seed,
+                                  bool circular = false) {
+  torch::manual_seed(seed);
+  ModelConfig config;
+  config.variant = variant;
+  config.circular_padding = circular;
+  LcprNet net(config);
+  ReferenceCheckpoint ck;
+  ck.epoch = 1;
+  ck.net = StateDict::of(*net);
+  ck.write(path);
+}
+
+}  // namespace lcpr::test
