@@ -13,13 +13,15 @@
 namespace lcpr {
 namespace {
 
-/// Shortest decimal text of a value ("0.8", "55", "12.5").
+/// Shortest fixed-point text of a value that reads back as it ("0.8", "55", "110", "12.5");
+/// values that need more than 9 decimals keep 17 significant digits.
 std::string shortNumber(double v) {
-  char buf[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
+  char buf[64];
+  for (int decimals = 0; decimals <= 9; ++decimals) {
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    if (std::strtod(buf, nullptr) == v) return buf;
   }
+  std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 
@@ -63,7 +65,7 @@ Experiment Experiment::lidarOcclusion(const RangeOcclusionSettings& settings) {
   e.occlusion = settings;
   e.id = "lidar-occlusion";
   static const char* kQuarters[] = {"top", "second", "third", "bottom"};
-  e.label = std::string("LIDAR_TOP ") + kQuarters[settings.quarter] + " quarter of the rows occluded";
+  e.label = std::string("LIDAR_TOP ") + kQuarters[settings.quarter] + " quarter occluded";
   return e;
 }
 

@@ -128,7 +128,7 @@ struct EvalFixture {
   }
   std::string common() const {
     return " --dataroot " + test::shellQuote(data.dataroot.string()) + " --splits " + test::shellQuote(data.splits.string()) +
-           " --image-size " + test::kTestImageSize + " --range-size " + test::kTestRangeSize + " --threads 2";
+           " --image-size " + test::kTestImageSize + " --range-size " + test::kTestRangeSize + " --threads 1";
   }
 };
 

@@ -79,7 +79,7 @@ struct SynthFixture {
   SynthFixture() { test::writeRandomCheckpoint(checkpoint, Variant::Lcpr, 31); }
   std::string model() const {
     return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + test::kTestImageSize + " --range-size " +
-           test::kTestRangeSize + " --threads 2 --quiet";
+           test::kTestRangeSize + " --threads 1 --quiet";
   }
   std::string split() const {
     return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " + shellQuote(data.splits.string());
@@ -168,7 +168,9 @@ TEST(ModelCommands, LoopsOverASyntheticDriveWithRevisits) {
   EXPECT_EQ(s["tp"], tp);
   EXPECT_EQ(s["fp"], fp);
   EXPECT_EQ(s["fn"], fn);
-  if (tp + fp > 0) EXPECT_NEAR(s["precision"].get<double>(), double(tp) / double(tp + fp), 1e-12);
+  if (tp + fp > 0) {
+    EXPECT_NEAR(s["precision"].get<double>(), double(tp) / double(tp + fp), 1e-12);
+  }
   EXPECT_NEAR(s["recall"].get<double>(), tp + fn ? double(tp) / double(tp + fn) : 0.0, 1e-12);
 
   const auto bad = test::runLcpr("loops" + f.model() + " --dataroot " + shellQuote(f.data.dataroot.string()) + " --scene scene-9999");
@@ -180,7 +182,7 @@ TEST(ModelCommands, BenchRuntimeFollowsTheProtocol) {
   test::TempDir dir;
   // No dataroot: one synthetic frame is generated (1600 x 900 cameras), then cycled through.
   const auto r = test::runLcpr("bench runtime --frames 1 --warmup 2 --queries 3 --database-size 500 --image-size 64x192 "
-                               "--range-size 8x288 --threads 2 --quiet --out " + shellQuote((dir / "rt.json").string()));
+                               "--range-size 8x288 --threads 1 --quiet --out " + shellQuote((dir / "rt.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("descriptor"), std::string::npos) << r.output;
   const json res = readJson(dir / "rt.json");
