@@ -132,7 +132,10 @@ void printSummary(const EvalResults& r) {
 void runEval(const EvalOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = applyThreads(o.model.threads);
+  // Everything cheap is checked before the checkpoints and the tables are read.
   const EvalSettings settings = evalSettings(o);
+  const std::size_t passes = settings.experiments.experiments().size();  // validates factors and angles
+  const SplitRole query_role = queryRole(o.queries);
   std::vector<LoadedModel> loaded = loadModels(o.model);
   const std::vector<std::string> labels = modelLabels(o, loaded);
   for (const LoadedModel& m : loaded) {  // sizes checked before reading any data
@@ -140,9 +143,8 @@ void runEval(const EvalOptions& o) {
                               settings.pipeline.frames.range.height, settings.pipeline.frames.range.width};
     res.validate(m.net->config().variant);
   }
-  const EvalSamples samples = EvalSamples::load(o.dataroot, o.splits, queryRole(o.queries));
+  const EvalSamples samples = EvalSamples::load(o.dataroot, o.splits, query_role);
   std::filesystem::create_directories(o.out);
-  const std::size_t passes = settings.experiments.experiments().size();
   std::cout << "lcpr eval: " << samples.location << ", " << samples.database.size() << " database samples, "
             << samples.queries.size() << " " << o.queries << " queries (" << samples.nightQueries() << " at night), "
             << loaded.size() << " model(s), " << passes << " experiments, " << threads << " threads\n";
