@@ -2,9 +2,10 @@
 # Renders an lcpr eval report (report.html) to a PNG with Debian's headless Chromium, for the
 # README. Not part of `make test`.
 #
-#   scripts/screenshot.sh EVAL_DIR/report.html [OUT.png] [WIDTHxHEIGHT]
+#   scripts/screenshot.sh EVAL_DIR/report.html [OUT.png] [WIDTHxHEIGHT] [SCALE]
 #
-# OUT.png defaults to docs/report.png, the size to 1200x2200 (CSS pixels). Chromium is installed
+# OUT.png defaults to docs/report.png, the size to 1200x2200 (CSS pixels), SCALE (device pixels
+# per CSS pixel) to 1; the image is WIDTH*SCALE x HEIGHT*SCALE. Chromium is installed
 # from Debian's archive if it is missing (apt-get install chromium). The report is self-contained
 # (inline CSS and SVG, nothing fetched), so the page renders offline.
 set -euo pipefail
@@ -16,6 +17,7 @@ fi
 report=$(realpath "$1")
 out=${2:-docs/report.png}
 size=${3:-1200x2200}
+scale=${4:-1}
 [ -f "$report" ] || { echo "screenshot: $report: no such file" >&2; exit 1; }
 
 browser=""
@@ -34,7 +36,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # A throw-away profile; no sandbox (containers run as root); no network needed.
 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir="$tmp/profile" \
-  --window-size="${size/x/,}" --screenshot="$tmp/shot.png" "file://$report" >"$tmp/log" 2>&1 || {
+  --window-size="${size/x/,}" --force-device-scale-factor="$scale" --screenshot="$tmp/shot.png" "file://$report" >"$tmp/log" 2>&1 || {
   cat "$tmp/log" >&2
   echo "screenshot: $browser failed" >&2
   exit 1

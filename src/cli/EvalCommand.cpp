@@ -122,7 +122,8 @@ void printSummary(const EvalResults& r) {
       std::cout << "max F1 " << fixed(x.metrics.max_f1_sweep, 4) << " (exact " << fixed(x.metrics.max_f1_exact, 4) << ")\n";
     }
     for (const SubsetResult& s : m.subsets) {
-      std::cout << "  " << s.name << " queries (" << s.queries << ")" << std::string(20, ' ') << "R@1 "
+      const std::string name = s.name + " queries (" + std::to_string(s.queries) + ")";
+      std::cout << "  " << name << std::string(name.size() < 40 ? 40 - name.size() : 1, ' ') << "R@1 "
                 << fixed(100.0 * s.metrics.recall.at(1), 2) << "  max F1 " << fixed(s.metrics.max_f1_sweep, 4) << "\n";
     }
     if (!m.failures.empty()) std::cout << "  " << m.failures.size() << " unreadable frames skipped (listed in results.json)\n";

@@ -54,7 +54,7 @@ td.na { color: #9ca3af; }
 .delta-neg { color: #e11d48; font-size: 12px; margin-left: 6px; }
 .delta-pos { color: #059669; font-size: 12px; margin-left: 6px; }
 .grid2 { display: grid; grid-template-columns: repeat(auto-fit, minmax(460px, 1fr)); gap: 18px; align-items: start; }
-svg.chart { width: 100%; height: auto; background: white; }
+svg.chart { width: 100%; max-width: 860px; display: block; margin: 0 auto; height: auto; background: white; }
 svg.chart .grid line { stroke: #eef0f4; stroke-width: 1; }
 svg.chart .axis rect, svg.chart .axis line { stroke: #9ca3af; stroke-width: 1; }
 svg.chart text { font-family: inherit; fill: #374151; font-size: 12px; }
@@ -311,6 +311,16 @@ std::string dayNight(const json& r) {
   bool any = false;
   for (const json& m : r["models"]) any = any || m["subsets"].contains("night");
   if (!any) {
+    const std::size_t night = r["dataset"].value("night_queries", std::size_t{0});
+    if (night > 0 && night == r["dataset"].value("queries", std::size_t{0})) {
+      return "<p class=\"empty\" id=\"table-day-night\">Every one of the " + std::to_string(night) +
+             " queries is from a night drive, so the results above are the night results; there are no day "
+             "queries to compare them with.</p>";
+    }
+    if (night > 0) {
+      return "<p class=\"empty\" id=\"table-day-night\">The queries that could be read are all from day or all "
+             "from night drives, so there is no day / night split.</p>";
+    }
     return "<p class=\"empty\" id=\"table-day-night\">These queries hold no night drive (no scene description "
            "mentions night), so there is no day / night split.</p>";
   }
