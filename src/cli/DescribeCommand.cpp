@@ -94,13 +94,28 @@ void describeSplitToNpy(const DescribeOptions& o, const LoadedModel& m) {
   std::cout << "\n";
 }
 
+/// The combinations of inputs, checked before the checkpoint is read.
+void checkInputs(const DescribeOptions& o) {
+  if (!o.splits.empty()) {
+    if (!o.sample.empty() || !o.lidar.empty()) throw Error("--splits describes a whole role: drop --sample / --lidar");
+    if (o.dataroot.empty()) throw Error("--splits needs --dataroot");
+  } else if (!o.sample.empty()) {
+    if (o.dataroot.empty()) throw Error("--sample needs --dataroot");
+    if (!o.lidar.empty() || !o.cameras.empty()) throw Error("give --sample or --lidar and --camera, not both");
+  } else if (!o.lidar.empty()) {
+    cameraFiles(o.cameras);
+  } else {
+    throw Error("give --dataroot and --sample, --lidar and six --camera, or --dataroot and --splits");
+  }
+}
+
 void runDescribe(const DescribeOptions& o) {
   applyThreads(o.model.threads);
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
+  checkInputs(o);
   const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
                                   o.model.circular_padding);
   if (!o.splits.empty()) {
-    if (!o.sample.empty() || !o.lidar.empty()) throw Error("--splits describes a whole role: drop --sample / --lidar");
     describeSplitToNpy(o, m);
   } else {
     describeOne(o, m);

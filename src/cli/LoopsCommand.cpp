@@ -74,12 +74,13 @@ void printCandidates(const std::vector<LoopCandidate>& candidates, bool all) {
 void runLoops(const LoopsOptions& o) {
   applyThreads(o.model.threads);
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
-  const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
-                                  o.model.circular_padding);
+  if (o.scenes.empty() == o.log.empty()) throw Error("lcpr loops: give --scene (one or more) or --log");
   NuScenesOptions opts;
   opts.dataroot = o.dataroot;
   const NuScenesDataset dataset = NuScenesDataset::load(opts);
-  const std::vector<SampleRecord> drive = driveSamples(dataset, o);
+  const std::vector<SampleRecord> drive = driveSamples(dataset, o);  // before the checkpoint: cheap errors first
+  const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
+                                  o.model.circular_padding);
   std::cout << "lcpr loops: " << drive.size() << " frames over "
             << fixed(1e-6 * static_cast<double>(drive.back().timestamp - drive.front().timestamp), 1)
             << " s; places of the last " << o.loops.exclude_recent_s << " s are not candidates\n";

@@ -70,6 +70,42 @@ TEST(DescribeCli, RealKeyframeWithParityWeightsEqualsTheReference) {
                                  " --lidar x.pcd.bin --camera CAM_FRONT=a.jpg --out " + shellQuote((dir / "x.json").string()));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("CAM_FRONT_RIGHT=FILE is missing"), std::string::npos) << bad.output;
+  const auto unknown = test::runLcpr("describe --checkpoint " + shellQuote((dir / "parity.pth").string()) + " --dataroot " +
+                                     shellQuote(root.string()) + " --sample no-such-token --out " +
+                                     shellQuote((dir / "x.json").string()));
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.output.find("no sample with token no-such-token"), std::string::npos) << unknown.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
+TEST(ModelCommands, BadInputsAreOneLineErrors) {
+  test::TempDir dir;
+  const std::string ck = shellQuote((dir / "missing.pth").string());
+  const std::string root = shellQuote((test::sharedDir() / "data/nuscenes-keyframe").string());
+  const std::string out = " --out " + shellQuote((dir / "o.json").string());
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"describe --checkpoint " + ck + " --dataroot " + root + " --sample ca9a282c9e77460f8360f564131a8af5" + out,
+       "missing.pth"},
+      {"describe --checkpoint " + ck + " --sample ca9a282c9e77460f8360f564131a8af5" + out, "--sample needs --dataroot"},
+      {"describe --checkpoint " + ck + out, "give --dataroot and --sample"},
+      {"describe --checkpoint " + ck + " --lidar a.bin --camera CAM_SIDE=b.jpg" + out, "CAM_SIDE=b.jpg"},
+      {"describe --checkpoint " + ck + " --dataroot " + root + " --splits s.json --sample x" + out, "--splits"},
+      {"index --checkpoint " + ck + out, "--checkpoint needs --dataroot and --splits"},
+      {"index --out " + shellQuote((dir / "db").string()), "give --descriptors"},
+      {"query --db " + shellQuote((dir / "none.lcprdb").string()) + " --checkpoint " + ck, "none.lcprdb"},
+      {"loops --checkpoint " + ck + " --dataroot " + root, "give --scene"},
+      {"bench runtime --checkpoint " + ck, "missing.pth"},
+  };
+  for (const Case& c : cases) {
+    const auto r = test::runLcpr(c.args);
+    EXPECT_EQ(r.exit_code, 1) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
 }
 
 struct SynthFixture {
