@@ -1,11 +1,12 @@
 // lcpr bench runtime: the paper's runtime protocol (Section IV-F): 100 warm-up queries, then the
 // mean time to make a query's descriptor and to retrieve its top-20 places from a database of the
 // paper's size (9686, boston-seaport).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 
 #include "cli/Commands.hpp"
 #include "cli/ModelLoading.hpp"
@@ -35,8 +36,9 @@ using Clock = std::chrono::steady_clock;
 std::vector<SampleRecord> querySamples(const RuntimeOptions& o, std::filesystem::path* generated) {
   std::filesystem::path root = o.dataroot;
   if (root.empty()) {
-    root = o.keep.empty() ? std::filesystem::temp_directory_path() / ("lcpr-bench-runtime-" + std::to_string(::getpid()))
-                          : std::filesystem::path(o.keep);
+    root = o.keep.empty()
+               ? std::filesystem::temp_directory_path() / ("lcpr-bench-runtime-" + std::to_string(::getpid()))
+               : std::filesystem::path(o.keep);
     *generated = o.keep.empty() ? root : std::filesystem::path();
     synth::SynthSettings s;
     s.out = root;
@@ -45,7 +47,8 @@ std::vector<SampleRecord> querySamples(const RuntimeOptions& o, std::filesystem:
     s.scenes = 1;
     s.frames = static_cast<int>(o.frames);
     s.overwrite = std::filesystem::exists(root / "lcpr_synth.json");
-    std::cerr << "  generating " << o.frames << " synthetic frames (1600 x 900 cameras) in " << root.string() << "\n";
+    std::cerr << "  generating " << o.frames << " synthetic frames (1600 x 900 cameras) in " << root.string()
+              << "\n";
     synth::SynthGenerator::run(s);
   }
   NuScenesOptions opts;
@@ -64,7 +67,8 @@ PlaceDatabase runtimeDatabase(const RuntimeOptions& o, const nlohmann::json& set
   ds.num_centres = std::max<std::size_t>(1, o.database_size / 4);
   const std::vector<float> d = SyntheticDescriptors(ds).draw(o.database_size, 1);
   std::vector<PlaceRecord> records(o.database_size);
-  for (std::size_t i = 0; i < records.size(); ++i) records[i] = {"place-" + std::to_string(i), {double(i), 0.0}, 0};
+  for (std::size_t i = 0; i < records.size(); ++i)
+    records[i] = {"place-" + std::to_string(i), {double(i), 0.0}, 0};
   PlaceDatabase db(256, {}, settings);
   db.add(d.data(), records);
   return db;
@@ -74,11 +78,13 @@ void runRuntime(const RuntimeOptions& o) {
   const int threads = applyThreads(o.model.threads);
   if (o.model.checkpoints.size() > 1) throw Error("--checkpoint: give at most one");
   const std::string variant = o.model.variants.empty() ? "" : o.model.variants[0];
-  const LoadedModel m = o.model.checkpoints.empty() ? randomModel(variant, o.model.circular_padding)
-                                                    : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding);
+  const LoadedModel m = o.model.checkpoints.empty()
+                            ? randomModel(variant, o.model.circular_padding)
+                            : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding);
   std::filesystem::path generated;
   const std::vector<SampleRecord> samples = querySamples(o, &generated);
-  PlaceRecognizer recognizer(m.net, pipelineSettings(o.model), runtimeDatabase(o, modelSettingsJson(m, o.model)));
+  PlaceRecognizer recognizer(m.net, pipelineSettings(o.model),
+                             runtimeDatabase(o, modelSettingsJson(m, o.model)));
 
   std::vector<PreparedFrame> frames;
   double prepare_ms = 0.0;
@@ -93,23 +99,33 @@ void runRuntime(const RuntimeOptions& o) {
   ProgressPrinter printer(o.quiet);
   const auto t0 = Clock::now();
   const RuntimeResult r = measureRuntime(recognizer, frames, o.run, [&](std::size_t done, std::size_t total) {
-    printer.update("queries", done, total, 0, std::chrono::duration<double>(Clock::now() - t0).count(), "queries");
+    printer.update("queries", done, total, 0, std::chrono::duration<double>(Clock::now() - t0).count(),
+                   "queries");
   });
   std::cout << "runtime protocol: " << r.warmup << " warm-up queries, then " << r.timed << " timed; "
-            << variantName(m.net->config().variant) << " at " << o.model.image_size << " / " << o.model.range_size << ", "
-            << threads << " threads, database of " << r.database_size << ", top " << r.k << "\n"
-            << "  descriptor  " << fixed(r.describe_ms_mean, 2) << " ms mean (median " << fixed(r.describe_ms_median, 2)
-            << ")\n  retrieval   " << fixed(r.search_ms_mean, 3) << " ms mean (median " << fixed(r.search_ms_median, 3)
-            << ")\n  total       " << fixed(r.total_ms_mean, 2) << " ms   (paper, RTX 3080: 12.17 + 4.21 = 16.38 ms)\n"
+            << variantName(m.net->config().variant) << " at " << o.model.image_size << " / "
+            << o.model.range_size << ", " << threads << " threads, database of " << r.database_size
+            << ", top " << r.k << "\n"
+            << "  descriptor  " << fixed(r.describe_ms_mean, 2) << " ms mean (median "
+            << fixed(r.describe_ms_median, 2) << ")\n  retrieval   " << fixed(r.search_ms_mean, 3)
+            << " ms mean (median " << fixed(r.search_ms_median, 3) << ")\n  total       "
+            << fixed(r.total_ms_mean, 2) << " ms   (paper, RTX 3080: 12.17 + 4.21 = 16.38 ms)\n"
             << "  loading, decoding, resizing and projecting a frame (not in the protocol's figure): "
             << fixed(prepare_ms, 1) << " ms mean over " << frames.size() << " frames\n";
   if (!o.out.empty()) {
-    const nlohmann::json doc = {
-        {"warmup", r.warmup}, {"timed", r.timed}, {"database_size", r.database_size}, {"k", r.k},
-        {"threads", threads}, {"model", modelSettingsJson(m, o.model)},
-        {"descriptor_ms_mean", r.describe_ms_mean}, {"descriptor_ms_median", r.describe_ms_median},
-        {"retrieval_ms_mean", r.search_ms_mean}, {"retrieval_ms_median", r.search_ms_median},
-        {"total_ms_mean", r.total_ms_mean}, {"prepare_ms_mean", prepare_ms}, {"frames", frames.size()}};
+    const nlohmann::json doc = {{"warmup", r.warmup},
+                                {"timed", r.timed},
+                                {"database_size", r.database_size},
+                                {"k", r.k},
+                                {"threads", threads},
+                                {"model", modelSettingsJson(m, o.model)},
+                                {"descriptor_ms_mean", r.describe_ms_mean},
+                                {"descriptor_ms_median", r.describe_ms_median},
+                                {"retrieval_ms_mean", r.search_ms_mean},
+                                {"retrieval_ms_median", r.search_ms_median},
+                                {"total_ms_mean", r.total_ms_mean},
+                                {"prepare_ms_mean", prepare_ms},
+                                {"frames", frames.size()}};
     writeFileAtomic(o.out, doc.dump(1) + "\n");
   }
 }
@@ -120,16 +136,26 @@ void addBenchCommand(CLI::App& app) {
   auto* bench = app.add_subcommand("bench", "Benchmarks of the whole system");
   bench->require_subcommand(1);
   auto o = std::make_shared<RuntimeOptions>();
-  auto* cmd = bench->add_subcommand("runtime", "The paper's runtime protocol: descriptor and top-20 retrieval time per query");
+  auto* cmd = bench->add_subcommand(
+      "runtime", "The paper's runtime protocol: descriptor and top-20 retrieval time per query");
   addModelOptions(cmd, o->model, false, false);
-  cmd->add_option("--dataroot", o->dataroot, "query frames from this dataroot (default: a generated synthetic one)");
-  cmd->add_option("--frames", o->frames, "distinct query frames, cycled through")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--dataroot", o->dataroot,
+                  "query frames from this dataroot (default: a generated synthetic one)");
+  cmd->add_option("--frames", o->frames, "distinct query frames, cycled through")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   cmd->add_option("--keep", o->keep, "generate the synthetic frames into this folder and keep them");
   cmd->add_option("--warmup", o->run.warmup, "warm-up queries, not timed")->capture_default_str();
-  cmd->add_option("--queries", o->run.timed, "timed queries after the warm-up")->check(CLI::Range(1, 10000000))->capture_default_str();
-  cmd->add_option("-k", o->run.k, "places retrieved per query")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--database", o->database, "search this place database (lcpr index) instead of a synthetic one");
-  cmd->add_option("--database-size", o->database_size, "size of the synthetic database (the paper's boston-seaport: 9686)")
+  cmd->add_option("--queries", o->run.timed, "timed queries after the warm-up")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  cmd->add_option("-k", o->run.k, "places retrieved per query")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--database", o->database,
+                  "search this place database (lcpr index) instead of a synthetic one");
+  cmd->add_option("--database-size", o->database_size,
+                  "size of the synthetic database (the paper's boston-seaport: 9686)")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "write the numbers as JSON");

@@ -28,12 +28,15 @@ std::array<std::filesystem::path, kNumCameras> cameraFiles(const std::vector<std
   for (const std::string& spec : specs) {
     const auto eq = spec.find('=');
     const int c = eq == std::string::npos ? -1 : cameraIndex(spec.substr(0, eq));
-    if (c < 0) throw Error("--camera: expected CHANNEL=FILE with CHANNEL one of CAM_FRONT, ..., got '" + spec + "'");
-    if (!files[static_cast<std::size_t>(c)].empty()) throw Error("--camera: " + spec.substr(0, eq) + " given twice");
+    if (c < 0)
+      throw Error("--camera: expected CHANNEL=FILE with CHANNEL one of CAM_FRONT, ..., got '" + spec + "'");
+    if (!files[static_cast<std::size_t>(c)].empty())
+      throw Error("--camera: " + spec.substr(0, eq) + " given twice");
     files[static_cast<std::size_t>(c)] = spec.substr(eq + 1);
   }
   for (std::size_t c = 0; c < kNumCameras; ++c) {
-    if (files[c].empty()) throw Error("--camera: " + std::string(kCameraChannels[c]) + "=FILE is missing (all six are needed)");
+    if (files[c].empty())
+      throw Error("--camera: " + std::string(kCameraChannels[c]) + "=FILE is missing (all six are needed)");
   }
   return files;
 }
@@ -58,7 +61,9 @@ void describeOne(const DescribeOptions& o, const LoadedModel& m) {
   const PreparedFrame frame = pipeline.preparer().prepare(loadFrame(o, pipeline));
   const torch::Tensor d = pipeline.describeOne(frame).contiguous();
   std::vector<float> values(d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
-  nlohmann::json out = {{"descriptor", values}, {"dim", values.size()}, {"model", modelSettingsJson(m, o.model)},
+  nlohmann::json out = {{"descriptor", values},
+                        {"dim", values.size()},
+                        {"model", modelSettingsJson(m, o.model)},
                         {"dropped_non_finite_points", frame.dropped_non_finite}};
   if (!o.sample.empty()) out["token"] = o.sample;
   if (!o.lidar.empty()) out["lidar"] = o.lidar;
@@ -88,8 +93,9 @@ void describeSplitToNpy(const DescribeOptions& o, const LoadedModel& m) {
   writeFileAtomic(besideOut(o.out, ".tokens.json"), tokens.dump() + "\n");
   writeNpy(besideOut(o.out, ".positions.npy"), xy, {n, 2});
   writeNpy(besideOut(o.out, ".timestamps.npy"), stamps, {n});
-  std::cout << "lcpr describe: " << n << " x " << s.dim << " descriptors of " << s.location << " " << o.role << " -> "
-            << o.out << " (+ " << besideOut(o.out, ".tokens.json").filename().string() << ", .positions.npy, .timestamps.npy)";
+  std::cout << "lcpr describe: " << n << " x " << s.dim << " descriptors of " << s.location << " " << o.role
+            << " -> " << o.out << " (+ " << besideOut(o.out, ".tokens.json").filename().string()
+            << ", .positions.npy, .timestamps.npy)";
   if (!s.failures.empty()) std::cout << "; " << s.failures.size() << " unreadable frames skipped";
   std::cout << "\n";
 }
@@ -97,11 +103,13 @@ void describeSplitToNpy(const DescribeOptions& o, const LoadedModel& m) {
 /// The combinations of inputs, checked before the checkpoint is read.
 void checkInputs(const DescribeOptions& o) {
   if (!o.splits.empty()) {
-    if (!o.sample.empty() || !o.lidar.empty()) throw Error("--splits describes a whole role: drop --sample / --lidar");
+    if (!o.sample.empty() || !o.lidar.empty())
+      throw Error("--splits describes a whole role: drop --sample / --lidar");
     if (o.dataroot.empty()) throw Error("--splits needs --dataroot");
   } else if (!o.sample.empty()) {
     if (o.dataroot.empty()) throw Error("--sample needs --dataroot");
-    if (!o.lidar.empty() || !o.cameras.empty()) throw Error("give --sample or --lidar and --camera, not both");
+    if (!o.lidar.empty() || !o.cameras.empty())
+      throw Error("give --sample or --lidar and --camera, not both");
   } else if (!o.lidar.empty()) {
     cameraFiles(o.cameras);
   } else {
@@ -126,12 +134,15 @@ void runDescribe(const DescribeOptions& o) {
 
 void addDescribeCommand(CLI::App& app) {
   auto o = std::make_shared<DescribeOptions>();
-  auto* cmd = app.add_subcommand("describe", "Compute LCPR descriptors: one frame to JSON, or a splits role to .npy");
+  auto* cmd =
+      app.add_subcommand("describe", "Compute LCPR descriptors: one frame to JSON, or a splits role to .npy");
   addModelOptions(cmd, o->model, false, true);
   cmd->add_option("--dataroot", o->dataroot, "nuScenes-format dataroot");
   cmd->add_option("--sample", o->sample, "sample token of one frame (with --dataroot)");
   cmd->add_option("--lidar", o->lidar, "LIDAR_TOP .pcd.bin of one frame (with six --camera)");
-  cmd->add_option("--camera", o->cameras, "CHANNEL=FILE, one for each of the six cameras")->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--camera", o->cameras, "CHANNEL=FILE, one for each of the six cameras")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--splits", o->splits, "describe every sample of --role of this splits file (writes .npy)");
   cmd->add_option("--role", o->role, "database, train, val, test, dropped or all")->capture_default_str();
   cmd->add_option("--out", o->out, "OUT.json (one frame) or OUT.npy (--splits)")->required();

@@ -47,8 +47,8 @@ std::string nowUtc() {
 /// Labels: as given, else the variant's name (LCPR, LCPR-I, LCPR-L), made unique with the file name.
 std::vector<std::string> modelLabels(const EvalOptions& o, const std::vector<LoadedModel>& models) {
   if (!o.labels.empty() && o.labels.size() != models.size()) {
-    throw Error("--label: give one label per --checkpoint (" + std::to_string(models.size()) + " checkpoints, " +
-                std::to_string(o.labels.size()) + " labels)");
+    throw Error("--label: give one label per --checkpoint (" + std::to_string(models.size()) +
+                " checkpoints, " + std::to_string(o.labels.size()) + " labels)");
   }
   std::vector<std::string> labels;
   for (const LoadedModel& m : models) {
@@ -78,7 +78,8 @@ EvalSettings evalSettings(const EvalOptions& o) {
   return s;
 }
 
-nlohmann::json settingsJson(const EvalOptions& o, const EvalSettings& s, const EvalSamples& samples, int threads) {
+nlohmann::json settingsJson(const EvalOptions& o, const EvalSettings& s, const EvalSamples& samples,
+                            int threads) {
   nlohmann::json ids = nlohmann::json::array();
   for (const Experiment& e : s.experiments.experiments()) ids.push_back(e.id);
   const RowRange rows = occludedRows(s.pipeline.frames.range.height, s.experiments.occlusion);
@@ -111,22 +112,27 @@ void printSummary(const EvalResults& r) {
   for (const ModelResult& m : r.models) {
     std::cout << m.label << " (" << variantName(m.variant) << "):\n";
     for (const ExperimentResult& x : m.experiments) {
-      std::cout << "  " << x.experiment.label << std::string(x.experiment.label.size() < 40 ? 40 - x.experiment.label.size() : 1, ' ');
+      std::cout << "  " << x.experiment.label
+                << std::string(x.experiment.label.size() < 40 ? 40 - x.experiment.label.size() : 1, ' ');
       if (!x.applicable) {
         std::cout << "n/a (" << variantName(m.variant) << " does not read this sensor)\n";
         continue;
       }
       for (std::size_t i = 0; i < x.metrics.recall.ns.size(); ++i) {
-        std::cout << "R@" << x.metrics.recall.ns[i] << " " << fixed(100.0 * x.metrics.recall.recall[i], 2) << "  ";
+        std::cout << "R@" << x.metrics.recall.ns[i] << " " << fixed(100.0 * x.metrics.recall.recall[i], 2)
+                  << "  ";
       }
-      std::cout << "max F1 " << fixed(x.metrics.max_f1_sweep, 4) << " (exact " << fixed(x.metrics.max_f1_exact, 4) << ")\n";
+      std::cout << "max F1 " << fixed(x.metrics.max_f1_sweep, 4) << " (exact "
+                << fixed(x.metrics.max_f1_exact, 4) << ")\n";
     }
     for (const SubsetResult& s : m.subsets) {
       const std::string name = s.name + " queries (" + std::to_string(s.queries) + ")";
       std::cout << "  " << name << std::string(name.size() < 40 ? 40 - name.size() : 1, ' ') << "R@1 "
-                << fixed(100.0 * s.metrics.recall.at(1), 2) << "  max F1 " << fixed(s.metrics.max_f1_sweep, 4) << "\n";
+                << fixed(100.0 * s.metrics.recall.at(1), 2) << "  max F1 " << fixed(s.metrics.max_f1_sweep, 4)
+                << "\n";
     }
-    if (!m.failures.empty()) std::cout << "  " << m.failures.size() << " unreadable frames skipped (listed in results.json)\n";
+    if (!m.failures.empty())
+      std::cout << "  " << m.failures.size() << " unreadable frames skipped (listed in results.json)\n";
   }
 }
 
@@ -140,23 +146,26 @@ void runEval(const EvalOptions& o) {
   std::vector<LoadedModel> loaded = loadModels(o.model);
   const std::vector<std::string> labels = modelLabels(o, loaded);
   for (const LoadedModel& m : loaded) {  // sizes checked before reading any data
-    const InputResolution res{settings.pipeline.frames.loader.cameras.height, settings.pipeline.frames.loader.cameras.width,
+    const InputResolution res{settings.pipeline.frames.loader.cameras.height,
+                              settings.pipeline.frames.loader.cameras.width,
                               settings.pipeline.frames.range.height, settings.pipeline.frames.range.width};
     res.validate(m.net->config().variant);
   }
   const EvalSamples samples = EvalSamples::load(o.dataroot, o.splits, query_role);
   std::filesystem::create_directories(o.out);
   std::cout << "lcpr eval: " << samples.location << ", " << samples.database.size() << " database samples, "
-            << samples.queries.size() << " " << o.queries << " queries (" << samples.nightQueries() << " at night), "
-            << loaded.size() << " model(s), " << passes << " experiments, " << threads << " threads\n";
+            << samples.queries.size() << " " << o.queries << " queries (" << samples.nightQueries()
+            << " at night), " << loaded.size() << " model(s), " << passes << " experiments, " << threads
+            << " threads\n";
 
   std::vector<EvalModel> models;
-  for (std::size_t i = 0; i < loaded.size(); ++i) models.push_back({labels[i], loaded[i].checkpoint, loaded[i].net, loaded[i].info});
+  for (std::size_t i = 0; i < loaded.size(); ++i)
+    models.push_back({labels[i], loaded[i].checkpoint, loaded[i].net, loaded[i].info});
   ProgressPrinter printer(o.quiet);
   const Evaluator evaluator(settings);
   const EvalResults results = evaluator.run(samples, models, [&](const EvalProgress& p) {
-    printer.update("[" + std::to_string(p.model_index + 1) + "/" + std::to_string(p.num_models) + " " + p.model + "] " +
-                       p.stage,
+    printer.update("[" + std::to_string(p.model_index + 1) + "/" + std::to_string(p.num_models) + " " +
+                       p.model + "] " + p.stage,
                    p.done, p.total, p.failed, p.seconds);
   });
 
@@ -169,8 +178,9 @@ void runEval(const EvalOptions& o) {
   printSummary(results);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const ExperimentResult& base = results.models.front().experiments.front();
-  std::cout << "Recall@1 " << fixed(100.0 * base.metrics.recall.at(1), 2) << " %, max F1 " << fixed(base.metrics.max_f1_sweep, 4)
-            << " (" << results.models.front().label << ", " << fixed(secs, 1) << " s)\n";
+  std::cout << "Recall@1 " << fixed(100.0 * base.metrics.recall.at(1), 2) << " %, max F1 "
+            << fixed(base.metrics.max_f1_sweep, 4) << " (" << results.models.front().label << ", "
+            << fixed(secs, 1) << " s)\n";
   std::cout << "report: " << (std::filesystem::absolute(o.out) / "report.html").string() << "\n";
 }
 
@@ -178,24 +188,31 @@ void runEval(const EvalOptions& o) {
 
 void addEvalCommand(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
-  auto* cmd = app.add_subcommand("eval", "Evaluate checkpoints with the paper's experiments: results.json, report.html");
+  auto* cmd = app.add_subcommand(
+      "eval", "Evaluate checkpoints with the paper's experiments: results.json, report.html");
   addModelOptions(cmd, o->model, true, true);
-  cmd->add_option("--label", o->labels, "name of each checkpoint in the results (repeat, in --checkpoint order)")
+  cmd->add_option("--label", o->labels,
+                  "name of each checkpoint in the results (repeat, in --checkpoint order)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--dataroot", o->dataroot, "nuScenes-format dataroot (holding v1.0-*/ and samples/)")->required();
+  cmd->add_option("--dataroot", o->dataroot, "nuScenes-format dataroot (holding v1.0-*/ and samples/)")
+      ->required();
   cmd->add_option("--splits", o->splits, "splits file of one location (lcpr prepare)")->required();
   cmd->add_option("--out", o->out, "folder for results.json, report.html and the .npy files")->required();
-  cmd->add_option("--experiments", o->experiments,
-                  "all, none, or a list of occlusion, camera-blackout, lidar-occlusion, brightness, yaw, day-night")
+  cmd->add_option(
+         "--experiments", o->experiments,
+         "all, none, or a list of occlusion, camera-blackout, lidar-occlusion, brightness, yaw, day-night")
       ->capture_default_str();
   cmd->add_option("--queries", o->queries, "query set: test or validation")->capture_default_str();
-  cmd->add_option("--brightness", o->brightness, "brightness factors (default 1,0.8,0.6,0.4,0.2)")->delimiter(',');
+  cmd->add_option("--brightness", o->brightness, "brightness factors (default 1,0.8,0.6,0.4,0.2)")
+      ->delimiter(',');
   cmd->add_option("--yaw", o->yaw, "yaw angles in degrees (default 55,110,180,250,305,360)")->delimiter(',');
-  cmd->add_option("--occlusion-quarter", o->occlusion_quarter, "which quarter of the range rows to occlude: 0 = top .. 3")
+  cmd->add_option("--occlusion-quarter", o->occlusion_quarter,
+                  "which quarter of the range rows to occlude: 0 = top .. 3")
       ->check(CLI::Range(0, 3))
       ->capture_default_str();
-  cmd->add_option("--occlusion-fill", o->occlusion_fill, "value of occluded range pixels (-1: empty, as no return)")
+  cmd->add_option("--occlusion-fill", o->occlusion_fill,
+                  "value of occluded range pixels (-1: empty, as no return)")
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o] { runEval(*o); });

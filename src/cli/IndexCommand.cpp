@@ -35,14 +35,17 @@ PlaceIndexSettings indexSettings(const IndexOptions& o) {
 PlaceInputs gatherInputs(const IndexOptions& o) {
   if (!o.model.checkpoints.empty()) {
     if (!o.descriptors.empty() || !o.tokens.empty() || !o.positions.empty()) {
-      throw Error("lcpr index: give either --descriptors/--tokens/--positions or --checkpoint/--dataroot/--splits");
+      throw Error(
+          "lcpr index: give either --descriptors/--tokens/--positions or --checkpoint/--dataroot/--splits");
     }
     PlaceInputs in = placeInputsFromModel(o.model, o.dataroot, o.splits, o.role, o.quiet);
     if (!o.settings.empty()) in.model_settings["user"] = readJsonObject(o.settings);
     return in;
   }
   if (o.descriptors.empty() || o.tokens.empty() || o.positions.empty()) {
-    throw Error("lcpr index: give --descriptors, --tokens and --positions (or --checkpoint, --dataroot and --splits)");
+    throw Error(
+        "lcpr index: give --descriptors, --tokens and --positions (or --checkpoint, --dataroot and "
+        "--splits)");
   }
   return placeInputsFromFiles(o.descriptors, o.tokens, o.positions, o.timestamps, o.settings);
 }
@@ -54,7 +57,7 @@ void runIndex(const IndexOptions& o) {
     PlaceDatabase existing = PlaceDatabase::load(o.out);
     if (existing.dim() != in.dim) {
       throw Error::at(o.out, "new descriptors have dim " + std::to_string(in.dim) + ", the database " +
-                                         std::to_string(existing.dim()));
+                                 std::to_string(existing.dim()));
     }
     return existing;
   }();
@@ -88,8 +91,10 @@ void addIndexCommand(CLI::App& app) {
   cmd->add_flag("--append", o->append, "add to the existing database --out instead of starting a new one");
   addModelOptions(cmd, o->model, false, false);
   cmd->add_option("--dataroot", o->dataroot, "with --checkpoint: the dataroot of the splits' samples");
-  cmd->add_option("--splits", o->splits, "with --checkpoint: describe the samples of --role of this splits file");
-  cmd->add_option("--role", o->role, "with --splits: database, train, val, test, dropped or all")->capture_default_str();
+  cmd->add_option("--splits", o->splits,
+                  "with --checkpoint: describe the samples of --role of this splits file");
+  cmd->add_option("--role", o->role, "with --splits: database, train, val, test, dropped or all")
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o] { runIndex(*o); });
 }

@@ -28,8 +28,9 @@ Variant variantOf(const PyValue& root, const std::string& source) {
   if (fusion && image && lidar) return Variant::Lcpr;
   if (image && !lidar && !fusion) return Variant::LcprI;
   if (lidar && !image && !fusion) return Variant::LcprL;
-  throw Error::at(source, "cannot tell the network variant from its keys (no conv1_i / conv_l / fusion1 entries as "
-                          "LCPR, LCPR-I or LCPR-L have); give --variant");
+  throw Error::at(source,
+                  "cannot tell the network variant from its keys (no conv1_i / conv_l / fusion1 entries as "
+                  "LCPR, LCPR-I or LCPR-L have); give --variant");
 }
 
 }  // namespace
@@ -75,12 +76,15 @@ LoadedModel randomModel(const std::string& variant, bool circular_padding) {
 std::vector<LoadedModel> loadModels(const ModelOptions& o) {
   if (o.checkpoints.empty()) throw Error("--checkpoint: give a checkpoint");
   if (o.variants.size() > 1 && o.variants.size() != o.checkpoints.size()) {
-    throw Error("--variant: give it once for every checkpoint or once for all (" + std::to_string(o.checkpoints.size()) +
-                " checkpoints, " + std::to_string(o.variants.size()) + " variants)");
+    throw Error("--variant: give it once for every checkpoint or once for all (" +
+                std::to_string(o.checkpoints.size()) + " checkpoints, " + std::to_string(o.variants.size()) +
+                " variants)");
   }
   std::vector<LoadedModel> out;
   for (std::size_t i = 0; i < o.checkpoints.size(); ++i) {
-    const std::string variant = o.variants.empty() ? "" : o.variants.size() == 1 ? o.variants[0] : o.variants[i];
+    const std::string variant = o.variants.empty()       ? ""
+                                : o.variants.size() == 1 ? o.variants[0]
+                                                         : o.variants[i];
     out.push_back(loadModel(o.checkpoints[i], variant, o.circular_padding));
   }
   return out;
@@ -88,7 +92,8 @@ std::vector<LoadedModel> loadModels(const ModelOptions& o) {
 
 DescriptorPipelineSettings pipelineSettings(const ModelOptions& o) {
   DescriptorPipelineSettings s;
-  std::tie(s.frames.loader.cameras.height, s.frames.loader.cameras.width) = parseImageSize(o.image_size, "--image-size");
+  std::tie(s.frames.loader.cameras.height, s.frames.loader.cameras.width) =
+      parseImageSize(o.image_size, "--image-size");
   std::tie(s.frames.range.height, s.frames.range.width) = parseImageSize(o.range_size, "--range-size");
   s.batch_size = o.batch_size;
   s.loader_threads = o.loader_threads;
@@ -104,12 +109,14 @@ int applyThreads(int threads) {
 }
 
 nlohmann::json modelSettingsJson(const LoadedModel& m, const ModelOptions& o) {
-  return {{"checkpoint", m.checkpoint.empty() ? nlohmann::json(nullptr) : nlohmann::json(std::filesystem::absolute(m.checkpoint).string())},
-          {"variant", variantName(m.net->config().variant)},
-          {"circular_padding", m.net->config().circular_padding},
-          {"image_size", o.image_size},
-          {"range_size", o.range_size},
-          {"descriptor", "LCPR, 256-D, L2-normalised"}};
+  return {
+      {"checkpoint", m.checkpoint.empty() ? nlohmann::json(nullptr)
+                                          : nlohmann::json(std::filesystem::absolute(m.checkpoint).string())},
+      {"variant", variantName(m.net->config().variant)},
+      {"circular_padding", m.net->config().circular_padding},
+      {"image_size", o.image_size},
+      {"range_size", o.range_size},
+      {"descriptor", "LCPR, 256-D, L2-normalised"}};
 }
 
 }  // namespace lcpr::cli

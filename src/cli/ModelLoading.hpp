@@ -13,7 +13,7 @@ namespace lcpr::cli {
 /// A network with its weights, and what loading them said.
 struct LoadedModel {
   LcprNet net{nullptr};
-  std::string checkpoint;  ///< the file ("" for random initialisation)
+  std::string checkpoint;                          ///< the file ("" for random initialisation)
   nlohmann::json info = nlohmann::json::object();  ///< layout, epoch, prefix stripped, file size
 };
 

@@ -5,11 +5,12 @@
 namespace lcpr::cli {
 
 void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required) {
-  auto* ck = cmd->add_option("--checkpoint", o.checkpoints,
-                             several ? "PyTorch checkpoint (torch.save; reference layout, bare or module.-prefixed "
-                                       "state dict); repeat for an ablation table"
-                                     : "PyTorch checkpoint (torch.save; reference layout, bare or module.-prefixed "
-                                       "state dict)");
+  auto* ck =
+      cmd->add_option("--checkpoint", o.checkpoints,
+                      several ? "PyTorch checkpoint (torch.save; reference layout, bare or module.-prefixed "
+                                "state dict); repeat for an ablation table"
+                              : "PyTorch checkpoint (torch.save; reference layout, bare or module.-prefixed "
+                                "state dict)");
   auto* variant = cmd->add_option("--variant", o.variants,
                                   "lcpr, lcpr-i or lcpr-l (default: read from the checkpoint's keys)");
   if (several) {
@@ -23,11 +24,16 @@ void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required
   cmd->add_flag("--circular-padding", o.circular_padding,
                 "circular instead of zero padding across the panorama (exactly yaw-invariant; the published "
                 "weights use zero padding)");
-  cmd->add_option("--image-size", o.image_size, "camera image size HxW after the resize")->capture_default_str();
+  cmd->add_option("--image-size", o.image_size, "camera image size HxW after the resize")
+      ->capture_default_str();
   cmd->add_option("--range-size", o.range_size, "range image size HxW")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "threads for the network (0: every core)")->check(CLI::Range(0, 1024));
-  cmd->add_option("--batch-size", o.batch_size, "frames per forward pass")->check(CLI::Range(1, 4096))->capture_default_str();
-  cmd->add_option("--loader-threads", o.loader_threads, "threads reading and preprocessing frames ahead of the network")
+  cmd->add_option("--threads", o.threads, "threads for the network (0: every core)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--batch-size", o.batch_size, "frames per forward pass")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  cmd->add_option("--loader-threads", o.loader_threads,
+                  "threads reading and preprocessing frames ahead of the network")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "stop at the first unreadable frame (default: skip it and report it)");

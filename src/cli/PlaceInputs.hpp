@@ -42,7 +42,7 @@ PlaceInputs placeInputsFromFiles(const std::filesystem::path& descriptors,
 /// descriptors, tokens, the splits' positions, timestamps, and model_settings saying which
 /// checkpoint, variant and sizes made them. Unreadable frames are skipped (listed on stderr)
 /// unless model.strict. Implemented in ModelPlaceInputs.cpp (LibTorch).
-PlaceInputs placeInputsFromModel(const ModelOptions& model, const std::string& dataroot, const std::string& splits,
-                                 const std::string& role, bool quiet);
+PlaceInputs placeInputsFromModel(const ModelOptions& model, const std::string& dataroot,
+                                 const std::string& splits, const std::string& role, bool quiet);
 
 }  // namespace lcpr::cli

@@ -16,8 +16,8 @@ class ProgressPrinter {
       : quiet_(quiet), interval_(interval_s), out_(out) {}
 
   /// `stage` names what is counted ("database", "queries"); `unit` the things counted.
-  void update(const std::string& stage, std::size_t done, std::size_t total, std::size_t failed, double seconds,
-              const std::string& unit = "frames") {
+  void update(const std::string& stage, std::size_t done, std::size_t total, std::size_t failed,
+              double seconds, const std::string& unit = "frames") {
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
     const bool changed = stage != stage_;

@@ -62,7 +62,8 @@ struct Queries {
 };
 
 /// A database made by one model can only answer queries made by the same model and sizes.
-void checkSameModel(const PlaceDatabase& db, const nlohmann::json& query_settings, const std::string& db_path) {
+void checkSameModel(const PlaceDatabase& db, const nlohmann::json& query_settings,
+                    const std::string& db_path) {
   const nlohmann::json& have = db.modelSettings();
   for (const char* key : {"variant", "image_size", "range_size", "circular_padding"}) {
     if (have.contains(key) && query_settings.contains(key) && have[key] != query_settings[key]) {
@@ -75,7 +76,8 @@ void checkSameModel(const PlaceDatabase& db, const nlohmann::json& query_setting
 Queries gatherQueries(const QueryOptions& o, const PlaceDatabase& db) {
   Queries q;
   if (!o.model.checkpoints.empty()) {
-    if (!o.descriptors.empty()) throw Error("lcpr query: give either --descriptors or --checkpoint/--dataroot/--splits");
+    if (!o.descriptors.empty())
+      throw Error("lcpr query: give either --descriptors or --checkpoint/--dataroot/--splits");
     PlaceInputs in = placeInputsFromModel(o.model, o.dataroot, o.splits, o.role, o.quiet);
     checkSameModel(db, in.model_settings, o.db);
     q.descriptors = std::move(in.descriptors);
@@ -88,7 +90,8 @@ Queries gatherQueries(const QueryOptions& o, const PlaceDatabase& db) {
     q.source = o.splits;
     return q;
   }
-  if (o.descriptors.empty()) throw Error("lcpr query: give --descriptors (or --checkpoint, --dataroot and --splits)");
+  if (o.descriptors.empty())
+    throw Error("lcpr query: give --descriptors (or --checkpoint, --dataroot and --splits)");
   q.descriptors = readDescriptors(o.descriptors, &q.dim, &q.n);
   q.source = o.descriptors;
   if (!o.tokens.empty()) {
@@ -114,8 +117,8 @@ void runQuery(const QueryOptions& o) {
   const std::size_t n = queries.n;
   const std::vector<std::string>& tokens = queries.tokens;
   if (queries.dim != db.dim()) {
-    throw Error::at(queries.source, "descriptors have dim " + std::to_string(queries.dim) + ", the database " +
-                                        std::to_string(db.dim()));
+    throw Error::at(queries.source, "descriptors have dim " + std::to_string(queries.dim) +
+                                        ", the database " + std::to_string(db.dim()));
   }
   TopK r;
   try {
@@ -172,10 +175,12 @@ void addQueryCommand(CLI::App& app) {
   cmd->add_option("--nprobe", o->nprobe, "IVF lists scanned for this run");
   addModelOptions(cmd, o->model, false, false);
   cmd->add_option("--dataroot", o->dataroot, "with --checkpoint: the dataroot of the splits' samples");
-  cmd->add_option("--splits", o->splits,
-                  "with --checkpoint: describe the samples of --role of this splits file (their positions give "
-                  "Recall@N)");
-  cmd->add_option("--role", o->role, "with --splits: database, train, val, test, dropped or all")->capture_default_str();
+  cmd->add_option(
+      "--splits", o->splits,
+      "with --checkpoint: describe the samples of --role of this splits file (their positions give "
+      "Recall@N)");
+  cmd->add_option("--role", o->role, "with --splits: database, train, val, test, dropped or all")
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o] { runQuery(*o); });
 }

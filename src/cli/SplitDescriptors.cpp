@@ -10,13 +10,15 @@
 
 namespace lcpr::cli {
 
-SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& options, const std::string& dataroot,
-                               const std::string& splits_path, const std::string& role, bool quiet) {
+SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& options,
+                               const std::string& dataroot, const std::string& splits_path,
+                               const std::string& role, bool quiet) {
   const SplitsFile splits = SplitsFile::read(splits_path);
   std::optional<SplitRole> wanted;
   if (role != "all") {
     wanted = splitRoleFromName(role);
-    if (!wanted) throw Error("--role: expected database, train, val, test, dropped or all, got '" + role + "'");
+    if (!wanted)
+      throw Error("--role: expected database, train, val, test, dropped or all, got '" + role + "'");
   }
   NuScenesOptions opts;
   opts.dataroot = dataroot;
@@ -29,7 +31,8 @@ SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& opt
   for (const SplitsFile::Entry& e : splits.samples) {
     if (wanted && e.role != *wanted) continue;
     const auto it = by_token.find(e.token);
-    if (it == by_token.end()) throw Error::at(splits_path, "sample " + e.token + " is not in the tables under " + dataroot);
+    if (it == by_token.end())
+      throw Error::at(splits_path, "sample " + e.token + " is not in the tables under " + dataroot);
     samples.push_back(dataset.samples[it->second]);
     xy.push_back({e.x, e.y});
   }
@@ -54,8 +57,10 @@ SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& opt
     out.samples.push_back(samples[i]);
     out.xy.push_back(xy[i]);
   }
-  for (const FrameFailure& f : out.failures) std::cerr << "lcpr: skipped " << f.token << ": " << f.message << "\n";
-  if (out.samples.empty()) throw Error::at(splits_path, "none of the " + std::to_string(samples.size()) + " frames could be read");
+  for (const FrameFailure& f : out.failures)
+    std::cerr << "lcpr: skipped " << f.token << ": " << f.message << "\n";
+  if (out.samples.empty())
+    throw Error::at(splits_path, "none of the " + std::to_string(samples.size()) + " frames could be read");
   return out;
 }
 

@@ -16,14 +16,16 @@ struct SplitDescriptors {
   std::vector<PlaceXY> xy;            ///< their positions from the splits file, metres
   std::vector<float> descriptors;     ///< samples.size() x dim, float32
   int dim = 256;
-  std::vector<FrameFailure> failures;  ///< frames that could not be read (skipped; index into the role's samples)
+  std::vector<FrameFailure>
+      failures;  ///< frames that could not be read (skipped; index into the role's samples)
   std::string location;
 };
 
 /// The samples of `role` ("database", "train", "val", "test", "dropped" or "all") of `splits`
 /// under `dataroot`, described by `model` with the options' sizes, batch and threads. Prints
 /// progress unless `quiet`. Unreadable frames are skipped and listed unless options.strict.
-SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& options, const std::string& dataroot,
-                               const std::string& splits, const std::string& role, bool quiet);
+SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& options,
+                               const std::string& dataroot, const std::string& splits,
+                               const std::string& role, bool quiet);
 
 }  // namespace lcpr::cli

@@ -29,7 +29,8 @@ void adjustBrightness(ImageU8& image, double factor) {
   if (factor == 1.0) return;  // Pillow copies the image unchanged (ImagingBlend, alpha == 1)
   const float alpha = static_cast<float>(factor);
   std::array<std::uint8_t, 256> lut{};
-  for (int v = 0; v < 256; ++v) lut[static_cast<std::size_t>(v)] = blendWithBlack(static_cast<std::uint8_t>(v), alpha);
+  for (int v = 0; v < 256; ++v)
+    lut[static_cast<std::size_t>(v)] = blendWithBlack(static_cast<std::uint8_t>(v), alpha);
   for (std::uint8_t& v : image.data) v = lut[v];
 }
 

@@ -14,25 +14,25 @@ namespace lcpr {
 
 /// A frame that could not be read, once per sample (not once per experiment).
 struct EvalFailure {
-  std::string set;      ///< "database" or "queries"
+  std::string set;        ///< "database" or "queries"
   std::size_t index = 0;  ///< position in that set
-  std::string token;    ///< sample token
-  std::string message;  ///< the error, naming the file and the problem
+  std::string token;      ///< sample token
+  std::string message;    ///< the error, naming the file and the problem
 };
 
 /// One experiment's outcome for one model.
 struct ExperimentResult {
   Experiment experiment;
-  bool applicable = true;        ///< false: the variant ignores what the experiment changes (no metrics)
-  bool reused_baseline = false;  ///< an identity experiment (brightness 1): the baseline's descriptors
-  PlaceMetrics metrics;          ///< meaningful where applicable
+  bool applicable = true;          ///< false: the variant ignores what the experiment changes (no metrics)
+  bool reused_baseline = false;    ///< an identity experiment (brightness 1): the baseline's descriptors
+  PlaceMetrics metrics;            ///< meaningful where applicable
   std::size_t descriptor_row = 0;  ///< first row of its queries in ModelResult::descriptors
 };
 
 /// The metrics of a subset of the baseline queries (day, night).
 struct SubsetResult {
-  std::string name;           ///< "day" or "night"
-  std::size_t queries = 0;    ///< queries in the subset that could be read
+  std::string name;         ///< "day" or "night"
+  std::size_t queries = 0;  ///< queries in the subset that could be read
   PlaceMetrics metrics;
 };
 
@@ -52,9 +52,9 @@ struct ModelResult {
   std::vector<EvalFailure> failures;                      ///< database failures, then query failures
   std::vector<ExperimentResult> experiments;              ///< EvalResults::experiments order
   std::vector<SubsetResult> subsets;                      ///< day, night (where the data has both)
-  double database_seconds = 0.0;  ///< describing the database
-  double query_seconds = 0.0;     ///< describing every query pass
-  std::size_t frames_described = 0;  ///< forward passes made (database + query passes)
+  double database_seconds = 0.0;                          ///< describing the database
+  double query_seconds = 0.0;                             ///< describing every query pass
+  std::size_t frames_described = 0;                       ///< forward passes made (database + query passes)
 };
 
 /// An evaluation: the experiments and each model's results.

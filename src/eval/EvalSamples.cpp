@@ -31,8 +31,8 @@ EvalSamples EvalSamples::load(const std::filesystem::path& dataroot, const std::
   options.locations = {splits.location};
   const NuScenesDataset dataset = NuScenesDataset::load(options);
   if (dataset.samples.empty()) {
-    throw Error::at(splits_path.string(), "location '" + splits.location + "' has no samples under " +
-                                              dataroot.string());
+    throw Error::at(splits_path.string(),
+                    "location '" + splits.location + "' has no samples under " + dataroot.string());
   }
   std::unordered_map<std::string, bool> night_scene;
   for (const SceneRecord& s : dataset.scenes) night_scene[s.token] = mentionsNight(s.description);
@@ -48,8 +48,8 @@ EvalSamples EvalSamples::load(const std::filesystem::path& dataroot, const std::
     if (!db && e.role != query_role) continue;
     const auto it = by_token.find(e.token);
     if (it == by_token.end()) {
-      throw Error::at(splits_path.string(), "sample " + e.token + " is not in the tables under " +
-                                                dataroot.string());
+      throw Error::at(splits_path.string(),
+                      "sample " + e.token + " is not in the tables under " + dataroot.string());
     }
     const SampleRecord& rec = dataset.samples[it->second];
     const std::uint8_t night = night_scene[rec.scene_token] ? 1 : 0;

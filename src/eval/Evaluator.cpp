@@ -14,13 +14,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// Rows of a float matrix where mask[i], packed.
 std::vector<float> packRows(const float* m, const std::vector<std::uint8_t>& mask, int dim) {
   std::vector<float> out;
   for (std::size_t i = 0; i < mask.size(); ++i) {
-    if (mask[i]) out.insert(out.end(), m + i * static_cast<std::size_t>(dim), m + (i + 1) * static_cast<std::size_t>(dim));
+    if (mask[i])
+      out.insert(out.end(), m + i * static_cast<std::size_t>(dim),
+                 m + (i + 1) * static_cast<std::size_t>(dim));
   }
   return out;
 }
@@ -52,15 +56,15 @@ Evaluator::Evaluator(EvalSettings settings) : settings_(std::move(settings)) {
 
 PlaceMetrics Evaluator::score(const float* database, const std::vector<std::uint8_t>& database_valid,
                               const std::vector<PlaceXY>& database_xy, const float* queries,
-                              const std::vector<std::uint8_t>& query_valid, const std::vector<PlaceXY>& query_xy,
-                              int dim) const {
+                              const std::vector<std::uint8_t>& query_valid,
+                              const std::vector<PlaceXY>& query_xy, int dim) const {
   const std::vector<float> db = packRows(database, database_valid, dim);
   const std::vector<float> q = packRows(queries, query_valid, dim);
   PlaceIndex index(dim);
   index.add(db.data(), db.size() / static_cast<std::size_t>(dim));
   const TopK top = index.search(q.data(), q.size() / static_cast<std::size_t>(dim), maxN(settings_.metrics));
-  return evaluatePlaceRecognition(top, packValues(query_xy, query_valid), packValues(database_xy, database_valid),
-                                  settings_.metrics);
+  return evaluatePlaceRecognition(top, packValues(query_xy, query_valid),
+                                  packValues(database_xy, database_valid), settings_.metrics);
 }
 
 EvalResults Evaluator::run(const EvalSamples& samples, std::vector<EvalModel>& models,
@@ -73,7 +77,8 @@ EvalResults Evaluator::run(const EvalSamples& samples, std::vector<EvalModel>& m
   out.num_night_queries = samples.nightQueries();
   for (std::size_t m = 0; m < models.size(); ++m) {
     auto report = [&](const std::string& stage, const DescriptorProgress& p) {
-      if (progress) progress({models[m].label, m, models.size(), stage, p.done, p.total, p.failed, p.seconds});
+      if (progress)
+        progress({models[m].label, m, models.size(), stage, p.done, p.total, p.failed, p.seconds});
     };
     out.models.push_back(evaluateModel(samples, models[m], out.experiments, report));
   }
@@ -96,14 +101,15 @@ ModelResult Evaluator::evaluateModel(
   auto t0 = Clock::now();
   std::vector<const SampleRecord*> db_ptrs;
   for (const SampleRecord& s : samples.database) db_ptrs.push_back(&s);
-  const DescriptorSet db = pipeline.describe(db_ptrs, {}, [&](const DescriptorProgress& p) { progress("database", p); });
+  const DescriptorSet db =
+      pipeline.describe(db_ptrs, {}, [&](const DescriptorProgress& p) { progress("database", p); });
   r.database_seconds = secondsSince(t0);
   r.dim = static_cast<int>(db.descriptors.size(1));
   r.database_valid = db.valid;
   for (const FrameFailure& f : db.failures) r.failures.push_back({"database", f.index, f.token, f.message});
   if (db.failures.size() == nd) {
-    throw Error("evaluation: none of the " + std::to_string(nd) + " database frames could be read; the first: " +
-                db.failures.front().message);
+    throw Error("evaluation: none of the " + std::to_string(nd) +
+                " database frames could be read; the first: " + db.failures.front().message);
   }
 
   // Every experiment that changes this model's input, in one pass over the queries.
@@ -137,10 +143,11 @@ ModelResult Evaluator::evaluateModel(
     r.query_valid[q] = 0;
     r.failures.push_back({"queries", q, samples.queries[q].token, f.message});
   }
-  const std::size_t failed_queries = static_cast<std::size_t>(std::count(r.query_valid.begin(), r.query_valid.end(), 0));
+  const std::size_t failed_queries =
+      static_cast<std::size_t>(std::count(r.query_valid.begin(), r.query_valid.end(), 0));
   if (failed_queries == nq) {
-    throw Error("evaluation: none of the " + std::to_string(nq) + " query frames could be read; the first: " +
-                r.failures.back().message);
+    throw Error("evaluation: none of the " + std::to_string(nq) +
+                " query frames could be read; the first: " + r.failures.back().message);
   }
 
   // One matrix: database, then every experiment's block of queries.
@@ -152,7 +159,8 @@ ModelResult Evaluator::evaluateModel(
   auto blockOf = [&](std::size_t e) { return r.descriptors.data() + (nd + e * nq) * dim; };
   for (std::size_t c = 0; c < nc; ++c) {
     float* block = blockOf(computed[c]);
-    for (std::size_t q = 0; q < nq; ++q) std::memcpy(block + q * dim, qrows.data() + (q * nc + c) * dim, dim * sizeof(float));
+    for (std::size_t q = 0; q < nq; ++q)
+      std::memcpy(block + q * dim, qrows.data() + (q * nc + c) * dim, dim * sizeof(float));
   }
   for (std::size_t e = 0; e < experiments.size(); ++e) {
     if (std::find(computed.begin(), computed.end(), e) == computed.end())
@@ -167,8 +175,8 @@ ModelResult Evaluator::evaluateModel(
     x.reused_baseline = x.applicable && experiments[e].isIdentity() && e != 0;
     x.descriptor_row = nd + e * nq;
     if (x.applicable)
-      x.metrics = score(r.descriptors.data(), r.database_valid, samples.database_xy, blockOf(e), r.query_valid,
-                        samples.query_xy, r.dim);
+      x.metrics = score(r.descriptors.data(), r.database_valid, samples.database_xy, blockOf(e),
+                        r.query_valid, samples.query_xy, r.dim);
     r.experiments.push_back(std::move(x));
   }
 
@@ -176,9 +184,11 @@ ModelResult Evaluator::evaluateModel(
   if (settings_.experiments.day_night) {
     for (const bool night : {false, true}) {
       std::vector<std::uint8_t> mask(nq, 0);
-      for (std::size_t q = 0; q < nq; ++q) mask[q] = r.query_valid[q] && (samples.query_night[q] != 0) == night;
+      for (std::size_t q = 0; q < nq; ++q)
+        mask[q] = r.query_valid[q] && (samples.query_night[q] != 0) == night;
       const std::size_t n = static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 1));
-      if (n == 0 || n == static_cast<std::size_t>(std::count(r.query_valid.begin(), r.query_valid.end(), 1))) {
+      if (n == 0 ||
+          n == static_cast<std::size_t>(std::count(r.query_valid.begin(), r.query_valid.end(), 1))) {
         r.subsets.clear();
         break;
       }

@@ -12,12 +12,12 @@ namespace lcpr {
 
 /// Where an evaluation is, reported after every batch.
 struct EvalProgress {
-  std::string model;       ///< label of the model being evaluated
+  std::string model;  ///< label of the model being evaluated
   std::size_t model_index = 0, num_models = 0;
-  std::string stage;       ///< "database" or "queries"
+  std::string stage;                ///< "database" or "queries"
   std::size_t done = 0, total = 0;  ///< frames (query frames x experiments for "queries")
   std::size_t failed = 0;
-  double seconds = 0.0;    ///< since the stage started
+  double seconds = 0.0;  ///< since the stage started
 };
 
 /// The evaluation protocol (LCPR_SPEC.md "Evaluation"): for each model, the database's
@@ -34,7 +34,8 @@ class Evaluator {
 
   /// Throws lcpr::Error when no database or no query frame can be read, or (strict) at the first
   /// unreadable frame.
-  EvalResults run(const EvalSamples& samples, std::vector<EvalModel>& models, const ProgressFn& progress = {}) const;
+  EvalResults run(const EvalSamples& samples, std::vector<EvalModel>& models,
+                  const ProgressFn& progress = {}) const;
 
   /// The metrics of query descriptors (rows where valid[q], nq x dim) against database
   /// descriptors (rows where database_valid[i]), with positions per row. Public for tests.
@@ -46,8 +47,9 @@ class Evaluator {
   const EvalSettings& settings() const { return settings_; }
 
  private:
-  ModelResult evaluateModel(const EvalSamples& samples, EvalModel& model, const std::vector<Experiment>& experiments,
-                            const std::function<void(const std::string&, const DescriptorProgress&)>& progress) const;
+  ModelResult evaluateModel(
+      const EvalSamples& samples, EvalModel& model, const std::vector<Experiment>& experiments,
+      const std::function<void(const std::string&, const DescriptorProgress&)>& progress) const;
 
   EvalSettings settings_;
 };

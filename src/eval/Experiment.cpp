@@ -29,11 +29,16 @@ std::string shortNumber(double v) {
 
 std::string experimentKindName(ExperimentKind kind) {
   switch (kind) {
-    case ExperimentKind::Baseline: return "baseline";
-    case ExperimentKind::CameraBlackout: return "camera-blackout";
-    case ExperimentKind::LidarOcclusion: return "lidar-occlusion";
-    case ExperimentKind::Brightness: return "brightness";
-    case ExperimentKind::Yaw: return "yaw";
+    case ExperimentKind::Baseline:
+      return "baseline";
+    case ExperimentKind::CameraBlackout:
+      return "camera-blackout";
+    case ExperimentKind::LidarOcclusion:
+      return "lidar-occlusion";
+    case ExperimentKind::Brightness:
+      return "brightness";
+    case ExperimentKind::Yaw:
+      return "yaw";
   }
   return "unknown";
 }
@@ -87,14 +92,16 @@ Experiment Experiment::yaw(double degrees) {
   e.kind = ExperimentKind::Yaw;
   e.value = degrees;
   e.id = "yaw-" + shortNumber(degrees);
-  e.label = "yaw " + shortNumber(degrees) + " deg (cameras " + std::to_string(yawCameraSlots(degrees)) + " slots)";
+  e.label =
+      "yaw " + shortNumber(degrees) + " deg (cameras " + std::to_string(yawCameraSlots(degrees)) + " slots)";
   return e;
 }
 
 FrameTransforms Experiment::transforms() const {
   FrameTransforms t;
   switch (kind) {
-    case ExperimentKind::Baseline: break;
+    case ExperimentKind::Baseline:
+      break;
     case ExperimentKind::CameraBlackout: {
       const std::size_t c = static_cast<std::size_t>(camera);
       t.frame = [c](Frame& f) { blackoutCamera(f, c); };
@@ -128,9 +135,12 @@ bool Experiment::isIdentity() const {
 bool Experiment::appliesTo(Variant variant) const {
   switch (kind) {
     case ExperimentKind::CameraBlackout:
-    case ExperimentKind::Brightness: return variant != Variant::LcprL;
-    case ExperimentKind::LidarOcclusion: return variant != Variant::LcprI;
-    default: return true;
+    case ExperimentKind::Brightness:
+      return variant != Variant::LcprL;
+    case ExperimentKind::LidarOcclusion:
+      return variant != Variant::LcprI;
+    default:
+      return true;
   }
 }
 

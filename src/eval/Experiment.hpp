@@ -23,11 +23,11 @@ std::string experimentKindName(ExperimentKind kind);
 /// One experiment: what is done to every query frame (the database is never changed).
 struct Experiment {
   ExperimentKind kind = ExperimentKind::Baseline;
-  std::string id;     ///< unique and stable: "baseline", "blackout-CAM_FRONT", "lidar-occlusion",
-                      ///< "brightness-0.8", "yaw-55"
-  std::string label;  ///< for people: "CAM_FRONT blacked out", "brightness x0.8", "yaw 55 deg"
-  int camera = -1;    ///< CameraBlackout: index into kCameraChannels
-  double value = 0.0; ///< Brightness: the factor; Yaw: the angle in degrees
+  std::string id;      ///< unique and stable: "baseline", "blackout-CAM_FRONT", "lidar-occlusion",
+                       ///< "brightness-0.8", "yaw-55"
+  std::string label;   ///< for people: "CAM_FRONT blacked out", "brightness x0.8", "yaw 55 deg"
+  int camera = -1;     ///< CameraBlackout: index into kCameraChannels
+  double value = 0.0;  ///< Brightness: the factor; Yaw: the angle in degrees
   RangeOcclusionSettings occlusion;  ///< LidarOcclusion: which rows, what value
 
   static Experiment baseline();

@@ -18,8 +18,8 @@ std::string trimmed(const std::string& s) {
 }  // namespace
 
 const std::vector<std::string>& ExperimentSelection::names() {
-  static const std::vector<std::string> n = {"all",        "none",      "occlusion", "camera-blackout",
-                                             "lidar-occlusion", "brightness", "yaw",       "day-night"};
+  static const std::vector<std::string> n = {
+      "all", "none", "occlusion", "camera-blackout", "lidar-occlusion", "brightness", "yaw", "day-night"};
   return n;
 }
 
@@ -57,7 +57,8 @@ ExperimentSelection ExperimentSelection::parse(const std::string& list) {
 std::vector<Experiment> ExperimentSelection::experiments() const {
   std::vector<Experiment> out{Experiment::baseline()};
   if (camera_blackout) {
-    for (std::size_t c = 0; c < kNumCameras; ++c) out.push_back(Experiment::cameraBlackout(static_cast<int>(c)));
+    for (std::size_t c = 0; c < kNumCameras; ++c)
+      out.push_back(Experiment::cameraBlackout(static_cast<int>(c)));
   }
   if (lidar_occlusion) out.push_back(Experiment::lidarOcclusion(occlusion));
   if (brightness) {

@@ -19,7 +19,9 @@ using nlohmann::json;
 const char* kPalette[] = {"#2563eb", "#e11d48", "#059669", "#d97706", "#7c3aed", "#0891b2", "#4b5563"};
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string colorOf(std::size_t i) { return kPalette[i % (sizeof kPalette / sizeof kPalette[0])]; }
+std::string colorOf(std::size_t i) {
+  return kPalette[i % (sizeof kPalette / sizeof kPalette[0])];
+}
 
 const char* kStyle = R"CSS(
 :root { --ink: #1f2937; --muted: #6b7280; --line: #e5e7eb; --card: #ffffff; --bg: #f5f7fb; --accent: #2563eb; }
@@ -68,7 +70,9 @@ footer { color: var(--muted); font-size: 12.5px; padding: 0 0 30px; }
 ul.failures li { font-size: 13px; margin: 3px 0; }
 )CSS";
 
-double numberOr(const json& j, double fallback = kNaN) { return j.is_number() ? j.get<double>() : fallback; }
+double numberOr(const json& j, double fallback = kNaN) {
+  return j.is_number() ? j.get<double>() : fallback;
+}
 
 std::string text(const json& j, const std::string& fallback = "") {
   if (j.is_string()) return j.get<std::string>();
@@ -125,8 +129,8 @@ std::string deltaCell(double v, double base) {
   std::string s = "<td>" + fixed(v, 2);
   if (!std::isnan(base)) {
     const double d = v - base;
-    s += std::string("<span class=\"") + (d < -0.005 ? "delta-neg" : "delta-pos") + "\">" + (d >= 0 ? "+" : "") +
-         fixed(d, 2) + "</span>";
+    s += std::string("<span class=\"") + (d < -0.005 ? "delta-neg" : "delta-pos") + "\">" +
+         (d >= 0 ? "+" : "") + fixed(d, 2) + "</span>";
   }
   return s + "</td>";
 }
@@ -138,7 +142,8 @@ bool hasKind(const json& results, const std::string& kind) {
 }
 
 std::string notRun(const std::string& what) {
-  return "<p class=\"empty\">" + xmlEscape(what) + " not run in this evaluation (see <code>--experiments</code>).</p>";
+  return "<p class=\"empty\">" + xmlEscape(what) +
+         " not run in this evaluation (see <code>--experiments</code>).</p>";
 }
 
 // ---- sections ---------------------------------------------------------------------------------
@@ -146,12 +151,15 @@ std::string notRun(const std::string& what) {
 std::string header(const json& r) {
   const json& s = r["settings"];
   std::ostringstream h;
-  h << "<header><div class=\"wrap\"><h1>LCPR place recognition &#8212; " << xmlEscape(text(s["location"], "evaluation"))
-    << "</h1><p>" << r["dataset"]["database"].get<std::size_t>() << " database places, "
-    << r["dataset"]["queries"].get<std::size_t>() << " " << xmlEscape(text(s["queries"], "test")) << " queries"
-    << " &#183; images " << xmlEscape(text(s["image_size"])) << ", range image " << xmlEscape(text(s["range_size"]))
-    << " &#183; " << xmlEscape(text(s["created"])) << "</p><nav>";
-  for (const char* a : {"summary", "pr", "ablation", "occlusion", "lighting", "yaw", "experiments", "failures", "settings"}) {
+  h << "<header><div class=\"wrap\"><h1>LCPR place recognition &#8212; "
+    << xmlEscape(text(s["location"], "evaluation")) << "</h1><p>"
+    << r["dataset"]["database"].get<std::size_t>() << " database places, "
+    << r["dataset"]["queries"].get<std::size_t>() << " " << xmlEscape(text(s["queries"], "test"))
+    << " queries"
+    << " &#183; images " << xmlEscape(text(s["image_size"])) << ", range image "
+    << xmlEscape(text(s["range_size"])) << " &#183; " << xmlEscape(text(s["created"])) << "</p><nav>";
+  for (const char* a :
+       {"summary", "pr", "ablation", "occlusion", "lighting", "yaw", "experiments", "failures", "settings"}) {
     if (std::string(a) == "ablation" && r["models"].size() < 2) continue;
     h << "<a href=\"#" << a << "\">" << a << "</a>";
   }
@@ -164,7 +172,8 @@ std::string summary(const json& r) {
   const json* base = experimentOf(m, "baseline");
   std::ostringstream s;
   s << "<section id=\"summary\"><h2>Summary &#8212; " << xmlEscape(text(m["label"])) << "</h2>";
-  s << "<p class=\"note\">Queries against the database by exact nearest-neighbour search on the descriptors; a query "
+  s << "<p class=\"note\">Queries against the database by exact nearest-neighbour search on the descriptors; "
+       "a query "
        "is correct at N if one of its N nearest database places lies within 9 m. max F1 over the reference's "
        "1000-threshold sweep of the top-1 distance (exact: over every distinct distance). Published LCPR on "
        "boston-seaport: 97.34 / 99.24 / 99.50 %, max F1 0.9873.</p><div class=\"cards\">";
@@ -172,14 +181,16 @@ std::string summary(const json& r) {
   for (int n : recallNs(mt)) {
     s << "<div class=\"card\"><div class=\"k\">Recall@" << n << "</div><div class=\"v\">"
       << fixed(numberOr(mt["recall_at_n_percent"][std::to_string(n)]), 2) << "%</div><div class=\"s\">"
-      << mt["correct_at_n"][std::to_string(n)].get<std::size_t>() << " of " << mt["queries_evaluated"].get<std::size_t>()
-      << " queries</div></div>";
+      << mt["correct_at_n"][std::to_string(n)].get<std::size_t>() << " of "
+      << mt["queries_evaluated"].get<std::size_t>() << " queries</div></div>";
   }
-  s << "<div class=\"card\"><div class=\"k\">max F1</div><div class=\"v\">" << fixed(numberOr(mt["max_f1_sweep"]), 4)
-    << "</div><div class=\"s\">exact " << fixed(numberOr(mt["max_f1_exact"]), 4) << "</div></div>";
-  s << "<div class=\"card\"><div class=\"k\">frames</div><div class=\"v\">" << m["timing"]["frames_described"].get<std::size_t>()
-    << "</div><div class=\"s\">" << fixed(numberOr(m["timing"]["ms_per_frame"]), 1) << " ms each, "
-    << m["failures"].size() << " unreadable</div></div></div>";
+  s << "<div class=\"card\"><div class=\"k\">max F1</div><div class=\"v\">"
+    << fixed(numberOr(mt["max_f1_sweep"]), 4) << "</div><div class=\"s\">exact "
+    << fixed(numberOr(mt["max_f1_exact"]), 4) << "</div></div>";
+  s << "<div class=\"card\"><div class=\"k\">frames</div><div class=\"v\">"
+    << m["timing"]["frames_described"].get<std::size_t>() << "</div><div class=\"s\">"
+    << fixed(numberOr(m["timing"]["ms_per_frame"]), 1) << " ms each, " << m["failures"].size()
+    << " unreadable</div></div></div>";
   if (mt["queries_without_positive"].get<std::size_t>() > 0) {
     s << "<p class=\"note\">" << mt["queries_without_positive"].get<std::size_t>()
       << " queries have no database place within 9 m and are left out, as the reference protocol does.</p>";
@@ -195,10 +206,12 @@ void addPrSeries(SvgLineChart& chart, const json& metrics, const std::string& na
   v.dashed = dashed;
   v.markers = false;
   const json& c = metrics["pr_curve_sweep"];
-  for (std::size_t i = 0; i < c["recall"].size(); ++i) v.points.push_back({c["recall"][i], c["precision"][i]});
+  for (std::size_t i = 0; i < c["recall"].size(); ++i)
+    v.points.push_back({c["recall"][i], c["precision"][i]});
   if (metrics["best_sweep"].is_object()) {
     v.highlights.push_back({metrics["best_sweep"]["recall"], metrics["best_sweep"]["precision"]});
-    v.highlight_note = name + ": max F1 " + fixed(numberOr(metrics["best_sweep"]["f1"]), 4) + " (recall, precision)";
+    v.highlight_note =
+        name + ": max F1 " + fixed(numberOr(metrics["best_sweep"]["f1"]), 4) + " (recall, precision)";
   }
   chart.add(std::move(v));
 }
@@ -216,11 +229,14 @@ std::string prSection(const json& r) {
   std::size_t k = r["models"].size();
   for (const char* subset : {"day", "night"}) {
     if (first["subsets"].contains(subset)) {
-      addPrSeries(chart, first["subsets"][subset]["metrics"], text(first["label"]) + " " + subset, colorOf(k++), true);
+      addPrSeries(chart, first["subsets"][subset]["metrics"], text(first["label"]) + " " + subset,
+                  colorOf(k++), true);
     }
   }
-  return "<section id=\"pr\"><h2>Precision and recall</h2><p class=\"note\">A query is accepted when its top-1 "
-         "distance is below the threshold; accepted and within 9 m is a true positive (the reference's counts). "
+  return "<section id=\"pr\"><h2>Precision and recall</h2><p class=\"note\">A query is accepted when its "
+         "top-1 "
+         "distance is below the threshold; accepted and within 9 m is a true positive (the reference's "
+         "counts). "
          "Rings mark the max-F1 operating point.</p>" +
          chart.render() + "</section>";
 }
@@ -230,15 +246,16 @@ std::string ablationSection(const json& r) {
   const json* b0 = experimentOf(r["models"][0], "baseline");
   const std::vector<int> ns = recallNs((*b0)["metrics"]);
   std::ostringstream s;
-  s << "<section id=\"ablation\"><h2>Ablation</h2><p class=\"note\">Every checkpoint on the same database and "
+  s << "<section id=\"ablation\"><h2>Ablation</h2><p class=\"note\">Every checkpoint on the same database "
+       "and "
        "queries (paper, boston-seaport: LCPR 97.34, LCPR-I 93.88, LCPR-L 96.21 Recall@1).</p>"
        "<table id=\"table-ablation\"><thead><tr><th>model</th><th>variant</th><th>padding</th>";
   for (int n : ns) s << "<th>R@" << n << "</th>";
   s << "<th>max F1</th><th>max F1 (exact)</th></tr></thead><tbody>";
   for (const json& m : r["models"]) {
     const json& mt = (*experimentOf(m, "baseline"))["metrics"];
-    s << "<tr><td>" << xmlEscape(text(m["label"])) << "</td><td>" << xmlEscape(text(m["variant"])) << "</td><td>"
-      << (m["circular_padding"].get<bool>() ? "circular" : "zero") << "</td>";
+    s << "<tr><td>" << xmlEscape(text(m["label"])) << "</td><td>" << xmlEscape(text(m["variant"]))
+      << "</td><td>" << (m["circular_padding"].get<bool>() ? "circular" : "zero") << "</td>";
     for (int n : ns) s << cell(numberOr(mt["recall_at_n_percent"][std::to_string(n)]));
     s << cell(numberOr(mt["max_f1_sweep"]), 4) << cell(numberOr(mt["max_f1_exact"]), 4) << "</tr>";
   }
@@ -247,10 +264,13 @@ std::string ablationSection(const json& r) {
 
 std::string occlusionSection(const json& r) {
   std::ostringstream s;
-  s << "<section id=\"occlusion\"><h2>Occlusion</h2><p class=\"note\">Each camera blacked out in turn (RGB 0 before "
-       "normalisation), and one quarter of the range image's rows emptied, on the queries only; Recall@1 in %, with "
+  s << "<section id=\"occlusion\"><h2>Occlusion</h2><p class=\"note\">Each camera blacked out in turn (RGB 0 "
+       "before "
+       "normalisation), and one quarter of the range image's rows emptied, on the queries only; Recall@1 in "
+       "%, with "
        "the change from the undegraded queries. A dash: the variant does not read that sensor.</p>";
-  if (!hasKind(r, "camera-blackout") && !hasKind(r, "lidar-occlusion")) return s.str() + notRun("Occlusion") + "</section>";
+  if (!hasKind(r, "camera-blackout") && !hasKind(r, "lidar-occlusion"))
+    return s.str() + notRun("Occlusion") + "</section>";
   std::vector<std::pair<std::string, std::string>> rows = {{"none", "baseline"}};
   for (const json& e : r["experiments"]) {
     if (e["kind"] == "camera-blackout") rows.push_back({text(e["id"]).substr(9), text(e["id"])});
@@ -261,7 +281,8 @@ std::string occlusionSection(const json& r) {
   s << "</tr></thead><tbody>";
   std::vector<SvgBarChart::Series> series;
   std::vector<double> all;
-  for (std::size_t k = 0; k < r["models"].size(); ++k) series.push_back({text(r["models"][k]["label"]), colorOf(k), {}});
+  for (std::size_t k = 0; k < r["models"].size(); ++k)
+    series.push_back({text(r["models"][k]["label"]), colorOf(k), {}});
   for (const auto& [name, id] : rows) {
     s << "<tr><td>" << xmlEscape(name) << "</td>";
     for (std::size_t k = 0; k < r["models"].size(); ++k) {
@@ -300,7 +321,8 @@ std::string brightnessChart(const json& r) {
   double hi = 1.0;
   for (const SvgSeries& v : series) hi = std::max(hi, v.points.back().first);
   SvgAxis x = SvgAxis::nice("Brightness factor of the query images", 0.0, hi, 5);
-  SvgLineChart chart("chart-brightness", "Recall@1 against image brightness", x, recallAxis(all, "Recall@1 (%)"));
+  SvgLineChart chart("chart-brightness", "Recall@1 against image brightness", x,
+                     recallAxis(all, "Recall@1 (%)"));
   for (auto& v : series) chart.add(std::move(v));
   if (series.empty()) return "<p class=\"empty\">No model reads the cameras.</p>";
   return chart.render();
@@ -318,27 +340,33 @@ std::string dayNight(const json& r) {
              "queries to compare them with.</p>";
     }
     if (night > 0) {
-      return "<p class=\"empty\" id=\"table-day-night\">The queries that could be read are all from day or all "
+      return "<p class=\"empty\" id=\"table-day-night\">The queries that could be read are all from day or "
+             "all "
              "from night drives, so there is no day / night split.</p>";
     }
-    return "<p class=\"empty\" id=\"table-day-night\">These queries hold no night drive (no scene description "
+    return "<p class=\"empty\" id=\"table-day-night\">These queries hold no night drive (no scene "
+           "description "
            "mentions night), so there is no day / night split.</p>";
   }
   std::ostringstream s;
   s << "<table id=\"table-day-night\"><thead><tr><th>queries</th>";
-  for (const json& m : r["models"]) s << "<th>" << xmlEscape(text(m["label"])) << " R@1</th><th>R@5</th><th>max F1</th>";
+  for (const json& m : r["models"])
+    s << "<th>" << xmlEscape(text(m["label"])) << " R@1</th><th>R@5</th><th>max F1</th>";
   s << "<th>count</th></tr></thead><tbody>";
   std::vector<SvgBarChart::Series> series;
   std::vector<double> all;
-  for (std::size_t k = 0; k < r["models"].size(); ++k) series.push_back({text(r["models"][k]["label"]), colorOf(k), {}});
+  for (std::size_t k = 0; k < r["models"].size(); ++k)
+    series.push_back({text(r["models"][k]["label"]), colorOf(k), {}});
   for (const char* subset : {"all", "day", "night"}) {
     s << "<tr><td>" << subset << "</td>";
     std::size_t count = 0;
     for (std::size_t k = 0; k < r["models"].size(); ++k) {
       const json& m = r["models"][k];
-      const json& mt = std::string(subset) == "all" ? (*experimentOf(m, "baseline"))["metrics"] : m["subsets"][subset]["metrics"];
+      const json& mt = std::string(subset) == "all" ? (*experimentOf(m, "baseline"))["metrics"]
+                                                    : m["subsets"][subset]["metrics"];
       const double r1 = numberOr(mt["recall_at_n_percent"]["1"]);
-      s << cell(r1) << cell(numberOr(mt["recall_at_n_percent"]["5"])) << cell(numberOr(mt["max_f1_sweep"]), 4);
+      s << cell(r1) << cell(numberOr(mt["recall_at_n_percent"]["5"]))
+        << cell(numberOr(mt["max_f1_sweep"]), 4);
       count = mt["queries_evaluated"].get<std::size_t>();
       series[k].values.push_back(r1);
       all.push_back(r1);
@@ -353,18 +381,21 @@ std::string dayNight(const json& r) {
 }
 
 std::string lightingSection(const json& r) {
-  return "<section id=\"lighting\"><h2>Lighting</h2><p class=\"note\">Every query image darkened by a brightness "
-         "factor (PIL's ImageEnhance.Brightness, as the reference's image library does it) against the unchanged "
+  return "<section id=\"lighting\"><h2>Lighting</h2><p class=\"note\">Every query image darkened by a "
+         "brightness "
+         "factor (PIL's ImageEnhance.Brightness, as the reference's image library does it) against the "
+         "unchanged "
          "database; and the queries of night drives (scene description mentions night) apart from the day "
          "drives.</p><div class=\"grid2\"><div><h3>Brightness</h3>" +
          brightnessChart(r) + "</div><div><h3>Day and night</h3>" + dayNight(r) + "</div></div></section>";
 }
 
 std::string yawSection(const json& r) {
-  std::string s = "<section id=\"yaw\"><h2>Yaw rotation</h2><p class=\"note\">Each query turned about the vertical "
-                  "axis: the point cloud rotated by the angle before projection, the six images rolled by the "
-                  "nearest whole number of camera slots (60&#176; each), against the unrotated database. 0&#176; is "
-                  "the undegraded query.</p>";
+  std::string s =
+      "<section id=\"yaw\"><h2>Yaw rotation</h2><p class=\"note\">Each query turned about the vertical "
+      "axis: the point cloud rotated by the angle before projection, the six images rolled by the "
+      "nearest whole number of camera slots (60&#176; each), against the unrotated database. 0&#176; is "
+      "the undegraded query.</p>";
   if (!hasKind(r, "yaw")) return s + notRun("The yaw experiment") + "</section>";
   std::vector<double> all;
   std::vector<SvgSeries> series;
@@ -395,7 +426,8 @@ std::string yawSection(const json& r) {
 
 std::string experimentsSection(const json& r) {
   std::ostringstream s;
-  s << "<section id=\"experiments\"><h2>Every experiment</h2><p class=\"note\">Recall@1 / @5 / @10 in % and max F1 "
+  s << "<section id=\"experiments\"><h2>Every experiment</h2><p class=\"note\">Recall@1 / @5 / @10 in % and "
+       "max F1 "
        "(sweep) per query pass; results.json has every count and both precision-recall curves.</p>"
        "<table id=\"table-experiments\"><thead><tr><th>experiment</th>";
   for (const json& m : r["models"]) {
@@ -421,11 +453,13 @@ std::string failuresSection(const json& r) {
   std::size_t total = 0;
   for (const json& m : r["models"]) total += m["failures"].size();
   if (total == 0) return s.str() + "<p class=\"empty\">Every frame was read.</p></section>";
-  s << "<p class=\"note\">Skipped and left out of the metrics (run with <code>--strict</code> to stop at the first "
+  s << "<p class=\"note\">Skipped and left out of the metrics (run with <code>--strict</code> to stop at the "
+       "first "
        "one instead).</p>";
   for (const json& m : r["models"]) {
     if (m["failures"].empty()) continue;
-    s << "<h3>" << xmlEscape(text(m["label"])) << ": " << m["failures"].size() << "</h3><ul class=\"failures\">";
+    s << "<h3>" << xmlEscape(text(m["label"])) << ": " << m["failures"].size()
+      << "</h3><ul class=\"failures\">";
     for (const json& f : m["failures"]) {
       s << "<li>" << xmlEscape(text(f["set"])) << " " << f["index"].get<std::size_t>() << " <code>"
         << xmlEscape(text(f["token"])) << "</code>: " << xmlEscape(text(f["message"])) << "</li>";
@@ -443,7 +477,8 @@ std::string settingsSection(const json& r) {
       << xmlEscape(v.is_string() ? v.get<std::string>() : v.dump()) << "</code></td></tr>";
   }
   for (const json& m : r["models"]) {
-    s << "<tr><td>model " << xmlEscape(text(m["label"])) << "</td><td style=\"text-align:left;white-space:normal\"><code>"
+    s << "<tr><td>model " << xmlEscape(text(m["label"]))
+      << "</td><td style=\"text-align:left;white-space:normal\"><code>"
       << xmlEscape(text(m["variant"]) + ", " + text(m["checkpoint"]) + ", database " +
                    fixed(numberOr(m["timing"]["database_seconds"]), 1) + " s, queries " +
                    fixed(numberOr(m["timing"]["query_seconds"]), 1) + " s")
@@ -455,17 +490,23 @@ std::string settingsSection(const json& r) {
 }  // namespace
 
 std::string renderHtmlReport(const json& r) {
-  if (!r.is_object() || r.value("format", "") != "lcpr-eval" || !r.contains("models") || r["models"].empty()) {
+  if (!r.is_object() || r.value("format", "") != "lcpr-eval" || !r.contains("models") ||
+      r["models"].empty()) {
     throw Error("report: not an lcpr-eval results document with at least one model");
   }
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/>"
-       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/><title>LCPR evaluation &#8212; "
-    << xmlEscape(text(r["settings"]["location"], "")) << "</title><style>" << kStyle << "</style></head><body>";
-  h << header(r) << "<main class=\"wrap\">" << summary(r) << prSection(r) << ablationSection(r) << occlusionSection(r)
-    << lightingSection(r) << yawSection(r) << experimentsSection(r) << failuresSection(r) << settingsSection(r)
-    << "</main><footer class=\"wrap\">Written by lcpr " << xmlEscape(text(r["settings"]["lcpr_version"], ""))
-    << ". Every number on this page is in results.json beside it; descriptors.npy and the position and token files "
+  h << "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta "
+       "charset=\"utf-8\"/>"
+       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/><title>LCPR evaluation "
+       "&#8212; "
+    << xmlEscape(text(r["settings"]["location"], "")) << "</title><style>" << kStyle
+    << "</style></head><body>";
+  h << header(r) << "<main class=\"wrap\">" << summary(r) << prSection(r) << ablationSection(r)
+    << occlusionSection(r) << lightingSection(r) << yawSection(r) << experimentsSection(r)
+    << failuresSection(r) << settingsSection(r) << "</main><footer class=\"wrap\">Written by lcpr "
+    << xmlEscape(text(r["settings"]["lcpr_version"], ""))
+    << ". Every number on this page is in results.json beside it; descriptors.npy and the position and token "
+       "files "
        "let anyone recompute them.</footer></body></html>\n";
   return h.str();
 }

@@ -8,7 +8,9 @@
 namespace lcpr {
 namespace {
 
-double metres(const PlaceXY& a, const PlaceXY& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double metres(const PlaceXY& a, const PlaceXY& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 }  // namespace
 
@@ -28,9 +30,11 @@ void LoopClosureDetector::admitUpTo(std::int64_t t) {
   }
 }
 
-const LoopCandidate& LoopClosureDetector::step(const std::vector<float>& descriptor, const PlaceRecord& record) {
+const LoopCandidate& LoopClosureDetector::step(const std::vector<float>& descriptor,
+                                               const PlaceRecord& record) {
   if (!candidates_.empty() && record.timestamp_us < candidates_.back().record.timestamp_us) {
-    throw Error("loop closure: frame " + record.token + " is older than the frame before it (frames must come in time order)");
+    throw Error("loop closure: frame " + record.token +
+                " is older than the frame before it (frames must come in time order)");
   }
   admitUpTo(record.timestamp_us);
   LoopCandidate c;

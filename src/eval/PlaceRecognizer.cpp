@@ -8,11 +8,14 @@ namespace lcpr {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 }  // namespace
 
-PlaceRecognizer::PlaceRecognizer(LcprNet net, const DescriptorPipelineSettings& pipeline, PlaceDatabase database)
+PlaceRecognizer::PlaceRecognizer(LcprNet net, const DescriptorPipelineSettings& pipeline,
+                                 PlaceDatabase database)
     : pipeline_(std::move(net), pipeline), database_(std::move(database)) {
   if (database_.dim() != 256) {
     throw Error("place recognizer: the database holds " + std::to_string(database_.dim()) +
@@ -52,8 +55,8 @@ RecognizedPlace PlaceRecognizer::recognize(const Frame& frame, std::size_t k) {
 
 std::vector<PlaceMatch> PlaceRecognizer::query(const std::vector<float>& descriptor, std::size_t k) const {
   if (descriptor.size() != static_cast<std::size_t>(database_.dim())) {
-    throw Error("place recognizer: a descriptor of " + std::to_string(descriptor.size()) + " values, the database's have " +
-                std::to_string(database_.dim()));
+    throw Error("place recognizer: a descriptor of " + std::to_string(descriptor.size()) +
+                " values, the database's have " + std::to_string(database_.dim()));
   }
   if (database_.size() == 0) return {};
   return database_.query(descriptor.data(), k);
@@ -61,8 +64,8 @@ std::vector<PlaceMatch> PlaceRecognizer::query(const std::vector<float>& descrip
 
 void PlaceRecognizer::insert(const std::vector<float>& descriptor, const PlaceRecord& record) {
   if (descriptor.size() != static_cast<std::size_t>(database_.dim())) {
-    throw Error("place recognizer: a descriptor of " + std::to_string(descriptor.size()) + " values, the database's have " +
-                std::to_string(database_.dim()));
+    throw Error("place recognizer: a descriptor of " + std::to_string(descriptor.size()) +
+                " values, the database's have " + std::to_string(database_.dim()));
   }
   database_.add(descriptor.data(), {record});
 }

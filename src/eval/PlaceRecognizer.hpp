@@ -15,9 +15,9 @@ struct RecognizedPlace {
   std::vector<float> descriptor;   ///< dim floats (256), unit L2 norm
   std::vector<PlaceMatch> places;  ///< the k nearest database places, nearest first (token, x/y, time,
                                    ///< squared L2 distance)
-  double prepare_ms = 0.0;   ///< projection and image conversion (0 for a PreparedFrame)
-  double describe_ms = 0.0;  ///< the network forward pass
-  double search_ms = 0.0;    ///< the top-k search
+  double prepare_ms = 0.0;         ///< projection and image conversion (0 for a PreparedFrame)
+  double describe_ms = 0.0;        ///< the network forward pass
+  double search_ms = 0.0;          ///< the top-k search
 };
 
 /// Online place recognition (issue 6 item 2): a network and a place database; a frame in (from a

@@ -22,14 +22,26 @@ json curveToJson(const PrCurve& c) {
     tn.push_back(x.tn);
   }
   return {{"accept", c.inclusive ? "distance <= threshold" : "distance < threshold"},
-          {"threshold", t}, {"precision", p}, {"recall", r}, {"tp", tp}, {"fp", fp}, {"fn", fn}, {"tn", tn}};
+          {"threshold", t},
+          {"precision", p},
+          {"recall", r},
+          {"tp", tp},
+          {"fp", fp},
+          {"fn", fn},
+          {"tn", tn}};
 }
 
 json bestPoint(const PrCurve& c) {
   if (c.points.empty()) return nullptr;
   const PrPoint& b = c.best();
-  return {{"threshold", b.threshold}, {"precision", b.precision}, {"recall", b.recall}, {"f1", b.f1},
-          {"tp", b.tp}, {"fp", b.fp}, {"fn", b.fn}, {"tn", b.tn}};
+  return {{"threshold", b.threshold},
+          {"precision", b.precision},
+          {"recall", b.recall},
+          {"f1", b.f1},
+          {"tp", b.tp},
+          {"fp", b.fp},
+          {"fn", b.fn},
+          {"tn", b.tn}};
 }
 
 json failureToJson(const EvalFailure& f) {
@@ -38,8 +50,12 @@ json failureToJson(const EvalFailure& f) {
 
 json experimentToJson(const ExperimentResult& x, std::size_t queries) {
   const Experiment& e = x.experiment;
-  json j = {{"id", e.id}, {"kind", experimentKindName(e.kind)}, {"label", e.label}, {"applicable", x.applicable},
-            {"reused_baseline", x.reused_baseline}, {"descriptor_rows", {x.descriptor_row, x.descriptor_row + queries}}};
+  json j = {{"id", e.id},
+            {"kind", experimentKindName(e.kind)},
+            {"label", e.label},
+            {"applicable", x.applicable},
+            {"reused_baseline", x.reused_baseline},
+            {"descriptor_rows", {x.descriptor_row, x.descriptor_row + queries}}};
   if (e.kind == ExperimentKind::CameraBlackout) {
     j["camera"] = std::string(kCameraChannels[static_cast<std::size_t>(e.camera)]);
   }
@@ -61,8 +77,10 @@ json modelToJson(const ModelResult& m, std::size_t queries) {
   }
   json failures = json::array();
   for (const EvalFailure& f : m.failures) failures.push_back(failureToJson(f));
-  const std::size_t db_ok = static_cast<std::size_t>(std::count(m.database_valid.begin(), m.database_valid.end(), 1));
-  const std::size_t q_ok = static_cast<std::size_t>(std::count(m.query_valid.begin(), m.query_valid.end(), 1));
+  const std::size_t db_ok =
+      static_cast<std::size_t>(std::count(m.database_valid.begin(), m.database_valid.end(), 1));
+  const std::size_t q_ok =
+      static_cast<std::size_t>(std::count(m.query_valid.begin(), m.query_valid.end(), 1));
   return {{"label", m.label},
           {"checkpoint", m.checkpoint},
           {"variant", variantName(m.variant)},
@@ -97,7 +115,8 @@ json metricsToJson(const PlaceMetrics& m) {
           {"queries", m.recall.num_queries},
           {"queries_evaluated", m.recall.num_evaluated},
           {"queries_without_positive", m.recall.num_without_positive},
-          {"queries_without_positive_policy", m.recall.policy == NoPositivePolicy::Exclude ? "excluded" : "missed"},
+          {"queries_without_positive_policy",
+           m.recall.policy == NoPositivePolicy::Exclude ? "excluded" : "missed"},
           {"max_f1_sweep", m.max_f1_sweep},
           {"max_f1_exact", m.max_f1_exact},
           {"best_sweep", bestPoint(m.pr_sweep)},
@@ -110,13 +129,16 @@ json resultsToJson(const EvalResults& r, const json& settings, const json& files
   json models = json::array();
   for (const ModelResult& m : r.models) models.push_back(modelToJson(m, r.num_queries));
   json experiments = json::array();
-  for (const Experiment& e : r.experiments) experiments.push_back({{"id", e.id}, {"kind", experimentKindName(e.kind)}, {"label", e.label}});
+  for (const Experiment& e : r.experiments)
+    experiments.push_back({{"id", e.id}, {"kind", experimentKindName(e.kind)}, {"label", e.label}});
   return {{"format", "lcpr-eval"},
           {"format_version", 1},
           {"distance", "squared L2 between descriptors (FAISS METRIC_L2), as the reference's F1 sweep"},
           {"settings", settings},
           {"dataset",
-           {{"database", r.num_database}, {"queries", r.num_queries}, {"night_queries", r.num_night_queries},
+           {{"database", r.num_database},
+            {"queries", r.num_queries},
+            {"night_queries", r.num_night_queries},
             {"night_rule", "scene description contains 'night' (any case)"}}},
           {"experiments", experiments},
           {"models", models},

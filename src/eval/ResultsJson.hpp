@@ -14,6 +14,7 @@ nlohmann::json metricsToJson(const PlaceMetrics& metrics);
 
 /// The whole document. `settings` (the run's settings: paths, sizes, experiments) and `files`
 /// (what was written beside it) are copied in as given.
-nlohmann::json resultsToJson(const EvalResults& results, const nlohmann::json& settings, const nlohmann::json& files);
+nlohmann::json resultsToJson(const EvalResults& results, const nlohmann::json& settings,
+                             const nlohmann::json& files);
 
 }  // namespace lcpr

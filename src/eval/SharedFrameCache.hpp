@@ -19,7 +19,8 @@ namespace lcpr {
 /// threads run ahead. A load error reaches every take() of that frame. Thread-safe.
 class SharedFrameCache {
  public:
-  SharedFrameCache(const FrameLoader& loader, std::vector<const SampleRecord*> samples, std::size_t uses_per_frame);
+  SharedFrameCache(const FrameLoader& loader, std::vector<const SampleRecord*> samples,
+                   std::size_t uses_per_frame);
 
   /// A copy of the frame of samples[i]; throws the loader's lcpr::Error if it cannot be read.
   Frame take(std::size_t i);

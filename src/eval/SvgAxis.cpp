@@ -21,7 +21,8 @@ SvgAxis SvgAxis::nice(std::string label, double lo, double hi, int count) {
   }
   a.min = std::floor(lo / step) * step;
   a.max = std::ceil(hi / step) * step;
-  for (double t = a.min; t <= a.max + step * 1e-6; t += step) a.ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  for (double t = a.min; t <= a.max + step * 1e-6; t += step)
+    a.ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
   return a;
 }
 

@@ -7,9 +7,9 @@ namespace lcpr {
 
 /// One axis of an SVG chart: data range, tick positions and their labels.
 struct SvgAxis {
-  std::string label;          ///< axis title, e.g. "Recall@1 (%)"
-  double min = 0.0, max = 1.0;  ///< data range shown
-  std::vector<double> ticks;  ///< where grid lines and labels go (inside [min, max])
+  std::string label;                          ///< axis title, e.g. "Recall@1 (%)"
+  double min = 0.0, max = 1.0;                ///< data range shown
+  std::vector<double> ticks;                  ///< where grid lines and labels go (inside [min, max])
   std::function<std::string(double)> format;  ///< tick label text (default: shortest %g)
 
   /// min/max/ticks with about `count` round-numbered steps covering [lo, hi].

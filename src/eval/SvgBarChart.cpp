@@ -11,7 +11,9 @@ namespace {
 
 constexpr double kLeft = 64, kRight = 16, kTop = 48, kBottom = 74;
 
-std::string num(double v) { return fixed(v, 1); }
+std::string num(double v) {
+  return fixed(v, 1);
+}
 
 }  // namespace
 
@@ -20,20 +22,23 @@ SvgBarChart::SvgBarChart(std::string id, std::string title, std::vector<std::str
 
 std::string SvgBarChart::render() const {
   const double x0 = kLeft, x1 = width - kRight, y0 = kTop, y1 = height - kBottom;
-  auto py = [&](double v) { return y1 - (std::clamp(v, y_.min, y_.max) - y_.min) / (y_.max - y_.min) * (y1 - y0); };
+  auto py = [&](double v) {
+    return y1 - (std::clamp(v, y_.min, y_.max) - y_.min) / (y_.max - y_.min) * (y1 - y0);
+  };
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"" << xmlEscape(id_) << "\" class=\"chart\" viewBox=\"0 0 "
-    << width << " " << height << "\" role=\"img\" aria-label=\"" << xmlEscape(title_) << "\">";
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"" << xmlEscape(id_)
+    << "\" class=\"chart\" viewBox=\"0 0 " << width << " " << height << "\" role=\"img\" aria-label=\""
+    << xmlEscape(title_) << "\">";
   s << "<title>" << xmlEscape(title_) << "</title><g class=\"grid\">";
   for (double t : y_.ticks) {
-    s << "<line x1=\"" << num(x0) << "\" y1=\"" << num(py(t)) << "\" x2=\"" << num(x1) << "\" y2=\"" << num(py(t))
-      << "\"/>";
+    s << "<line x1=\"" << num(x0) << "\" y1=\"" << num(py(t)) << "\" x2=\"" << num(x1) << "\" y2=\""
+      << num(py(t)) << "\"/>";
   }
   s << "</g><g class=\"axis\"><line x1=\"" << num(x0) << "\" y1=\"" << num(y1) << "\" x2=\"" << num(x1)
     << "\" y2=\"" << num(y1) << "\"/>";
   for (double t : y_.ticks) {
-    s << "<text class=\"tick\" x=\"" << num(x0 - 8) << "\" y=\"" << num(py(t) + 4) << "\" text-anchor=\"end\">"
-      << xmlEscape(y_.text(t)) << "</text>";
+    s << "<text class=\"tick\" x=\"" << num(x0 - 8) << "\" y=\"" << num(py(t) + 4)
+      << "\" text-anchor=\"end\">" << xmlEscape(y_.text(t)) << "</text>";
   }
   s << "<text class=\"label\" transform=\"translate(16," << num((y0 + y1) / 2)
     << ") rotate(-90)\" text-anchor=\"middle\">" << xmlEscape(y_.label) << "</text></g>";
@@ -42,8 +47,9 @@ std::string SvgBarChart::render() const {
   double lx = x0;
   s << "<g class=\"legend\">";
   for (const Series& v : series_) {
-    s << "<rect x=\"" << num(lx) << "\" y=\"22\" width=\"14\" height=\"14\" rx=\"3\" fill=\"" << xmlEscape(v.color)
-      << "\"/><text x=\"" << num(lx + 20) << "\" y=\"34\">" << xmlEscape(v.name) << "</text>";
+    s << "<rect x=\"" << num(lx) << "\" y=\"22\" width=\"14\" height=\"14\" rx=\"3\" fill=\""
+      << xmlEscape(v.color) << "\"/><text x=\"" << num(lx + 20) << "\" y=\"34\">" << xmlEscape(v.name)
+      << "</text>";
     lx += 36 + 7.0 * static_cast<double>(v.name.size());
   }
   s << "</g>";
@@ -64,16 +70,16 @@ std::string SvgBarChart::render() const {
         continue;
       }
       const double top = py(value);
-      s << "<rect x=\"" << num(bx + 1) << "\" y=\"" << num(top) << "\" width=\"" << num(bar - 2) << "\" height=\""
-        << num(y1 - top) << "\" rx=\"2\" fill=\"" << xmlEscape(v.color) << "\"><title>"
+      s << "<rect x=\"" << num(bx + 1) << "\" y=\"" << num(top) << "\" width=\"" << num(bar - 2)
+        << "\" height=\"" << num(y1 - top) << "\" rx=\"2\" fill=\"" << xmlEscape(v.color) << "\"><title>"
         << xmlEscape(v.name + ", " + categories_[c] + ": " + fixed(value, 2)) << "</title></rect>";
       if (bar >= 26) {
         s << "<text class=\"value\" x=\"" << num(bx + bar / 2) << "\" y=\"" << num(top - 4)
           << "\" text-anchor=\"middle\">" << fixed(value, 1) << "</text>";
       }
     }
-    s << "<text class=\"tick\" text-anchor=\"end\" transform=\"translate(" << num(x0 + group * (c + 0.5) + 4) << ","
-      << num(y1 + 14) << ") rotate(-28)\">" << xmlEscape(categories_[c]) << "</text>";
+    s << "<text class=\"tick\" text-anchor=\"end\" transform=\"translate(" << num(x0 + group * (c + 0.5) + 4)
+      << "," << num(y1 + 14) << ") rotate(-28)\">" << xmlEscape(categories_[c]) << "</text>";
   }
   s << "</svg>";
   return s.str();

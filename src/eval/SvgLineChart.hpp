@@ -9,10 +9,10 @@ namespace lcpr {
 
 /// One line of a chart.
 struct SvgSeries {
-  std::string name;   ///< legend text
-  std::string color;  ///< CSS colour
+  std::string name;                               ///< legend text
+  std::string color;                              ///< CSS colour
   std::vector<std::pair<double, double>> points;  ///< (x, y) in data units, drawn in order
-  bool markers = true;   ///< a dot (with a tooltip) at every point
+  bool markers = true;                            ///< a dot (with a tooltip) at every point
   bool dashed = false;
   /// Points drawn as larger rings with a tooltip (e.g. the max-F1 operating point).
   std::vector<std::pair<double, double>> highlights;

@@ -127,12 +127,15 @@ struct EvalFixture {
     test::writeRandomCheckpoint(checkpoint, Variant::Lcpr, 21);
   }
   std::string common() const {
-    return " --dataroot " + test::shellQuote(data.dataroot.string()) + " --splits " + test::shellQuote(data.splits.string()) +
-           " --image-size " + test::kTestImageSize + " --range-size " + test::kTestRangeSize + " --threads 1";
+    return " --dataroot " + test::shellQuote(data.dataroot.string()) + " --splits " +
+           test::shellQuote(data.splits.string()) + " --image-size " + test::kTestImageSize +
+           " --range-size " + test::kTestRangeSize + " --threads 1";
   }
 };
 
-json readJson(const std::filesystem::path& p) { return json::parse(test::readText(p)); }
+json readJson(const std::filesystem::path& p) {
+  return json::parse(test::readText(p));
+}
 
 TEST(EvalCli, AllExperimentsMatchTheDescriptorsAndTheReportHoldsEveryPlot) {
   EvalFixture f;
@@ -156,17 +159,19 @@ TEST(EvalCli, AllExperimentsMatchTheDescriptorsAndTheReportHoldsEveryPlot) {
   ASSERT_TRUE(m["subsets"].contains("night")) << m["subsets"].dump();
   for (const json& e : m["experiments"]) {
     ASSERT_TRUE(e["metrics"].is_object()) << e["id"];
-    EXPECT_EQ(e["metrics"]["pr_curve_sweep"]["threshold"].size(), e["metrics"]["pr_curve_sweep"]["recall"].size());
+    EXPECT_EQ(e["metrics"]["pr_curve_sweep"]["threshold"].size(),
+              e["metrics"]["pr_curve_sweep"]["recall"].size());
   }
   EXPECT_EQ(res["settings"]["lidar_occlusion"]["rows"], json::array({0, 2}));
 
   const auto check = test::runPython(kRecompute, {out.string()});
   EXPECT_EQ(check.exit_code, 0) << check.output;
   EXPECT_NE(check.output.find("checked 21 metric sets"), std::string::npos) << check.output;
-  const auto html = test::runPython(kCheckReport, {(out / "report.html").string(),
-                                                   "summary,pr,chart-pr,occlusion,table-occlusion,chart-occlusion,"
-                                                   "lighting,chart-brightness,table-day-night,chart-day-night,yaw,"
-                                                   "chart-yaw,table-experiments,failures,settings"});
+  const auto html =
+      test::runPython(kCheckReport, {(out / "report.html").string(),
+                                     "summary,pr,chart-pr,occlusion,table-occlusion,chart-occlusion,"
+                                     "lighting,chart-brightness,table-day-night,chart-day-night,yaw,"
+                                     "chart-yaw,table-experiments,failures,settings"});
   EXPECT_EQ(html.exit_code, 0) << html.output;
 }
 
@@ -175,9 +180,10 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
   const auto lidar = f.dir / "lidar.pth";
   test::writeRandomCheckpoint(lidar, Variant::LcprL, 22);
   const auto out = f.dir / "ablation";
-  const auto r = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + " --checkpoint " +
-                               test::shellQuote(lidar.string()) + " --label full --label lidar-only" + f.common() +
-                               " --experiments occlusion,yaw --yaw 180 --quiet --out " + test::shellQuote(out.string()));
+  const auto r =
+      test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + " --checkpoint " +
+                    test::shellQuote(lidar.string()) + " --label full --label lidar-only" + f.common() +
+                    " --experiments occlusion,yaw --yaw 180 --quiet --out " + test::shellQuote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json res = readJson(out / "results.json");
   ASSERT_EQ(res["models"].size(), 2u);
@@ -189,15 +195,20 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
   EXPECT_TRUE(std::filesystem::exists(out / "descriptors_lidar-only.npy"));
   const auto check = test::runPython(kRecompute, {out.string()});
   EXPECT_EQ(check.exit_code, 0) << check.output;
-  const auto html = test::runPython(kCheckReport, {(out / "report.html").string(), "ablation,table-ablation,chart-occlusion,chart-yaw"});
+  const auto html = test::runPython(
+      kCheckReport, {(out / "report.html").string(), "ablation,table-ablation,chart-occlusion,chart-yaw"});
   EXPECT_EQ(html.exit_code, 0) << html.output;
   // Experiments not run are said so, and the page is still whole.
-  const auto none = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
-                                  " --experiments none --quiet --out " + test::shellQuote((f.dir / "none").string()));
+  const auto none =
+      test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
+                    " --experiments none --quiet --out " + test::shellQuote((f.dir / "none").string()));
   ASSERT_EQ(none.exit_code, 0) << none.output;
   const std::string page = test::readText(f.dir / "none/report.html");
   EXPECT_NE(page.find("not run in this evaluation"), std::string::npos);
-  EXPECT_EQ(test::runPython(kCheckReport, {(f.dir / "none/report.html").string(), "chart-pr,table-experiments"}).exit_code, 0);
+  EXPECT_EQ(
+      test::runPython(kCheckReport, {(f.dir / "none/report.html").string(), "chart-pr,table-experiments"})
+          .exit_code,
+      0);
 }
 
 TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {
@@ -221,8 +232,9 @@ TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {
   EXPECT_NE(test::readText(out / "report.html").find(sweep.filename().string()), std::string::npos);
   EXPECT_EQ(test::runPython(kRecompute, {out.string()}).exit_code, 0);
 
-  const auto strict = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
-                                    " --experiments none --strict --quiet --out " + test::shellQuote((f.dir / "strict").string()));
+  const auto strict = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) +
+                                    f.common() + " --experiments none --strict --quiet --out " +
+                                    test::shellQuote((f.dir / "strict").string()));
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
   std::size_t error_lines = 0;
   std::istringstream lines(strict.output);
@@ -241,7 +253,8 @@ TEST(EvalCli, BadOptionsAreOneLineErrors) {
   test::writeRandomCheckpoint(dir / "ck.pth", Variant::Lcpr, 1);
   test::writeText(dir / "splits.json", "{}");
   const std::string base = "eval --dataroot " + test::shellQuote(dir.path().string()) + " --splits " +
-                           test::shellQuote((dir / "splits.json").string()) + " --out " + test::shellQuote((dir / "o").string());
+                           test::shellQuote((dir / "splits.json").string()) + " --out " +
+                           test::shellQuote((dir / "o").string());
   struct Case {
     std::string args, expect;
   };

@@ -36,8 +36,8 @@ LcprNet randomNet(Variant v, std::uint64_t seed) {
 
 /// Max |a - b| over the rows of block `e` of a model's matrix against a tensor of queries.
 double blockDiff(const ModelResult& r, std::size_t row0, const torch::Tensor& expected) {
-  const torch::Tensor got =
-      torch::from_blob(const_cast<float*>(r.descriptors.data()) + row0 * 256, {expected.size(0), 256}, torch::kFloat32);
+  const torch::Tensor got = torch::from_blob(const_cast<float*>(r.descriptors.data()) + row0 * 256,
+                                             {expected.size(0), 256}, torch::kFloat32);
   return (got - expected).abs().max().item<double>();
 }
 
@@ -51,7 +51,8 @@ TEST(Evaluator, EachExperimentEqualsDescribingTheDegradedQueriesDirectly) {
   EXPECT_LT(samples.nightQueries(), samples.queries.size());
 
   const EvalSettings settings = smallSettings("camera-blackout,brightness,yaw,day-night");
-  std::vector<EvalModel> models{{"LCPR", "", randomNet(Variant::Lcpr, 5), {}}, {"LCPR-L", "", randomNet(Variant::LcprL, 6), {}}};
+  std::vector<EvalModel> models{{"LCPR", "", randomNet(Variant::Lcpr, 5), {}},
+                                {"LCPR-L", "", randomNet(Variant::LcprL, 6), {}}};
   const EvalResults r = Evaluator(settings).run(samples, models);
   ASSERT_EQ(r.models.size(), 2u);
   const std::size_t nd = samples.database.size(), nq = samples.queries.size();
@@ -74,8 +75,9 @@ TEST(Evaluator, EachExperimentEqualsDescribingTheDegradedQueriesDirectly) {
   // The metrics are those of a search with the block's descriptors.
   const Evaluator ev(settings);
   const float* db = full.descriptors.data();
-  const PlaceMetrics m = ev.score(db, full.database_valid, samples.database_xy, db + full.experiments[1].descriptor_row * 256,
-                                  full.query_valid, samples.query_xy, 256);
+  const PlaceMetrics m =
+      ev.score(db, full.database_valid, samples.database_xy, db + full.experiments[1].descriptor_row * 256,
+               full.query_valid, samples.query_xy, 256);
   EXPECT_EQ(m.recall.correct, full.experiments[1].metrics.recall.correct);
   EXPECT_EQ(m.max_f1_sweep, full.experiments[1].metrics.max_f1_sweep);
 

@@ -27,7 +27,8 @@ ImageU8 randomImage(int h, int w, unsigned seed) {
 
 Frame randomFrame() {
   Frame f;
-  for (std::size_t c = 0; c < kNumCameras; ++c) f.cameras[c] = randomImage(8, 12, 100 + static_cast<unsigned>(c));
+  for (std::size_t c = 0; c < kNumCameras; ++c)
+    f.cameras[c] = randomImage(8, 12, 100 + static_cast<unsigned>(c));
   f.lidar.data = {1.0f, 2.0f, 0.5f, 7.0f, 3.0f, -4.0f, 6.0f, -1.0f, 9.0f, 12.0f};
   return f;
 }
@@ -78,7 +79,8 @@ TEST(Brightness, EqualsPilImageEnhanceBrightness) {
   // Every value 0..255 in every channel, plus random pixels.
   ImageU8 im(24, 32, 3);
   std::mt19937 rng(7);
-  for (std::size_t i = 0; i < im.data.size(); ++i) im.data[i] = i < 768 ? static_cast<std::uint8_t>(i % 256) : rng() & 0xFF;
+  for (std::size_t i = 0; i < im.data.size(); ++i)
+    im.data[i] = i < 768 ? static_cast<std::uint8_t>(i % 256) : rng() & 0xFF;
   test::TempDir dir;
   test::writeBytes(dir / "in.rgb", im.data.data(), im.data.size());
   const std::vector<double> factors = {1.0, 0.8, 0.6, 0.4, 0.2, 0.55, 0.1, 0.0, 1.3, 2.5};
@@ -144,7 +146,8 @@ TEST(YawRotation, CamerasAndSweepTurnTheSameWay) {
   Frame f;
   for (std::size_t c = 0; c < kNumCameras; ++c) f.cameras[c] = ImageU8(2, 2, 3, static_cast<std::uint8_t>(c));
   const double a = 60.0 * M_PI / 180.0;
-  f.lidar.data = {static_cast<float>(10 * std::sin(a)), static_cast<float>(10 * std::cos(a)), 0.0f, 1.0f, 0.0f};
+  f.lidar.data = {static_cast<float>(10 * std::sin(a)), static_cast<float>(10 * std::cos(a)), 0.0f, 1.0f,
+                  0.0f};
   rotateFrameYaw(f, 60.0);
   EXPECT_NEAR(f.lidar.point(0)[0], 0.0, 1e-5);
   EXPECT_NEAR(f.lidar.point(0)[1], 10.0, 1e-5);
@@ -172,19 +175,33 @@ TEST(YawRotation, ThreeSixtyDegreesIsTheIdentity) {
   rotateFrameYaw(f, 360.0);
   for (std::size_t c = 0; c < kNumCameras; ++c) EXPECT_EQ(f.cameras[c].data, original.cameras[c].data);
   ASSERT_EQ(f.lidar.data.size(), original.lidar.data.size());
-  for (std::size_t i = 0; i < f.lidar.data.size(); ++i) EXPECT_NEAR(f.lidar.data[i], original.lidar.data[i], 1e-5);
+  for (std::size_t i = 0; i < f.lidar.data.size(); ++i)
+    EXPECT_NEAR(f.lidar.data[i], original.lidar.data[i], 1e-5);
 }
 
 TEST(ExperimentSelection, ThePapersExperimentsByDefault) {
   const std::vector<Experiment> all = ExperimentSelection::parse("all").experiments();
   std::vector<std::string> ids;
   for (const Experiment& e : all) ids.push_back(e.id);
-  const std::vector<std::string> want = {
-      "baseline",           "blackout-CAM_FRONT",   "blackout-CAM_FRONT_RIGHT", "blackout-CAM_BACK_RIGHT",
-      "blackout-CAM_BACK",  "blackout-CAM_BACK_LEFT", "blackout-CAM_FRONT_LEFT",  "lidar-occlusion",
-      "brightness-1",       "brightness-0.8",       "brightness-0.6",           "brightness-0.4",
-      "brightness-0.2",     "yaw-55",               "yaw-110",                  "yaw-180",
-      "yaw-250",            "yaw-305",              "yaw-360"};
+  const std::vector<std::string> want = {"baseline",
+                                         "blackout-CAM_FRONT",
+                                         "blackout-CAM_FRONT_RIGHT",
+                                         "blackout-CAM_BACK_RIGHT",
+                                         "blackout-CAM_BACK",
+                                         "blackout-CAM_BACK_LEFT",
+                                         "blackout-CAM_FRONT_LEFT",
+                                         "lidar-occlusion",
+                                         "brightness-1",
+                                         "brightness-0.8",
+                                         "brightness-0.6",
+                                         "brightness-0.4",
+                                         "brightness-0.2",
+                                         "yaw-55",
+                                         "yaw-110",
+                                         "yaw-180",
+                                         "yaw-250",
+                                         "yaw-305",
+                                         "yaw-360"};
   EXPECT_EQ(ids, want);
   EXPECT_EQ(ExperimentSelection::parse("none").experiments().size(), 1u);
   const ExperimentSelection yaw_only = ExperimentSelection::parse("yaw, day-night");

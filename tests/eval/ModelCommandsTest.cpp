@@ -19,11 +19,14 @@ namespace {
 using nlohmann::json;
 using test::shellQuote;
 
-json readJson(const std::filesystem::path& p) { return json::parse(test::readText(p)); }
+json readJson(const std::filesystem::path& p) {
+  return json::parse(test::readText(p));
+}
 
 double maxDiff(const json& descriptor, const torch::Tensor& expected) {
   double d = 0.0;
-  for (int i = 0; i < 256; ++i) d = std::max(d, std::abs(descriptor[i].get<double>() - expected[0][i].item<double>()));
+  for (int i = 0; i < 256; ++i)
+    d = std::max(d, std::abs(descriptor[i].get<double>() - expected[0][i].item<double>()));
   return d;
 }
 
@@ -38,9 +41,10 @@ TEST(DescribeCli, RealKeyframeWithParityWeightsEqualsTheReference) {
     ck.write(dir / "parity.pth");
   }
   const auto root = test::sharedDir() / "data/nuscenes-keyframe";
-  const auto r = test::runLcpr("describe --checkpoint " + shellQuote((dir / "parity.pth").string()) + " --dataroot " +
-                               shellQuote(root.string()) + " --sample ca9a282c9e77460f8360f564131a8af5 --out " +
-                               shellQuote((dir / "d.json").string()));
+  const auto r =
+      test::runLcpr("describe --checkpoint " + shellQuote((dir / "parity.pth").string()) + " --dataroot " +
+                    shellQuote(root.string()) + " --sample ca9a282c9e77460f8360f564131a8af5 --out " +
+                    shellQuote((dir / "d.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json d = readJson(dir / "d.json");
   ASSERT_EQ(d["descriptor"].size(), 256u);
@@ -56,7 +60,8 @@ TEST(DescribeCli, RealKeyframeWithParityWeightsEqualsTheReference) {
                      shellQuote((dir / "f.json").string());
   for (const auto& entry : std::filesystem::directory_iterator(files)) {
     const std::string name = entry.path().filename().string();
-    if (name.find("__LIDAR_TOP__") != std::string::npos) args += " --lidar " + shellQuote(entry.path().string());
+    if (name.find("__LIDAR_TOP__") != std::string::npos)
+      args += " --lidar " + shellQuote(entry.path().string());
     for (std::string_view cam : kCameraChannels) {
       if (name.find("__" + std::string(cam) + "__") != std::string::npos)
         args += " --camera " + std::string(cam) + "=" + shellQuote(entry.path().string());
@@ -67,12 +72,13 @@ TEST(DescribeCli, RealKeyframeWithParityWeightsEqualsTheReference) {
   EXPECT_LT(maxDiff(readJson(dir / "f.json")["descriptor"], expected.descriptor), 1e-4);
 
   const auto bad = test::runLcpr("describe --checkpoint " + shellQuote((dir / "parity.pth").string()) +
-                                 " --lidar x.pcd.bin --camera CAM_FRONT=a.jpg --out " + shellQuote((dir / "x.json").string()));
+                                 " --lidar x.pcd.bin --camera CAM_FRONT=a.jpg --out " +
+                                 shellQuote((dir / "x.json").string()));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("CAM_FRONT_RIGHT=FILE is missing"), std::string::npos) << bad.output;
-  const auto unknown = test::runLcpr("describe --checkpoint " + shellQuote((dir / "parity.pth").string()) + " --dataroot " +
-                                     shellQuote(root.string()) + " --sample no-such-token --out " +
-                                     shellQuote((dir / "x.json").string()));
+  const auto unknown = test::runLcpr(
+      "describe --checkpoint " + shellQuote((dir / "parity.pth").string()) + " --dataroot " +
+      shellQuote(root.string()) + " --sample no-such-token --out " + shellQuote((dir / "x.json").string()));
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.output.find("no sample with token no-such-token"), std::string::npos) << unknown.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
@@ -87,12 +93,15 @@ TEST(ModelCommands, BadInputsAreOneLineErrors) {
     std::string args, expect;
   };
   const std::vector<Case> cases = {
-      {"describe --checkpoint " + ck + " --dataroot " + root + " --sample ca9a282c9e77460f8360f564131a8af5" + out,
+      {"describe --checkpoint " + ck + " --dataroot " + root + " --sample ca9a282c9e77460f8360f564131a8af5" +
+           out,
        "missing.pth"},
-      {"describe --checkpoint " + ck + " --sample ca9a282c9e77460f8360f564131a8af5" + out, "--sample needs --dataroot"},
+      {"describe --checkpoint " + ck + " --sample ca9a282c9e77460f8360f564131a8af5" + out,
+       "--sample needs --dataroot"},
       {"describe --checkpoint " + ck + out, "give --dataroot and --sample"},
       {"describe --checkpoint " + ck + " --lidar a.bin --camera CAM_SIDE=b.jpg" + out, "CAM_SIDE=b.jpg"},
-      {"describe --checkpoint " + ck + " --dataroot " + root + " --splits s.json --sample x" + out, "--splits"},
+      {"describe --checkpoint " + ck + " --dataroot " + root + " --splits s.json --sample x" + out,
+       "--splits"},
       {"index --checkpoint " + ck + out, "--checkpoint needs --dataroot and --splits"},
       {"index --out " + shellQuote((dir / "db").string()), "give --descriptors"},
       {"query --db " + shellQuote((dir / "none.lcprdb").string()) + " --checkpoint " + ck, "none.lcprdb"},
@@ -114,11 +123,12 @@ struct SynthFixture {
   std::filesystem::path checkpoint = dir / "lcpr.pth";
   SynthFixture() { test::writeRandomCheckpoint(checkpoint, Variant::Lcpr, 31); }
   std::string model() const {
-    return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + test::kTestImageSize + " --range-size " +
-           test::kTestRangeSize + " --threads 1 --quiet";
+    return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + test::kTestImageSize +
+           " --range-size " + test::kTestRangeSize + " --threads 1 --quiet";
   }
   std::string split() const {
-    return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " + shellQuote(data.splits.string());
+    return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " +
+           shellQuote(data.splits.string());
   }
 };
 
@@ -126,7 +136,8 @@ TEST(ModelCommands, DescribeIndexAndQueryASplitWithTheModel) {
   SynthFixture f;
   // describe --splits: N x 256 float32 and the files lcpr index reads.
   const auto npy = f.dir / "db.npy";
-  auto r = test::runLcpr("describe" + f.model() + f.split() + " --role database --out " + shellQuote(npy.string()));
+  auto r = test::runLcpr("describe" + f.model() + f.split() + " --role database --out " +
+                         shellQuote(npy.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const NpyArray a = readNpy(npy);
   ASSERT_EQ(a.shape.size(), 2u);
@@ -134,8 +145,10 @@ TEST(ModelCommands, DescribeIndexAndQueryASplitWithTheModel) {
   const json tokens = readJson(f.dir / "db.tokens.json");
   EXPECT_EQ(tokens.size(), a.shape[0]);
   EXPECT_EQ(readNpy(f.dir / "db.positions.npy").shape, (std::vector<std::uint64_t>{a.shape[0], 2}));
-  r = test::runLcpr("index --descriptors " + shellQuote(npy.string()) + " --tokens " + shellQuote((f.dir / "db.tokens.json").string()) +
-                    " --positions " + shellQuote((f.dir / "db.positions.npy").string()) + " --out " + shellQuote((f.dir / "files.db").string()));
+  r = test::runLcpr("index --descriptors " + shellQuote(npy.string()) + " --tokens " +
+                    shellQuote((f.dir / "db.tokens.json").string()) + " --positions " +
+                    shellQuote((f.dir / "db.positions.npy").string()) + " --out " +
+                    shellQuote((f.dir / "files.db").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   // index --checkpoint: the same descriptors, and the model recorded in the database.
@@ -145,28 +158,33 @@ TEST(ModelCommands, DescribeIndexAndQueryASplitWithTheModel) {
   ASSERT_EQ(db.size(), a.shape[0]);
   const std::vector<float> values = a.toFloat32();
   double diff = 0.0;
-  for (std::size_t i = 0; i < values.size(); ++i) diff = std::max(diff, double(std::abs(values[i] - db.descriptors()[i])));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    diff = std::max(diff, double(std::abs(values[i] - db.descriptors()[i])));
   EXPECT_LT(diff, 1e-6);
   EXPECT_EQ(db.modelSettings()["variant"], "lcpr");
   EXPECT_EQ(db.modelSettings()["image_size"], test::kTestImageSize);
   EXPECT_EQ(db.record(0).token, tokens[0]);
 
   // query --checkpoint: the test role; its Recall@N equals lcpr eval's baseline.
-  r = test::runLcpr("query --db " + shellQuote((f.dir / "model.db").string()) + f.model() + f.split() + " --out " +
-                    shellQuote((f.dir / "q.json").string()));
+  r = test::runLcpr("query --db " + shellQuote((f.dir / "model.db").string()) + f.model() + f.split() +
+                    " --out " + shellQuote((f.dir / "q.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json q = readJson(f.dir / "q.json");
-  r = test::runLcpr("eval" + f.model() + f.split() + " --experiments none --out " + shellQuote((f.dir / "eval").string()));
+  r = test::runLcpr("eval" + f.model() + f.split() + " --experiments none --out " +
+                    shellQuote((f.dir / "eval").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json e = readJson(f.dir / "eval/results.json")["models"][0]["experiments"][0]["metrics"];
   for (const char* n : {"1", "5", "10", "20"}) {
-    EXPECT_NEAR(q["metrics"]["recall_at_n_percent"][n].get<double>(), e["recall_at_n_percent"][n].get<double>(), 1e-9) << n;
+    EXPECT_NEAR(q["metrics"]["recall_at_n_percent"][n].get<double>(),
+                e["recall_at_n_percent"][n].get<double>(), 1e-9)
+        << n;
   }
   EXPECT_EQ(q["queries"].size(), e["queries"]);
 
   // A database of another image size is refused for these queries.
-  r = test::runLcpr("query --db " + shellQuote((f.dir / "model.db").string()) + " --checkpoint " + shellQuote(f.checkpoint.string()) +
-                    " --image-size 32x64 --range-size 8x96 --quiet" + f.split());
+  r = test::runLcpr("query --db " + shellQuote((f.dir / "model.db").string()) + " --checkpoint " +
+                    shellQuote(f.checkpoint.string()) + " --image-size 32x64 --range-size 8x96 --quiet" +
+                    f.split());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("image_size"), std::string::npos) << r.output;
 }
@@ -175,9 +193,10 @@ TEST(ModelCommands, LoopsOverASyntheticDriveWithRevisits) {
   SynthFixture f;
   // Log 1 drives a stretch there and back (scenes 1, 2); log 2's second scene drives it again.
   const auto out = f.dir / "loops.json";
-  const auto r = test::runLcpr("loops" + f.model() + " --dataroot " + shellQuote(f.data.dataroot.string()) +
-                               " --scene scene-0001,scene-0002 --scene scene-0004 --exclude-recent 10 --all --out " +
-                               shellQuote(out.string()));
+  const auto r =
+      test::runLcpr("loops" + f.model() + " --dataroot " + shellQuote(f.data.dataroot.string()) +
+                    " --scene scene-0001,scene-0002 --scene scene-0004 --exclude-recent 10 --all --out " +
+                    shellQuote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("precision"), std::string::npos);
   const json res = readJson(out);
@@ -209,7 +228,8 @@ TEST(ModelCommands, LoopsOverASyntheticDriveWithRevisits) {
   }
   EXPECT_NEAR(s["recall"].get<double>(), tp + fn ? double(tp) / double(tp + fn) : 0.0, 1e-12);
 
-  const auto bad = test::runLcpr("loops" + f.model() + " --dataroot " + shellQuote(f.data.dataroot.string()) + " --scene scene-9999");
+  const auto bad = test::runLcpr("loops" + f.model() + " --dataroot " + shellQuote(f.data.dataroot.string()) +
+                                 " --scene scene-9999");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("scene-9999"), std::string::npos) << bad.output;
 }
@@ -217,8 +237,10 @@ TEST(ModelCommands, LoopsOverASyntheticDriveWithRevisits) {
 TEST(ModelCommands, BenchRuntimeFollowsTheProtocol) {
   test::TempDir dir;
   // No dataroot: one synthetic frame is generated (1600 x 900 cameras), then cycled through.
-  const auto r = test::runLcpr("bench runtime --frames 1 --warmup 2 --queries 3 --database-size 500 --image-size 64x192 "
-                               "--range-size 8x288 --threads 1 --quiet --out " + shellQuote((dir / "rt.json").string()));
+  const auto r = test::runLcpr(
+      "bench runtime --frames 1 --warmup 2 --queries 3 --database-size 500 --image-size 64x192 "
+      "--range-size 8x288 --threads 1 --quiet --out " +
+      shellQuote((dir / "rt.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("descriptor"), std::string::npos) << r.output;
   const json res = readJson(dir / "rt.json");

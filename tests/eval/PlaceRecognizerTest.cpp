@@ -54,7 +54,9 @@ std::vector<float> placeCode(double x, double y, std::mt19937& rng) {
   double norm = 0.0;
   for (std::size_t i = 0; i < d.size(); ++i) {
     const double f = 0.02 + 0.004 * static_cast<double>(i % 32);
-    const double v = (i < 128 ? std::cos(f * x + static_cast<double>(i)) : std::sin(f * y + static_cast<double>(i))) + noise(rng);
+    const double v =
+        (i < 128 ? std::cos(f * x + static_cast<double>(i)) : std::sin(f * y + static_cast<double>(i))) +
+        noise(rng);
     d[i] = static_cast<float>(v);
     norm += v * v;
   }
@@ -79,7 +81,10 @@ TEST(LoopClosureDetector, FindsRevisitsOutsideTheExcludedWindowAndCountsThem) {
   for (int lap = 0; lap < 2; ++lap) {
     for (int i = 0; i < 80; ++i) {
       const double s = 5.0 * i, side = lap * 2.0;
-      PlaceXY p = s < 100 ? PlaceXY{s, side} : s < 200 ? PlaceXY{100 - side, s - 100} : s < 300 ? PlaceXY{300 - s, 100 - side} : PlaceXY{side, 400 - s};
+      PlaceXY p = s < 100   ? PlaceXY{s, side}
+                  : s < 200 ? PlaceXY{100 - side, s - 100}
+                  : s < 300 ? PlaceXY{300 - s, 100 - side}
+                            : PlaceXY{side, 400 - s};
       path.push_back(p);
     }
   }

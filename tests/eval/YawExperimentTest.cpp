@@ -26,11 +26,13 @@ double rotationChange(bool circular, double degrees, double* other_frame) {
   DescriptorPipeline pipeline(LcprNet(config), s);
   const Frame frame = pipeline.preparer().loader().load(rec);
   const torch::Tensor base = pipeline.describeOne(pipeline.preparer().prepare(frame));
-  const torch::Tensor turned = pipeline.describeOne(pipeline.preparer().prepare(frame, Experiment::yaw(degrees).transforms()));
+  const torch::Tensor turned =
+      pipeline.describeOne(pipeline.preparer().prepare(frame, Experiment::yaw(degrees).transforms()));
   // A different place for scale: the sweep lifted by 2 m and the cameras darkened.
   Frame moved = frame;
   for (std::size_t i = 0; i < moved.lidar.size(); ++i) moved.lidar.point(i)[2] += 2.0f;
-  const torch::Tensor other = pipeline.describeOne(pipeline.preparer().prepare(moved, Experiment::brightness(0.3).transforms()));
+  const torch::Tensor other =
+      pipeline.describeOne(pipeline.preparer().prepare(moved, Experiment::brightness(0.3).transforms()));
   *other_frame = (other - base).norm().item<double>();
   return (turned - base).norm().item<double>();
 }
@@ -40,8 +42,8 @@ TEST(YawExperiment, CircularPaddingMakesA180DegreeTurnNearlyInvisible) {
   const double circular = rotationChange(true, 180.0, &other);
   double other_zero = 0.0;
   const double zero = rotationChange(false, 180.0, &other_zero);
-  std::cout << "L2 change of the descriptor by a 180-degree turn: circular padding " << circular << ", zero padding "
-            << zero << "; another frame: " << other << "\n";
+  std::cout << "L2 change of the descriptor by a 180-degree turn: circular padding " << circular
+            << ", zero padding " << zero << "; another frame: " << other << "\n";
   // Whole-slot roll of the cameras is exact; the sweep's 180-degree rotation moves a few points
   // across a column boundary (float rounding of the rotated coordinates), nothing more.
   EXPECT_LT(circular, 0.02);
