@@ -138,7 +138,7 @@ void printSummary(const EvalResults& r) {
 
 void runEval(const EvalOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int threads = applyThreads(o.model.threads);
+  const int threads = applyThreads(o.model.threads, o.model.loader_threads);
   // Everything cheap is checked before the checkpoints and the tables are read.
   const EvalSettings settings = evalSettings(o);
   const std::size_t passes = settings.experiments.experiments().size();  // validates factors and angles

@@ -102,8 +102,9 @@ DescriptorPipelineSettings pipelineSettings(const ModelOptions& o) {
   return s;
 }
 
-int applyThreads(int threads) {
-  const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+int applyThreads(int threads, int loader_threads) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  const int n = threads > 0 ? threads : std::max(1, cores - std::max(0, loader_threads));
   at::set_num_threads(n);
   return n;
 }

@@ -34,8 +34,10 @@ std::vector<LoadedModel> loadModels(const ModelOptions& options);
 /// Sizes, batch, loader threads and strictness of the options (validated against the variant).
 DescriptorPipelineSettings pipelineSettings(const ModelOptions& options);
 
-/// LibTorch's intra-op threads: the option, or every core for 0. Returns the count used.
-int applyThreads(int threads);
+/// LibTorch's intra-op threads: the option, or for 0 every core but `loader_threads` (at least
+/// one): loader threads reading frames beside OpenMP threads that spin-wait for the cores made an
+/// evaluation 5x slower on 2 cores (127 s against 25 s). Returns the count used.
+int applyThreads(int threads, int loader_threads = 0);
 
 /// {"checkpoint", "variant", "circular_padding", "image_size", "range_size"}: what a place
 /// database records about the descriptors it holds.

@@ -27,7 +27,7 @@ void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required
   cmd->add_option("--image-size", o.image_size, "camera image size HxW after the resize")
       ->capture_default_str();
   cmd->add_option("--range-size", o.range_size, "range image size HxW")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "threads for the network (0: every core)")
+  cmd->add_option("--threads", o.threads, "threads for the network (0: every core not reading frames)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--batch-size", o.batch_size, "frames per forward pass")
       ->check(CLI::Range(1, 4096))

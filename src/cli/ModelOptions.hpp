@@ -17,10 +17,10 @@ struct ModelOptions {
   bool circular_padding = false;  ///< --circular-padding
   std::string image_size = "256x704";  ///< --image-size HxW of each camera image
   std::string range_size = "32x1056";  ///< --range-size HxW of the range image
-  int threads = 0;                     ///< --threads for the network (0: every core)
-  int batch_size = 4;                  ///< --batch-size frames per forward pass
-  int loader_threads = 1;              ///< --loader-threads reading frames ahead of the network
-  bool strict = false;                 ///< --strict: the first unreadable frame ends the run
+  int threads = 0;         ///< --threads for the network (0: the cores minus --loader-threads, at least 1)
+  int batch_size = 4;      ///< --batch-size frames per forward pass
+  int loader_threads = 1;  ///< --loader-threads reading frames ahead of the network
+  bool strict = false;     ///< --strict: the first unreadable frame ends the run
 };
 
 /// Adds the options to `cmd`. `several`: --checkpoint and --variant may repeat (eval's ablation);
