@@ -16,5 +16,9 @@ void addCheckpointInfoCommand(CLI::App& app);
 void addIndexCommand(CLI::App& app);
 void addQueryCommand(CLI::App& app);
 void addTrainCommand(CLI::App& app);
+void addEvalCommand(CLI::App& app);
+void addDescribeCommand(CLI::App& app);
+void addLoopsCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

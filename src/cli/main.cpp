@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
   lcpr::cli::addIndexCommand(app);
   lcpr::cli::addQueryCommand(app);
   lcpr::cli::addTrainCommand(app);
+  lcpr::cli::addEvalCommand(app);
+  lcpr::cli::addDescribeCommand(app);
+  lcpr::cli::addLoopsCommand(app);
+  lcpr::cli::addBenchCommand(app);
 
   try {
     app.parse(argc, argv);
