@@ -79,8 +79,9 @@ void runRuntime(const RuntimeOptions& o) {
   if (o.model.checkpoints.size() > 1) throw Error("--checkpoint: give at most one");
   const std::string variant = o.model.variants.empty() ? "" : o.model.variants[0];
   const LoadedModel m = o.model.checkpoints.empty()
-                            ? randomModel(variant, o.model.circular_padding)
-                            : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding);
+                            ? randomModel(variant, o.model.circular_padding, o.model.precision)
+                            : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding,
+                                        o.model.precision);
   std::filesystem::path generated;
   const std::vector<SampleRecord> samples = querySamples(o, &generated);
   PlaceRecognizer recognizer(m.net, pipelineSettings(o.model),

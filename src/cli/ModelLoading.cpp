@@ -7,6 +7,7 @@
 #include "checkpoint/StateDict.hpp"
 #include "cli/ImageSizeOption.hpp"
 #include "core/Error.hpp"
+#include "model/Precision.hpp"
 
 namespace lcpr::cli {
 namespace {
@@ -39,7 +40,9 @@ Variant detectVariant(const std::string& checkpoint) {
   return variantOf(CheckpointReader::read(checkpoint).root, checkpoint);
 }
 
-LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding) {
+LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
+                      const std::string& precision) {
+  const Precision arithmetic = parsePrecision(precision);  // a bad name before reading the file
   const CheckpointReader::Result ck = CheckpointReader::read(checkpoint);
   ModelConfig config;
   config.variant = variant.empty() ? variantOf(ck.root, checkpoint) : parseVariant(variant);
@@ -59,10 +62,13 @@ LoadedModel loadModel(const std::string& checkpoint, const std::string& variant,
     m.info["epoch"] = epoch->asInt();
   }
   m.net->eval();
+  m.net->setPrecision(arithmetic);
+  m.info["precision"] = precisionName(m.net->precision());
   return m;
 }
 
-LoadedModel randomModel(const std::string& variant, bool circular_padding) {
+LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision) {
+  const Precision arithmetic = parsePrecision(precision);
   ModelConfig config;
   config.variant = variant.empty() ? Variant::Lcpr : parseVariant(variant);
   config.circular_padding = circular_padding;
@@ -70,6 +76,8 @@ LoadedModel randomModel(const std::string& variant, bool circular_padding) {
   m.net = LcprNet(config);
   m.info = {{"weights", "random initialisation (the reference's init), for timing"}};
   m.net->eval();
+  m.net->setPrecision(arithmetic);
+  m.info["precision"] = precisionName(m.net->precision());
   return m;
 }
 
@@ -85,7 +93,7 @@ std::vector<LoadedModel> loadModels(const ModelOptions& o) {
     const std::string variant = o.variants.empty()       ? ""
                                 : o.variants.size() == 1 ? o.variants[0]
                                                          : o.variants[i];
-    out.push_back(loadModel(o.checkpoints[i], variant, o.circular_padding));
+    out.push_back(loadModel(o.checkpoints[i], variant, o.circular_padding, o.precision));
   }
   return out;
 }
@@ -115,6 +123,7 @@ nlohmann::json modelSettingsJson(const LoadedModel& m, const ModelOptions& o) {
                                           : nlohmann::json(std::filesystem::absolute(m.checkpoint).string())},
       {"variant", variantName(m.net->config().variant)},
       {"circular_padding", m.net->config().circular_padding},
+      {"precision", precisionName(m.net->precision())},
       {"image_size", o.image_size},
       {"range_size", o.range_size},
       {"descriptor", "LCPR, 256-D, L2-normalised"}};

@@ -22,10 +22,12 @@ struct LoadedModel {
 Variant detectVariant(const std::string& checkpoint);
 
 /// Reads a checkpoint into a new network of `variant` ("" = detectVariant) and the padding
-/// option, strictly (StateDict::loadFile). Throws lcpr::Error naming the file.
-LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding);
+/// option, strictly (StateDict::loadFile), set to run inference in `precision` ("fp32", "bf16",
+/// "auto": model/Precision.hpp). Throws lcpr::Error naming the file or the precision.
+LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
+                      const std::string& precision);
 /// A network with the reference's random initialisation (for timing only).
-LoadedModel randomModel(const std::string& variant, bool circular_padding);
+LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision);
 
 /// The checkpoint(s) of the options: one model per --checkpoint, --variant once for all or once
 /// per checkpoint. Throws lcpr::Error for a count mismatch.

@@ -36,6 +36,11 @@ void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required
                   "threads reading and preprocessing frames ahead of the network")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  cmd->add_option("--precision", o.precision,
+                  "arithmetic of the network: fp32 (the reference's), bf16 (backbone and fusion in bfloat16, "
+                  "descriptor cosine >= 0.999 to fp32; needs AVX-512) or auto (bf16 where the CPU has AVX512_BF16)")
+      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
+      ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "stop at the first unreadable frame (default: skip it and report it)");
 }
 
