@@ -15,6 +15,7 @@ option(LCPR_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(LCPR_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 option(LCPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LCPR_WITH_NCCL "Data-parallel training on NCCL (needs a LibTorch with CUDA)" OFF)
+option(LCPR_TESTS_BUILD_CLI "Test executables depend on the lcpr executable (tests that run it need it)" ON)
 option(LCPR_USE_PCH "Precompile <torch/torch.h> for the torch translation units" ON)
 set(LCPR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder with parity fixtures and real sensor data (tests only)")

@@ -13,6 +13,19 @@ FUZZ_JOBS ?= 1
 # Extra ctest arguments for the sanitized run, e.g. "-LE model" to leave out the model layer's
 # 25 tests (40 % of the sanitized test time; BENCHMARKS.md "CI time"). Default: every test.
 SANITIZE_CTEST_ARGS ?=
+# Layers whose tests the sanitizer build builds and runs (default: every layer and the CLI). CI
+# names the readers' layers to stay within its 40 minutes (BENCHMARKS.md "CI time").
+SANITIZE_LAYERS ?=
+empty :=
+space := $(empty) $(empty)
+ifneq ($(strip $(SANITIZE_LAYERS)),)
+SANITIZE_TARGETS = --target fuzzers $(addprefix test_,$(SANITIZE_LAYERS))
+# Without the lcpr executable: the tests that run it (GoogleTest suites named *Cli) are left out.
+SANITIZE_LABELS = -L '^($(subst $(space),|,$(strip $(SANITIZE_LAYERS))))$$' -E 'Cli\.'
+SANITIZE_CLI = OFF
+else
+SANITIZE_CLI = ON
+endif
 # -O1: faster to compile than -O3 and reports stay readable; -g1: line numbers in reports.
 # Asserts stay on (no NDEBUG). No benchmarks (they measure nothing under sanitizers).
 SANITIZE_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
@@ -41,10 +54,11 @@ $(SANITIZE_BUILD)/build.ninja:
 	CXX=clang++-14 CC=clang-14 cmake -S . -B $(SANITIZE_BUILD) -G Ninja $(SANITIZE_CMAKE_FLAGS) $(CMAKE_FLAGS)
 
 sanitize-build: setup $(SANITIZE_BUILD)/build.ninja
-	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cmake -S . -B $(SANITIZE_BUILD) -DLCPR_TESTS_BUILD_CLI=$(SANITIZE_CLI) > /dev/null
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) $(SANITIZE_TARGETS)
 
 test-sanitize: sanitize-build
-	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3600 $(SANITIZE_CTEST_ARGS)
+	cd $(SANITIZE_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3600 $(SANITIZE_LABELS) $(SANITIZE_CTEST_ARGS)
 
 # Only the fuzz targets and the layers they read with (not the tests).
 fuzz: setup $(SANITIZE_BUILD)/build.ninja

@@ -36,6 +36,12 @@ lcpr_add_fuzzer(checkpoint_container lcpr_checkpoint)        # a whole torch.sav
 # `lcpr index`'s token list and settings JSON: the reader lives in the CLI, compiled in here.
 lcpr_add_fuzzer(place_inputs lcpr_retrieval lcpr_data)
 target_sources(fuzz_place_inputs PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/PlaceInputs.cpp)
+# `lcpr train --config`: the reader is torch-free but lives in the (torch) train layer; its two
+# sources (and the mining settings they check) are compiled in here with coverage, the rest comes from the layers below.
+lcpr_add_fuzzer(train_config lcpr_model lcpr_core lcpr_data yaml-cpp)
+target_sources(fuzz_train_config PRIVATE ${PROJECT_SOURCE_DIR}/src/train/TrainConfigFile.cpp
+                                         ${PROJECT_SOURCE_DIR}/src/train/TrainSettings.cpp
+                                         ${PROJECT_SOURCE_DIR}/src/train/TripletMiner.cpp)
 
 get_property(_fuzzers GLOBAL PROPERTY LCPR_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${_fuzzers})

@@ -30,8 +30,11 @@ function(lcpr_layer_tests layer)
   else()
     lcpr_add_test(NAME test_${layer} SOURCES ${_t} DEPS ${A_DEPS} LABELS ${layer})
   endif()
-  # Tests that run the CLI need it built.
-  add_dependencies(test_${layer} lcpr)
+  # Tests that run the CLI need it built. CI's sanitizer stage turns this off and leaves those
+  # tests out (Makefile SANITIZE_LAYERS), so that it builds only the layers it tests.
+  if(LCPR_TESTS_BUILD_CLI)
+    add_dependencies(test_${layer} lcpr)
+  endif()
 endfunction()
 
 lcpr_layer_tests(core DEPS lcpr_core)
