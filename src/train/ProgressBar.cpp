@@ -72,12 +72,16 @@ void ProgressBar::update(std::size_t done, const std::string& detail) {
   }
   out_.flush();
   last_draw_ = now;
+  last_done_ = done;
+  last_detail_ = detail;
   drawn_ = true;
 }
 
 void ProgressBar::finish(const std::string& detail) {
-  drawn_ = false;  // always draw the final state
-  update(total_, detail);
+  // Always show the final state, but in a log (no terminal) not twice when update() drew it.
+  const bool shown = drawn_ && !tty_ && last_done_ == total_ && last_detail_ == detail;
+  drawn_ = false;
+  if (!shown) update(total_, detail);
   if (tty_) out_ << "\n";
   out_.flush();
 }

@@ -41,6 +41,8 @@ class ProgressBar {
   std::size_t first_done_ = 0;  ///< items done when the phase began
   bool drawn_ = false;
   std::size_t last_width_ = 0;
+  std::size_t last_done_ = 0;   ///< the count of the last line drawn
+  std::string last_detail_;     ///< its detail text
 };
 
 }  // namespace lcpr
