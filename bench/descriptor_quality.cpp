@@ -9,6 +9,7 @@
 //                              differences and the descriptor cosine, fp32 (and bf16).
 // Weights: LcprNet's initialisation (torchvision's for the ResNet parts) from --seed; no trained
 // weights exist in this repository, so the recall figures compare the precisions, nothing more.
+#include "LoadAverage.hpp"
 #include <ATen/Parallel.h>
 #include <malloc.h>
 #include <torch/torch.h>
@@ -32,13 +33,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string loadText() {
-  double l[3] = {0, 0, 0};
-  if (getloadavg(l, 3) != 3) return "unknown";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f, %.2f, %.2f", l[0], l[1], l[2]);
-  return buf;
-}
+using lcpr::bench::loadText;
 
 /// Row-wise cosine of two N x D matrices, float64.
 torch::Tensor cosines(const torch::Tensor& a, const torch::Tensor& b) {

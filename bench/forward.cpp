@@ -4,6 +4,7 @@
 // convolution's GFLOP/s measured in the same run, so the figure carries across machines.
 // --compare runs the plain network and the chosen inference options alternately, so a shared,
 // busy machine slows both alike.
+#include "LoadAverage.hpp"
 #include <ATen/Parallel.h>
 #include <malloc.h>
 #include <time.h>
@@ -22,6 +23,8 @@
 #include "model/LcprNet.hpp"
 
 namespace {
+
+using lcpr::bench::loadText;
 
 using Clock = std::chrono::steady_clock;
 
@@ -86,14 +89,6 @@ std::pair<double, double> largeConvGflops(int iterations) {
   return {rate(t[0]), t.size() > 1 ? rate(t[1]) : 0.0};
 }
 
-/// The 1-, 5- and 15-minute load averages (other jobs on the machine), as `uptime` prints them.
-std::string loadText() {
-  double l[3] = {0, 0, 0};
-  if (getloadavg(l, 3) != 3) return "unknown";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f, %.2f, %.2f", l[0], l[1], l[2]);
-  return buf;
-}
 
 /// Smallest row-wise cosine of two B x D descriptor matrices.
 double minCosine(const torch::Tensor& a, const torch::Tensor& b) {

@@ -5,6 +5,7 @@
 // ratio of each round and of the medians, with the load average.
 //
 //   bench_streaming --dataroot /tmp/synth --frames 12 --rounds 3 [--precision bf16] [--fast-images]
+#include "LoadAverage.hpp"
 #include <ATen/Parallel.h>
 #include <malloc.h>
 #include <torch/torch.h>
@@ -24,18 +25,12 @@
 
 namespace {
 
+using lcpr::bench::loadText;
+
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string loadText() {
-  double l[3] = {0, 0, 0};
-  if (getloadavg(l, 3) != 3) return "unknown";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f, %.2f, %.2f", l[0], l[1], l[2]);
-  return buf;
 }
 
 double median(std::vector<double> v) {
