@@ -4,7 +4,6 @@ project(lcpr VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -16,7 +15,9 @@ option(LCPR_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 option(LCPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LCPR_WITH_NCCL "Data-parallel training on NCCL (needs a LibTorch with CUDA)" OFF)
 option(LCPR_TESTS_BUILD_CLI "Test executables depend on the lcpr executable (tests that run it need it)" ON)
-option(LCPR_USE_PCH "Precompile <torch/torch.h> for the torch translation units" ON)
+option(LCPR_USE_PCH "Precompile <torch/torch.h> once for every torch translation unit" ON)
+option(LCPR_UNITY_BUILD "Compile the torch targets' sources in batches (cmake/LcprLayer.cmake)" ON)
+set(LCPR_UNITY_BATCH 8 CACHE STRING "Torch sources per unity translation unit")
 set(LCPR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder with parity fixtures and real sensor data (tests only)")
 
@@ -37,6 +38,8 @@ if(LCPR_BUILD_FUZZERS)
     message(FATAL_ERROR "LCPR_BUILD_FUZZERS needs clang (libFuzzer): CXX=clang++-14 CC=clang-14 cmake ...")
   endif()
   set(LCPR_SANITIZE ON CACHE BOOL "" FORCE)  # the fuzzers run under ASan + UBSan
+  # The layers the readers live in, compiled with libFuzzer's coverage instrumentation (fuzz/).
+  set(LCPR_FUZZ_COVERAGE_TARGETS lcpr_core lcpr_data lcpr_checkpoint lcpr_retrieval)
 endif()
 
 if(LCPR_SANITIZE)
@@ -81,6 +84,14 @@ foreach(t torch torch_cpu c10)
 endforeach()
 
 include(cmake/LcprLayer.cmake)
+
+# The one precompiled <torch/torch.h> that every torch target reuses (lcpr_torch_sources).
+if(LCPR_USE_PCH)
+  add_library(lcpr_torch_pch OBJECT cmake/TorchPch.cpp)
+  target_compile_options(lcpr_torch_pch PRIVATE ${LCPR_WARNINGS})
+  target_link_libraries(lcpr_torch_pch PRIVATE torch OpenMP::OpenMP_CXX)
+  target_precompile_headers(lcpr_torch_pch PRIVATE <torch/torch.h>)
+endif()
 
 add_subdirectory(src)
 

@@ -1,3 +1,33 @@
+# lcpr_torch_sources(<target>)
+# For a target whose sources include <torch/torch.h>. With GCC 12 every such translation unit costs
+# 10-17 s however small it is (-ftime-report on a 40-line file: about 60 % in GCC's deferred
+# instantiation of what the torch headers use, the rest code generation and mapping the 570 MB
+# precompiled header), so
+#  - every torch target reuses one precompiled header, lcpr_torch_pch's, instead of building its
+#    own (about 30 s each, 14 of them before);
+#  - with LCPR_UNITY_BUILD its sources compile LCPR_UNITY_BATCH at a time (CMake's unity build),
+#    which pays that fixed cost once per batch instead of once per file. Helpers in anonymous
+#    namespaces must then have names unique within their target (a clash is a compile error).
+# Measured (BENCHMARKS.md "Build time"): the Release build from nothing 1192 s -> 408 s on 2 cores.
+# Sharing a precompiled header needs the same code-generation flags in every target (GCC ignores,
+# clang refuses, a header built with -fPIC in a -fPIE unit), hence no CMAKE_POSITION_INDEPENDENT_CODE
+# in CMakeLists.txt: libraries and executables are both the compilers' default PIE. The same holds
+# for the predefined macros: every torch target compiles with OpenMP (_OPENMP), as LibTorch runs.
+function(lcpr_torch_sources target)
+  target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)
+  if(LCPR_USE_PCH)
+    if(${target} IN_LIST LCPR_FUZZ_COVERAGE_TARGETS)
+      # clang refuses a precompiled header built without the coverage flags: its own.
+      target_precompile_headers(${target} PRIVATE <torch/torch.h>)
+    else()
+      target_precompile_headers(${target} REUSE_FROM lcpr_torch_pch)
+    endif()
+  endif()
+  if(LCPR_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${LCPR_UNITY_BATCH})
+  endif()
+endfunction()
+
 # lcpr_add_layer(NAME <dir> DEPS <targets...> [TORCH])
 # One static library per layer: every .cpp of src/<dir>/ (one type per file, so adding a type is
 # adding a file). TORCH marks layers whose sources include <torch/torch.h>: they get the
@@ -21,9 +51,7 @@ function(lcpr_add_layer)
   target_link_libraries(lcpr_${L_NAME} PUBLIC ${L_DEPS})
   if(L_TORCH)
     target_link_libraries(lcpr_${L_NAME} PUBLIC torch)
-    if(LCPR_USE_PCH)
-      target_precompile_headers(lcpr_${L_NAME} PRIVATE <torch/torch.h>)
-    endif()
+    lcpr_torch_sources(lcpr_${L_NAME})
   endif()
 endfunction()
 
@@ -34,8 +62,8 @@ function(lcpr_add_test)
   target_compile_options(${T_NAME} PRIVATE ${LCPR_WARNINGS})
   target_include_directories(${T_NAME} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} lcpr_testsupport GTest::gtest GTest::gmock)
-  if(T_TORCH AND LCPR_USE_PCH)
-    target_precompile_headers(${T_NAME} PRIVATE <torch/torch.h>)
+  if(T_TORCH)
+    lcpr_torch_sources(${T_NAME})
   endif()
   set(_env "LCPR_SHARED_DIR=${LCPR_SHARED_DIR};LCPR_BINARY_DIR=${CMAKE_BINARY_DIR};LCPR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   set(_discovery 120)

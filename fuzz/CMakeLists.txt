@@ -9,7 +9,7 @@
 # Coverage instrumentation (-fsanitize=fuzzer-no-link) for the layers the readers live in, so
 # libFuzzer is guided by our code. The same libraries serve the sanitizer build's tests: the ASan
 # runtime provides no-op coverage callbacks for executables linked without libFuzzer.
-foreach(_lib lcpr_core lcpr_data lcpr_checkpoint lcpr_retrieval)
+foreach(_lib ${LCPR_FUZZ_COVERAGE_TARGETS})
   get_target_property(_type ${_lib} TYPE)
   if(NOT _type STREQUAL "INTERFACE_LIBRARY")
     target_compile_options(${_lib} PRIVATE -fsanitize=fuzzer-no-link)

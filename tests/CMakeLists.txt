@@ -13,12 +13,10 @@ target_compile_definitions(lcpr_testsupport PRIVATE
 add_library(lcpr_testsupport_model STATIC support/ParityFixtures.cpp)
 target_compile_options(lcpr_testsupport_model PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(lcpr_testsupport_model PUBLIC lcpr_testsupport lcpr_model nlohmann_json::nlohmann_json)
-if(LCPR_USE_PCH)
-  target_precompile_headers(lcpr_testsupport_model PRIVATE <torch/torch.h>)
-endif()
+lcpr_torch_sources(lcpr_testsupport_model)
 
 # One test executable per layer: every tests/<layer>/*.cpp becomes part of test_<layer>.
-# TORCH layers get the precompiled torch header.
+# TORCH layers get the shared precompiled torch header and the unity build (lcpr_torch_sources).
 function(lcpr_layer_tests layer)
   cmake_parse_arguments(A "TORCH" "" "DEPS" ${ARGN})
   file(GLOB _t CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp")

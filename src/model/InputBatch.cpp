@@ -10,10 +10,6 @@ namespace lcpr {
 
 namespace {
 
-std::string sizeText(int64_t h, int64_t w) {
-  return std::to_string(h) + "x" + std::to_string(w);
-}
-
 void checkIndex(int64_t index, int64_t batch) {
   if (index < 0 || index >= batch)
     throw Error::at("input batch",

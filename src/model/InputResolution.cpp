@@ -6,11 +6,11 @@
 
 namespace lcpr {
 
-namespace {
-
-std::string sizeText(int64_t h, int64_t w) {
-  return std::to_string(h) + "x" + std::to_string(w);
+std::string sizeText(int64_t height, int64_t width) {
+  return std::to_string(height) + "x" + std::to_string(width);
 }
+
+namespace {
 
 void validateImage(int64_t height, int64_t width) {
   if (height < 1 || width < 1) throw Error::at("image size " + sizeText(height, width), "must be positive");

@@ -1,6 +1,7 @@
 #pragma once
 // Torch-free, so that the CLI can check --image-size / --range-size before building tensors.
 #include <cstdint>
+#include <string>
 
 #include "model/ModelConfig.hpp"
 
@@ -24,5 +25,8 @@ struct InputResolution {
   /// Samples of each NetVLAD (the width of the layer4 features): range_width / 8 (= image_width * 6 / 32).
   int64_t netvladSamples(Variant variant = Variant::Lcpr) const;
 };
+
+/// "HxW" (rows x columns), as the error messages write an input size.
+std::string sizeText(int64_t height, int64_t width);
 
 }  // namespace lcpr

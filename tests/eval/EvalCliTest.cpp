@@ -8,6 +8,7 @@
 
 #include "eval/EvalSamples.hpp"
 #include "eval/EvalTestData.hpp"
+#include "support/JsonFile.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr {
@@ -133,10 +134,6 @@ struct EvalFixture {
   }
 };
 
-json readJson(const std::filesystem::path& p) {
-  return json::parse(test::readText(p));
-}
-
 TEST(EvalCli, AllExperimentsMatchTheDescriptorsAndTheReportHoldsEveryPlot) {
   EvalFixture f;
   const auto out = f.dir / "eval";
@@ -147,7 +144,7 @@ TEST(EvalCli, AllExperimentsMatchTheDescriptorsAndTheReportHoldsEveryPlot) {
   EXPECT_NE(r.output.find("Recall@1 "), std::string::npos);
   EXPECT_NE(r.output.find("report: "), std::string::npos);
 
-  const json res = readJson(out / "results.json");
+  const json res = test::readJson(out / "results.json");
   EXPECT_EQ(res["format"], "lcpr-eval");
   ASSERT_EQ(res["models"].size(), 1u);
   const json& m = res["models"][0];
@@ -185,7 +182,7 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
                     test::shellQuote(lidar.string()) + " --label full --label lidar-only" + f.common() +
                     " --experiments occlusion,yaw --yaw 180 --quiet --out " + test::shellQuote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const json res = readJson(out / "results.json");
+  const json res = test::readJson(out / "results.json");
   ASSERT_EQ(res["models"].size(), 2u);
   EXPECT_EQ(res["models"][1]["label"], "lidar-only");
   EXPECT_EQ(res["models"][1]["variant"], "lcpr-l");  // read from the checkpoint's keys
@@ -221,7 +218,7 @@ TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {
   const auto r = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
                                " --experiments lidar-occlusion --out " + test::shellQuote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const json res = readJson(out / "results.json");
+  const json res = test::readJson(out / "results.json");
   const json& failures = res["models"][0]["failures"];
   ASSERT_EQ(failures.size(), 1u) << failures.dump();
   EXPECT_EQ(failures[0]["token"], token);

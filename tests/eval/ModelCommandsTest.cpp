@@ -10,6 +10,7 @@
 #include "data/NpyArray.hpp"
 #include "eval/EvalTestData.hpp"
 #include "retrieval/PlaceDatabase.hpp"
+#include "support/JsonFile.hpp"
 #include "support/ParityFixtures.hpp"
 #include "support/TestEnv.hpp"
 
@@ -18,10 +19,6 @@ namespace {
 
 using nlohmann::json;
 using test::shellQuote;
-
-json readJson(const std::filesystem::path& p) {
-  return json::parse(test::readText(p));
-}
 
 double maxDiff(const json& descriptor, const torch::Tensor& expected) {
   double d = 0.0;
@@ -46,7 +43,7 @@ TEST(DescribeCli, RealKeyframeWithParityWeightsEqualsTheReference) {
                     shellQuote(root.string()) + " --sample ca9a282c9e77460f8360f564131a8af5 --out " +
                     shellQuote((dir / "d.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const json d = readJson(dir / "d.json");
+  const json d = test::readJson(dir / "d.json");
   ASSERT_EQ(d["descriptor"].size(), 256u);
   EXPECT_EQ(d["model"]["variant"], "lcpr");
   const double diff = maxDiff(d["descriptor"], expected.descriptor);
@@ -69,7 +66,7 @@ TEST(DescribeCli, RealKeyframeWithParityWeightsEqualsTheReference) {
   }
   const auto rf = test::runLcpr(args);
   ASSERT_EQ(rf.exit_code, 0) << rf.output;
-  EXPECT_LT(maxDiff(readJson(dir / "f.json")["descriptor"], expected.descriptor), 1e-4);
+  EXPECT_LT(maxDiff(test::readJson(dir / "f.json")["descriptor"], expected.descriptor), 1e-4);
 
   const auto bad = test::runLcpr("describe --checkpoint " + shellQuote((dir / "parity.pth").string()) +
                                  " --lidar x.pcd.bin --camera CAM_FRONT=a.jpg --out " +
@@ -142,7 +139,7 @@ TEST(ModelCommands, DescribeIndexAndQueryASplitWithTheModel) {
   const NpyArray a = readNpy(npy);
   ASSERT_EQ(a.shape.size(), 2u);
   EXPECT_EQ(a.shape[1], 256u);
-  const json tokens = readJson(f.dir / "db.tokens.json");
+  const json tokens = test::readJson(f.dir / "db.tokens.json");
   EXPECT_EQ(tokens.size(), a.shape[0]);
   EXPECT_EQ(readNpy(f.dir / "db.positions.npy").shape, (std::vector<std::uint64_t>{a.shape[0], 2}));
   r = test::runLcpr("index --descriptors " + shellQuote(npy.string()) + " --tokens " +
@@ -169,11 +166,11 @@ TEST(ModelCommands, DescribeIndexAndQueryASplitWithTheModel) {
   r = test::runLcpr("query --db " + shellQuote((f.dir / "model.db").string()) + f.model() + f.split() +
                     " --out " + shellQuote((f.dir / "q.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const json q = readJson(f.dir / "q.json");
+  const json q = test::readJson(f.dir / "q.json");
   r = test::runLcpr("eval" + f.model() + f.split() + " --experiments none --out " +
                     shellQuote((f.dir / "eval").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const json e = readJson(f.dir / "eval/results.json")["models"][0]["experiments"][0]["metrics"];
+  const json e = test::readJson(f.dir / "eval/results.json")["models"][0]["experiments"][0]["metrics"];
   for (const char* n : {"1", "5", "10", "20"}) {
     EXPECT_NEAR(q["metrics"]["recall_at_n_percent"][n].get<double>(),
                 e["recall_at_n_percent"][n].get<double>(), 1e-9)
@@ -199,7 +196,7 @@ TEST(ModelCommands, LoopsOverASyntheticDriveWithRevisits) {
                     shellQuote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("precision"), std::string::npos);
-  const json res = readJson(out);
+  const json res = test::readJson(out);
   const json& frames = res["frames"];
   EXPECT_EQ(frames.size(), 9u);
   std::size_t revisits = 0, tp = 0, fp = 0, fn = 0;
@@ -243,7 +240,7 @@ TEST(ModelCommands, BenchRuntimeFollowsTheProtocol) {
       shellQuote((dir / "rt.json").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("descriptor"), std::string::npos) << r.output;
-  const json res = readJson(dir / "rt.json");
+  const json res = test::readJson(dir / "rt.json");
   EXPECT_EQ(res["warmup"], 2);
   EXPECT_EQ(res["timed"], 3);
   EXPECT_EQ(res["database_size"], 500);

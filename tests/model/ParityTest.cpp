@@ -1,18 +1,12 @@
 // The network against the reference implementation's own outputs (../shared/parity).
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "model/InputBatch.hpp"
 #include "model/LcprNet.hpp"
 #include "support/ParityFixtures.hpp"
 
 namespace lcpr {
 namespace {
-
-float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
-  return (a - b).abs().max().item<float>();
-}
 
 TEST(Parity, EveryRandomInputCaseWithin1e5) {
   const auto cases = test::loadParityCases();
@@ -25,7 +19,7 @@ TEST(Parity, EveryRandomInputCaseWithin1e5) {
     torch::InferenceMode guard;
     const torch::Tensor d = net->forward(in.images, in.lidar);
     ASSERT_EQ(d.sizes(), c.descriptor.sizes()) << c.name;
-    const float diff = maxAbsDiff(d, c.descriptor);
+    const float diff = test::maxAbsDiff(d, c.descriptor);
     std::printf("[parity] case %s: max abs difference %.3g\n", c.name.c_str(), diff);
     EXPECT_LT(diff, 1e-5f) << c.name;
   }
@@ -40,7 +34,7 @@ TEST(Parity, FoldedBatchNormWithin1e4OnEveryCase) {
     ASSERT_TRUE(net->batchNormFolded());
     const auto in = test::makeParityInputs(c);
     torch::InferenceMode guard;
-    const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    const float diff = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
     std::printf("[parity] case %s, BatchNorm folded: max abs difference %.3g\n", c.name.c_str(), diff);
     EXPECT_LT(diff, 1e-4f) << c.name;
   }
@@ -54,9 +48,9 @@ TEST(Parity, ChannelsLastWithin1e5AndWithFoldingWithin1e4OnEveryCase) {
     net->setChannelsLast(true);
     const auto in = test::makeParityInputs(c);
     torch::InferenceMode guard;
-    const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    const float diff = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
     net->foldBatchNorm();
-    const float diff_folded = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    const float diff_folded = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
     std::printf("[parity] case %s, channels-last: max abs difference %.3g, and BatchNorm folded: %.3g\n",
                 c.name.c_str(), diff, diff_folded);
     EXPECT_LT(diff, 1e-5f) << c.name;
@@ -73,7 +67,7 @@ TEST(Parity, AllInferenceOptimisationsWithin1e4OnEveryCase) {
     EXPECT_TRUE(net->batchNormFolded() && net->channelsLast() && net->fastAttention());
     const auto in = test::makeParityInputs(c);
     torch::InferenceMode guard;
-    const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+    const float diff = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
     std::printf("[parity] case %s, all inference optimisations: max abs difference %.3g\n", c.name.c_str(),
                 diff);
     EXPECT_LT(diff, 1e-4f) << c.name;
@@ -84,22 +78,14 @@ TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {
   // The reference's own resized images and range image of the real keyframe, through our input
   // helpers (normalisation) and the network: the reference descriptor of real_sample.json.
   const auto s = test::loadParitySample();
-  std::array<ImageU8, kNumCameras> cams;
-  const std::size_t bytes = 256u * 704 * 3;
-  for (std::size_t i = 0; i < kNumCameras; ++i) {
-    cams[i] = ImageU8(256, 704, 3);
-    std::memcpy(cams[i].data.data(), s.images.data() + i * bytes, bytes);
-  }
-  RangeImage range(32, 1056);
-  range.data = s.range;
-  const InputBatch batch = InputBatch::fromFrame(cams, range);
+  const InputBatch batch = test::paritySampleBatch(s);
 
   LcprNet net;
   test::makeParityWeights(*net, s.weight_seed);
   net->eval();
   torch::InferenceMode guard;
   const torch::Tensor d = net->forward(batch.images, batch.lidar);
-  const float diff = maxAbsDiff(d, s.descriptor);
+  const float diff = test::maxAbsDiff(d, s.descriptor);
   std::printf("[parity] real keyframe (preprocessed fixture inputs): max abs difference %.3g\n", diff);
   EXPECT_LT(diff, 1e-5f);
 }

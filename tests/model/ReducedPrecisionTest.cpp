@@ -2,8 +2,6 @@
 // every parity case and on the real keyframe; float32 paths untouched by the precision setting.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "core/Error.hpp"
 #include "model/InputBatch.hpp"
 #include "model/LcprNet.hpp"
@@ -19,10 +17,6 @@ double minCosine(const torch::Tensor& a, const torch::Tensor& b) {
   const torch::Tensor a64 = a.to(torch::kFloat64), b64 = b.to(torch::kFloat64);
   const torch::Tensor cos = (a64 * b64).sum(1) / (a64.norm(2, 1) * b64.norm(2, 1));
   return cos.min().item<double>();
-}
-
-float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
-  return (a - b).abs().max().item<float>();
 }
 
 TEST(ReducedPrecision, NamesParseAndPrint) {
@@ -58,23 +52,15 @@ TEST(ReducedPrecision, Bf16WithinCosine0999OnEveryParityCase) {
     EXPECT_LT((d.norm(2, 1) - 1).abs().max().item<float>(), 1e-5f);
     const double cosine = minCosine(d, c.descriptor);
     std::printf("[bf16] case %s: min cosine to the float32 reference %.6f, max abs difference %.3g\n",
-                c.name.c_str(), cosine, maxAbsDiff(d, c.descriptor));
+                c.name.c_str(), cosine, test::maxAbsDiff(d, c.descriptor));
     EXPECT_GE(cosine, kMinCosine) << c.name;
-    EXPECT_GT(maxAbsDiff(d, c.descriptor), 0.0f) << c.name << ": bf16 changed nothing (not running?)";
+    EXPECT_GT(test::maxAbsDiff(d, c.descriptor), 0.0f) << c.name << ": bf16 changed nothing (not running?)";
   }
 }
 
 TEST(ReducedPrecision, Bf16WithinCosine0999OnTheRealKeyframe) {
   const auto s = test::loadParitySample();
-  std::array<ImageU8, kNumCameras> cams;
-  const std::size_t bytes = 256u * 704 * 3;
-  for (std::size_t i = 0; i < kNumCameras; ++i) {
-    cams[i] = ImageU8(256, 704, 3);
-    std::memcpy(cams[i].data.data(), s.images.data() + i * bytes, bytes);
-  }
-  RangeImage range(32, 1056);
-  range.data = s.range;
-  const InputBatch batch = InputBatch::fromFrame(cams, range);
+  const InputBatch batch = test::paritySampleBatch(s);
   LcprNet net;
   test::makeParityWeights(*net, s.weight_seed);
   net->eval();
@@ -87,7 +73,7 @@ TEST(ReducedPrecision, Bf16WithinCosine0999OnTheRealKeyframe) {
   const torch::Tensor d = net->forward(batch.images, batch.lidar);
   const double cosine = minCosine(d, s.descriptor);
   std::printf("[bf16] real keyframe: cosine to the float32 reference %.6f, max abs difference %.3g\n", cosine,
-              maxAbsDiff(d, s.descriptor));
+              test::maxAbsDiff(d, s.descriptor));
   EXPECT_GE(cosine, kMinCosine);
 }
 
@@ -102,14 +88,14 @@ TEST(ReducedPrecision, BackToFp32AndUnfoldedPathsStayWithinParity) {
   torch::InferenceMode guard;
   if (cpuRunsBf16()) {
     net->setPrecision(Precision::Bf16);  // not folded yet: the plain path ignores it
-    EXPECT_LT(maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor), 1e-5f);
+    EXPECT_LT(test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor), 1e-5f);
     net->optimiseForInference(Precision::Bf16);
-    EXPECT_GT(maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor), 1e-6f);
+    EXPECT_GT(test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor), 1e-6f);
   }
   net->setPrecision(Precision::Fp32);  // re-folds in float32
   EXPECT_EQ(net->precision(), Precision::Fp32);
   EXPECT_TRUE(net->batchNormFolded());
-  const float diff = maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+  const float diff = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
   std::printf("[bf16] back to fp32, all inference optimisations: max abs difference %.3g\n", diff);
   EXPECT_LT(diff, 1e-4f);
 }

@@ -1,5 +1,6 @@
 #include "support/ParityFixtures.hpp"
 
+#include <array>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -119,6 +120,22 @@ ParitySampleFiles loadParitySample() {
   const nlohmann::json rows = nlohmann::json::array({json.at("descriptor")});
   s.descriptor = descriptorTensor(rows);
   return s;
+}
+
+InputBatch paritySampleBatch(const ParitySampleFiles& s) {
+  std::array<ImageU8, kNumCameras> cams;
+  const std::size_t bytes = 256u * 704 * 3;
+  for (std::size_t i = 0; i < kNumCameras; ++i) {
+    cams[i] = ImageU8(256, 704, 3);
+    std::memcpy(cams[i].data.data(), s.images.data() + i * bytes, bytes);
+  }
+  RangeImage range(32, 1056);
+  range.data = s.range;
+  return InputBatch::fromFrame(cams, range);
+}
+
+float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a - b).abs().max().item<float>();
 }
 
 }  // namespace lcpr::test

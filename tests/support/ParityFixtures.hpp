@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "model/InputBatch.hpp"
+
 namespace lcpr::test {
 
 /// One random-input case of cases.json.
@@ -45,5 +47,12 @@ struct ParitySampleFiles {
   int64_t weight_seed = 0;           ///< real_sample.json "weight_seed"
 };
 ParitySampleFiles loadParitySample();
+
+/// The sample's six images and range image as the network's input batch (batch 1, normalised as
+/// InputBatch::fromFrame does).
+InputBatch paritySampleBatch(const ParitySampleFiles& s);
+
+/// The largest |a - b| over the elements of two tensors of one shape.
+float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b);
 
 }  // namespace lcpr::test

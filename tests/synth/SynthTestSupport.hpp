@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/Pose.hpp"
+#include "support/JsonFile.hpp"
 #include "synth/SynthGenerator.hpp"
 #include "synth/SynthSettings.hpp"
 
@@ -36,11 +37,7 @@ inline SynthSettings smallSettings(const std::filesystem::path& out) {
   return s;
 }
 
-inline nlohmann::json readJson(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path.string());
-  return nlohmann::json::parse(in);
-}
+using lcpr::test::readJson;
 
 /// The 13 tables of a dataroot, each also indexed by token.
 struct Tables {
