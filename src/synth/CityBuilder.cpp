@@ -178,8 +178,9 @@ class Builder {
   }
 
   void addFacadeBox(const Rect& r, double z0, double z1, int facade) {
-    Primitive p = box(r, z0, z1, Material::Facade, out_.facades[facade].wall, rng_.uniform(0.3, 0.5),
-                      static_cast<std::uint32_t>(rng_.next()));
+    const auto seed = static_cast<std::uint32_t>(rng_.next());
+    const double roughness = rng_.uniform(0.3, 0.5);
+    Primitive p = box(r, z0, z1, Material::Facade, out_.facades[facade].wall, roughness, seed);
     p.facade = facade;
     out_.primitives.push_back(p);
   }
@@ -189,8 +190,9 @@ class Builder {
     for (int k = 0; k < n; ++k) {
       const double hx = std::min(r.hx * 0.4, rng_.uniform(0.8, 2.5)),
                    hy = std::min(r.hy * 0.4, rng_.uniform(0.8, 2.5));
-      const Vec2 c =
-          r.c + r.ax * rng_.uniform(-(r.hx - hx), r.hx - hx) + r.ay() * rng_.uniform(-(r.hy - hy), r.hy - hy);
+      const double along_y = rng_.uniform(-(r.hy - hy), r.hy - hy);
+      const double along_x = rng_.uniform(-(r.hx - hx), r.hx - hx);
+      const Vec2 c = r.c + r.ax * along_x + r.ay() * along_y;
       const Vec3 grey = Vec3{0.4, 0.4, 0.4} * rng_.uniform(0.6, 1.3);
       if (rng_.chance(0.25))
         out_.primitives.push_back(cylinder(c, std::min(hx, hy), top, top + rng_.uniform(2.0, 4.0),
@@ -205,7 +207,8 @@ class Builder {
   void shopFront(const Rect& r, Vec2 front, int facade) {
     const FacadeStyle& f = out_.facades[facade];
     const Vec2 face = r.c + front * r.hy;
-    const Vec3 colour = kSignColours[rng_.integer(0, 7)] * rng_.uniform(0.85, 1.1);
+    const double shade = rng_.uniform(0.85, 1.1);
+    const Vec3 colour = kSignColours[rng_.integer(0, 7)] * shade;
     const double w = r.hx * rng_.uniform(0.5, 0.85);
     out_.primitives.push_back(box({face + front * 0.13, r.ax, w, 0.12}, f.shop_height - 0.95,
                                   f.shop_height - 0.15, Material::ShopSign, colour, 0.85,
@@ -216,9 +219,10 @@ class Builder {
                                     static_cast<std::uint32_t>(rng_.next())));
     if (rng_.chance(0.3) && r.hx > 2.0) {
       const Vec2 c = face + front * 0.6 + r.ax * ((rng_.chance(0.5) ? 1 : -1) * (r.hx - 1.0));
+      const auto seed = static_cast<std::uint32_t>(rng_.next());
+      const Vec3& blade = kSignColours[rng_.integer(0, 7)];
       out_.primitives.push_back(box({c, front, 0.5, 0.05}, f.shop_height + 0.3, f.shop_height + 1.3,
-                                    Material::ShopSign, kSignColours[rng_.integer(0, 7)], 0.85,
-                                    static_cast<std::uint32_t>(rng_.next())));
+                                    Material::ShopSign, blade, 0.85, seed));
     }
   }
 
@@ -316,7 +320,8 @@ class Builder {
     for (int k = 0; k < attempts; ++k) {
       const Vec2 c{rng_.uniform(0.0, style_.size), rng_.uniform(0.0, style_.size)};
       if (occ_.taken(c.x, c.y)) continue;
-      const double yaw = (rng_.chance(0.5) ? 0.0 : 0.5 * kPi) + rng_.uniform(-0.06, 0.06);
+      const double base_yaw = rng_.chance(0.5) ? 0.0 : 0.5 * kPi;
+      const double yaw = base_yaw + rng_.uniform(-0.06, 0.06);
       const Rect r{c, {std::cos(yaw), std::sin(yaw)}, rng_.uniform(4.0, 11.0), rng_.uniform(4.0, 11.0)};
       const Rect margin{r.c, r.ax, r.hx + 2.0, r.hy + 2.0};
       if (!occ_.free(margin)) continue;
@@ -352,9 +357,10 @@ class Builder {
     const double h = rng_.uniform(2.3, 3.0);
     out_.primitives.push_back(cylinder(p, 0.05, 0.0, h, Material::Pole, {0.5, 0.5, 0.5}, 0.4));
     // The board's face looks along `facing`; its width runs across it.
-    out_.primitives.push_back(box({p + facing * 0.06, facing, 0.03, 0.35}, h - 0.7, h, Material::RoadSign,
-                                  kSignColours[rng_.integer(0, 7)], 0.95,
-                                  static_cast<std::uint32_t>(rng_.next())));
+    const auto seed = static_cast<std::uint32_t>(rng_.next());
+    const Vec3& board = kSignColours[rng_.integer(0, 7)];
+    out_.primitives.push_back(
+        box({p + facing * 0.06, facing, 0.03, 0.35}, h - 0.7, h, Material::RoadSign, board, 0.95, seed));
   }
 
   void addShelter(const Road& road, double s, int side) {
@@ -480,10 +486,13 @@ std::vector<Primitive> CityBuilder::parkedCars(const CityLayout& city, int day) 
   for (const ParkingSlot& slot : city.parking) {
     Rng rng(hashOf(city.seed, 0xCA7ull, slot.id, d));
     if (!rng.chance(fill)) continue;
-    const Vec3 paint = kCarColours[rng.integer(0, 7)] * rng.uniform(0.85, 1.1);
+    const double shade = rng.uniform(0.85, 1.1);
+    const Vec3 paint = kCarColours[rng.integer(0, 7)] * shade;
     const double yaw = std::atan2(slot.dir.y, slot.dir.x) + rng.uniform(-0.03, 0.03);
     const Vec2 ax{std::cos(yaw), std::sin(yaw)};
-    const Vec2 c = slot.position + ax * rng.uniform(-0.6, 0.6) + ax.left() * rng.uniform(-0.15, 0.15);
+    const double across = rng.uniform(-0.15, 0.15);
+    const double along = rng.uniform(-0.6, 0.6);
+    const Vec2 c = slot.position + ax * along + ax.left() * across;
     const std::uint32_t seed = static_cast<std::uint32_t>(rng.next());
     if (rng.chance(0.2)) {  // a van
       cars.push_back(

@@ -43,9 +43,11 @@ SensorRig SensorRig::make(int width, int height, std::uint64_t vehicle_seed) {
   for (int c = 0; c < static_cast<int>(kNumCameras); ++c) {
     const Vec3 jitter{rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)};
     const double fov = fieldOfViewDeg(c) * rng.uniform(0.99, 1.01);
-    rig.cameras[c] = CameraModel::make(std::string(kCameraChannels[c]), kCameraPositions[c] + jitter,
-                                       kYawDeg[c] + rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 1.0), fov,
-                                       width, height, rng.uniform(-0.01, 0.01) * width);
+    const double principal_shift = rng.uniform(-0.01, 0.01) * width;
+    const double pitch_deg = rng.uniform(-0.5, 1.0);
+    const double yaw_deg = kYawDeg[c] + rng.uniform(-0.5, 0.5);
+    rig.cameras[c] = CameraModel::make(std::string(kCameraChannels[c]), kCameraPositions[c] + jitter, yaw_deg,
+                                       pitch_deg, fov, width, height, principal_shift);
   }
   return rig;
 }

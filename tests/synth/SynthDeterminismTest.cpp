@@ -63,6 +63,31 @@ TEST(SynthDeterminism, SameSeedGivesTheSameBytesWithOneOrTwoThreads) {
   EXPECT_EQ(a, b);
 }
 
+// One digest of every file's name and contents (FNV-1a over the sorted list).
+std::uint64_t worldDigest(const std::map<std::string, std::uint64_t>& hashes) {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  auto mix = [&h](std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) h = (h ^ ((v >> (8 * i)) & 0xFF)) * 0x100000001B3ull;
+  };
+  for (const auto& [name, file_hash] : hashes) {
+    for (char c : name) mix(static_cast<unsigned char>(c));
+    mix(file_hash);
+  }
+  return h;
+}
+
+// The same seed gives the same world whatever compiler and optimisation built lcpr: the Release
+// build (GCC -O3) and the sanitizer build (clang -O1) run this test against one recorded digest.
+// (Found by that run: random draws in one expression, such as two arguments of one call, are
+// unsequenced in C++, and GCC and clang draw them in opposite orders.) The digest holds for
+// Debian 12's toolchain (glibc's libm, libjpeg-turbo 2.1); change it only with a change to the world.
+TEST(SynthDeterminism, SameBytesWhateverCompilerBuiltIt) {
+  lcpr::test::TempDir dir;
+  SynthGenerator::run(tiny(dir / "w", 7, 1));
+  const std::uint64_t digest = worldDigest(fileHashes(dir / "w"));
+  EXPECT_EQ(digest, 0x297b9599e8b0a10ull) << "world digest 0x" << std::hex << digest;
+}
+
 TEST(SynthDeterminism, AnotherSeedIsAnotherCity) {
   lcpr::test::TempDir dir;
   SynthGenerator::run(tiny(dir / "s1", 1, 2));
