@@ -10,11 +10,10 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
-# Extra ctest arguments for the sanitized run, e.g. "-LE model" to leave out the model layer's
-# 25 tests (40 % of the sanitized test time; BENCHMARKS.md "CI time"). Default: every test.
+# Extra ctest arguments for the sanitized run, e.g. "-R Parity". Default: every test (as CI).
 SANITIZE_CTEST_ARGS ?=
-# Layers whose tests the sanitizer build builds and runs (default: every layer and the CLI). CI
-# names the readers' layers to stay within its 40 minutes (BENCHMARKS.md "CI time").
+# Layers whose tests the sanitizer build builds and runs, for a quicker local check, e.g.
+# SANITIZE_LAYERS="core data checkpoint" (without the CLI tests). Default: every layer and the CLI.
 SANITIZE_LAYERS ?=
 empty :=
 space := $(empty) $(empty)

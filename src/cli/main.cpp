@@ -7,11 +7,13 @@
 
 #include "cli/Commands.hpp"
 #include "core/Error.hpp"
+#include "model/AsanTensorCache.hpp"
 
 int main(int argc, char** argv) {
   // glibc returns every large tensor to the OS and maps it again: 2-3.5x slower (TOOLCHAIN.md).
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::useAsanTensorCache();  // the same for a sanitizer build, whose allocator ignores mallopt
 
   CLI::App app{"lcpr: multimodal (LiDAR + six cameras) place recognition, a C++ LCPR"};
   app.require_subcommand(1);
