@@ -87,8 +87,8 @@ class CachingCpuAllocator final : public c10::Allocator {
   }
 
   mutable std::mutex mutex_;
-  mutable std::unordered_map<void*, std::size_t> sizes_;               // live cached-size blocks
-  mutable std::unordered_map<std::size_t, std::vector<void*>> free_;   // size -> waiting blocks
+  mutable std::unordered_map<void*, std::size_t> sizes_;              // live cached-size blocks
+  mutable std::unordered_map<std::size_t, std::vector<void*>> free_;  // size -> waiting blocks
   mutable std::size_t cached_bytes_ = 0;
 };
 
