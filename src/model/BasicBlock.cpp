@@ -37,11 +37,11 @@ torch::Tensor BasicBlockImpl::conv3x3(torch::nn::Conv2d& conv, const torch::Tens
   return conv->forward(padded(x));
 }
 
-void BasicBlockImpl::foldBatchNorm(bool on, torch::ScalarType type) {
-  folded1_ = on ? FoldedConv::fold(conv1, bn1).to(type) : FoldedConv{};
-  folded2_ = on ? FoldedConv::fold(conv2, bn2).to(type) : FoldedConv{};
+void BasicBlockImpl::foldBatchNorm(bool on, torch::ScalarType type, at::MemoryFormat weights) {
+  folded1_ = on ? FoldedConv::fold(conv1, bn1).to(type, weights) : FoldedConv{};
+  folded2_ = on ? FoldedConv::fold(conv2, bn2).to(type, weights) : FoldedConv{};
   folded_down_ = FoldedConv{};
-  if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_).to(type);
+  if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_).to(type, weights);
 }
 
 torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) const {

@@ -20,8 +20,10 @@ struct BasicBlockImpl : torch::nn::Module {
   /// Folds bn1, bn2 and the downsample's BN into their convolutions for inference (eval mode
   /// only; the unfolded modules stay as they are and are used in train mode). Recompute after
   /// changing weights; `false` drops the folded copies. `type`: the dtype of the folded weights
-  /// (bfloat16 for reduced-precision inference; the input must then be bfloat16 too).
-  void foldBatchNorm(bool on, torch::ScalarType type = torch::kFloat32);
+  /// (bfloat16 for reduced-precision inference; the input must then be bfloat16 too); `weights`:
+  /// their memory layout (ChannelsLast for channels-last inputs; the values are the same).
+  void foldBatchNorm(bool on, torch::ScalarType type = torch::kFloat32,
+                     at::MemoryFormat weights = at::MemoryFormat::Contiguous);
 
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
   torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};

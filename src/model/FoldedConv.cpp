@@ -45,9 +45,10 @@ torch::Tensor FoldedConv::forward(const torch::Tensor& x) const {
   return torch::conv2d(x, weight, bias, stride, padding);
 }
 
-FoldedConv FoldedConv::to(torch::ScalarType type) const {
+FoldedConv FoldedConv::to(torch::ScalarType type, at::MemoryFormat weights) const {
   FoldedConv f = *this;
   if (f.weight.defined()) f.weight = weight.to(type);
+  if (f.weight.defined() && f.weight.dim() == 4) f.weight = f.weight.contiguous(weights);
   if (f.bias.defined()) f.bias = bias.to(type);
   return f;
 }

@@ -18,8 +18,11 @@ struct FoldedConv {
   bool defined() const { return weight.defined(); }
   /// conv'(x): x N x in x W (1-D) or N x in x H x W (2-D), of the weights' dtype.
   torch::Tensor forward(const torch::Tensor& x) const;
-  /// A copy with the weight and bias in `type` (e.g. bfloat16 for reduced-precision inference).
-  FoldedConv to(torch::ScalarType type) const;
+  /// A copy with the weight and bias in `type` (e.g. bfloat16 for reduced-precision inference)
+  /// and a 2-D convolution's weight in `weights` layout. ChannelsLast for channels-last inputs:
+  /// LibTorch 1.13's oneDNN convolution otherwise copies the weight into the input's layout on
+  /// every call (5-6 ms a forward at paper size).
+  FoldedConv to(torch::ScalarType type, at::MemoryFormat weights = at::MemoryFormat::Contiguous) const;
 
   /// Folds bn (in its current running statistics) into conv. The folded weights are computed in
   /// float64 and stored in float32.

@@ -37,7 +37,7 @@ std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::T
   const torch::Tensor f_i = fused.narrow(2, 0, image_width);
   const torch::Tensor f_l = fused.narrow(2, image_width, lidar_width);
   torch::Tensor out_i = addPanoramaToCameras(image, f_i, num_cameras_);
-  torch::Tensor out_l = accumulate(lidar, f_l.unsqueeze(2));
+  torch::Tensor out_l = accumulate(lidar, laidOutFor(f_l, lidar).unsqueeze(2));
   return {out_i, out_l};
 }
 

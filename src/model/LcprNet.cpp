@@ -121,15 +121,23 @@ int64_t LcprNetImpl::checkInputs(const torch::Tensor& images, const torch::Tenso
 void LcprNetImpl::foldBatchNorm(bool on) {
   // The heads (v_conv_i/l, NetVLADs) stay float32 at every precision.
   const torch::ScalarType backbone = precision_ == Precision::Bf16 ? torch::kBFloat16 : torch::kFloat32;
+  const at::MemoryFormat weights =
+      channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Contiguous;
   for (const auto& m : modules(/*include_self=*/false)) {
-    if (auto* block = m->as<BasicBlock>()) block->foldBatchNorm(on, backbone);
+    if (auto* block = m->as<BasicBlock>()) block->foldBatchNorm(on, backbone, weights);
     if (auto* fusion = m->as<FusionBlock>()) fusion->foldBatchNorm(on, backbone);
     if (auto* vlad = m->as<NetVLADLoupe>()) vlad->foldBatchNorm(on);
   }
   if (v_conv_i) v_conv_i->foldBatchNorm(on);
   if (v_conv_l) v_conv_l->foldBatchNorm(on);
-  folded_stem_ = on && conv1_i ? FoldedConv::fold(conv1_i, bn1_i).to(backbone) : FoldedConv{};
+  folded_stem_ = on && conv1_i ? FoldedConv::fold(conv1_i, bn1_i).to(backbone, weights) : FoldedConv{};
   folded_ = on;
+}
+
+void LcprNetImpl::setChannelsLast(bool on) {
+  const bool changed = on != channels_last_;
+  channels_last_ = on;
+  if (changed && folded_) foldBatchNorm(true);  // the folded weights in the new layout
 }
 
 void LcprNetImpl::setFastAttention(bool on) {
@@ -147,8 +155,8 @@ void LcprNetImpl::setPrecision(Precision precision) {
 }
 
 void LcprNetImpl::optimiseForInference() {
+  setChannelsLast(true);  // first: the folded weights are laid out for it
   foldBatchNorm(true);
-  setChannelsLast(true);
   setFastAttention(true);
 }
 

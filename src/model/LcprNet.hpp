@@ -45,8 +45,9 @@ struct LcprNetImpl : torch::nn::Module {
 
   /// Inference and training speed-up: keep the 2-D feature maps channels-last (NHWC), where
   /// oneDNN's convolutions and the stem's max pooling are faster. Same results within float
-  /// rounding (the parity tests check it); parameters keep their layout. Off by default.
-  void setChannelsLast(bool on) { channels_last_ = on; }
+  /// rounding (the parity tests check it); parameters keep their layout, the folded copies
+  /// (foldBatchNorm) follow it. Off by default.
+  void setChannelsLast(bool on);
   bool channelsLast() const { return channels_last_; }
 
   /// Inference only (no gradients): every fusion block's attention through oneDNN 1x1

@@ -19,10 +19,20 @@ torch::Tensor addPanoramaToCameras(torch::Tensor features, const torch::Tensor& 
   const int64_t batch = bn / num_cameras;
   // B x C x (N W) -> B x N x C x 1 x W, broadcast over the height.
   const torch::Tensor per_camera =
-      panorama.view({batch, channels, num_cameras, 1, width}).permute({0, 2, 1, 3, 4});
+      laidOutFor(panorama, features).view({batch, channels, num_cameras, 1, width}).permute({0, 2, 1, 3, 4});
   const torch::Tensor sum =
       accumulate(features.view({batch, num_cameras, channels, height, width}), per_camera);
   return sum.view({bn, channels, height, width});
+}
+
+torch::Tensor channelsInnermost(const torch::Tensor& seq) {
+  return seq.transpose(1, 2).contiguous().transpose(1, 2);
+}
+
+torch::Tensor laidOutFor(const torch::Tensor& seq, const torch::Tensor& map) {
+  const bool channels_last =
+      map.size(1) > 1 && !map.is_contiguous() && map.is_contiguous(at::MemoryFormat::ChannelsLast);
+  return channels_last ? channelsInnermost(seq) : seq;
 }
 
 }  // namespace lcpr
