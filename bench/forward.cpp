@@ -3,11 +3,12 @@
 // forward and the achieved GFLOP/s (117 GFLOP a frame at paper size) beside a large 3x3
 // convolution's GFLOP/s measured in the same run, so the figure carries across machines.
 // --compare runs the plain network and the chosen inference options alternately, so a shared,
-// busy machine slows both alike.
-#include "LoadAverage.hpp"
+// busy machine slows both alike. --profile N breaks N forwards of the chosen network down by
+// operator (LibTorch's profiler): where the time goes besides the convolutions.
 #include <ATen/Parallel.h>
 #include <malloc.h>
 #include <time.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
 #include <CLI/CLI.hpp>
@@ -16,10 +17,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "LoadAverage.hpp"
 #include "model/LcprNet.hpp"
 
 namespace {
@@ -89,6 +92,61 @@ std::pair<double, double> largeConvGflops(int iterations) {
   return {rate(t[0]), t.size() > 1 ? rate(t[1]) : 0.0};
 }
 
+/// Runs `f` `n` times under LibTorch's CPU profiler and prints, per run, the operators by the time
+/// spent in them and not in the operators they call (self time; on the calling thread, which waits
+/// for the OpenMP workers inside each operator), largest first, down to `rows` rows.
+void profileOps(const std::function<void()>& f, int n, std::size_t rows) {
+  namespace prof = torch::autograd::profiler;
+  using torch::profiler::impl::ProfilerConfig;
+  using torch::profiler::impl::ProfilerState;
+  f();  // not the first run after a configuration change
+  prof::enableProfilerLegacy(ProfilerConfig(ProfilerState::CPU));
+  const auto t0 = Clock::now();
+  for (int i = 0; i < n; ++i) f();
+  const double wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / n;
+  const prof::thread_event_lists lists = prof::disableProfilerLegacy();
+  struct Stat {
+    double self_us = 0.0, total_us = 0.0;
+    long calls = 0;
+  };
+  std::map<std::string, Stat> stats;
+  double top_level_us = 0.0;
+  for (const auto& list : lists) {
+    struct Open {
+      const prof::LegacyEvent* push;
+      double child_us;
+    };
+    std::vector<Open> open;
+    for (const prof::LegacyEvent& e : list) {
+      if (e.kind() == prof::EventKind::PushRange) {
+        open.push_back({&e, 0.0});
+      } else if (e.kind() == prof::EventKind::PopRange && !open.empty()) {
+        const Open o = open.back();
+        open.pop_back();
+        const double us = o.push->cpuElapsedUs(e);
+        Stat& s = stats[o.push->name()];
+        s.self_us += us - o.child_us;
+        s.total_us += us;
+        ++s.calls;
+        if (open.empty())
+          top_level_us += us;
+        else
+          open.back().child_us += us;
+      }
+    }
+  }
+  std::vector<std::pair<std::string, Stat>> sorted(stats.begin(), stats.end());
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.second.self_us > b.second.self_us; });
+  std::printf("profile of %d forwards: %.1f ms a forward (profiled), %.1f ms in operators\n", n, wall_ms,
+              top_level_us / 1e3 / n);
+  std::printf("  %-40s %10s %7s %10s %8s\n", "operator", "self ms", "share", "total ms", "calls");
+  for (std::size_t i = 0; i < std::min(rows, sorted.size()); ++i) {
+    const auto& [name, s] = sorted[i];
+    std::printf("  %-40s %10.2f %6.1f%% %10.2f %8.1f\n", name.c_str(), s.self_us / 1e3 / n,
+                100.0 * s.self_us / top_level_us, s.total_us / 1e3 / n, static_cast<double>(s.calls) / n);
+  }
+}
 
 /// Smallest row-wise cosine of two B x D descriptor matrices.
 double minCosine(const torch::Tensor& a, const torch::Tensor& b) {
@@ -97,7 +155,7 @@ double minCosine(const torch::Tensor& a, const torch::Tensor& b) {
 }
 
 struct Options {
-  int threads = 2, iterations = 10, warmup = 3, batch = 1;
+  int threads = 2, iterations = 10, warmup = 3, batch = 1, profile = 0;
   std::string variant = "lcpr";
   std::string precision = "fp32";  ///< of the optimised network: fp32 | bf16 | auto
   bool circular = false, fold = false, channels_last = false, fast_attention = false, compare = false;
@@ -149,6 +207,9 @@ int main(int argc, char** argv) {
   app.add_flag("--optimised", all, "all three: --fold-bn --channels-last --fast-attention");
   app.add_flag("--compare", o.compare, "also time the plain network, alternating with the chosen options");
   app.add_option("--precision", o.precision, "precision of the optimised network: fp32 | bf16 | auto");
+  app.add_option("--profile", o.profile,
+                 "then profile this many forwards of the chosen network (and of fp32 with --compare-fp32)")
+      ->check(CLI::NonNegativeNumber);
   bool compare_fp32 = false;
   app.add_flag("--compare-fp32", compare_fp32,
                "also time the same options in fp32, alternating (with --precision bf16)");
@@ -203,5 +264,13 @@ int main(int argc, char** argv) {
               conv_gflops);
   if (conv_bf16_gflops > 0) std::printf(", %.0f GFLOP/s bf16 channels-last", conv_bf16_gflops);
   std::printf("\n  load average before: %s, after: %s\n", load_before.c_str(), loadText().c_str());
+  if (o.profile > 0) {
+    std::printf("%s: ", label.c_str());
+    profileOps(runs[0], o.profile, 25);
+    if (with_fp32) {
+      std::printf("the same options [fp32]: ");
+      profileOps(runs.back(), o.profile, 25);
+    }
+  }
   return 0;
 }
