@@ -179,16 +179,18 @@ TEST(IndexQueryCli, HostileFilesExitOneNamingTheFile) {
 }
 
 // A full disk while `lcpr index` writes (issue 5), in a child process: RLIMIT_FSIZE (`ulimit -f`,
-// in the shell's blocks of 512 or 1024 bytes) makes every write past 1 block fail with EFBIG as
+// in the shell's blocks of 512 or 1024 bytes) makes every write past 16 blocks fail with EFBIG as
 // ENOSPC would; SIGXFSZ, which would kill lcpr instead, is ignored (`trap`, inherited by exec).
-// No privileges needed. The previous database stays byte-identical and loadable.
+// No privileges needed. The previous database stays byte-identical and loadable. Not less than
+// 16 blocks: LLVM's OpenMP runtime (the clang sanitizer build) sizes a 1 KiB shared-memory file
+// at start-up and aborts if it cannot.
 TEST(IndexQueryCli, AFullDiskKeepsThePreviousDatabase) {
   CliFixture f;
   ASSERT_EQ(test::runLcpr(f.indexArgs("places.lcprdb")).exit_code, 0);
   const std::vector<char> before = test::readBytes(f.tmp / "places.lcprdb");
-  ASSERT_GT(before.size(), 4096u);
+  ASSERT_GT(before.size(), 65536u);
   const test::CommandResult r =
-      test::run("trap '' XFSZ; ulimit -f 1; " + shellQuote(test::lcprBinary().string()) + " " +
+      test::run("trap '' XFSZ; ulimit -f 16; " + shellQuote(test::lcprBinary().string()) + " " +
                 f.indexArgs("places.lcprdb") + " --append");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;

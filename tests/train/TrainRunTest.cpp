@@ -1,6 +1,7 @@
 // `lcpr train` end to end on a small synthetic world at reduced resolution: a killed run resumes
 // to the weights of one that never stopped; two data-parallel processes equal one process
-// accumulating the same two queries; our checkpoint loads in PyTorch; bad inputs are one line.
+// accumulating the same two queries; our checkpoint loads in PyTorch; an unreadable frame is
+// reported, counted and skipped unless --strict; bad inputs are one line.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -10,10 +11,13 @@
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 
 #include "checkpoint/CheckpointReader.hpp"
+#include "eval/EvalSamples.hpp"
 #include "support/TestEnv.hpp"
 #include "train/TrainTestWorld.hpp"
 
@@ -263,6 +267,63 @@ TEST(TrainRun, AFailedCheckpointWriteLeavesThePreviousOneIntact) {
   for (const auto& e : fs::directory_iterator(dir / "run"))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
   std::printf("%s", full.output.substr(full.output.find("lcpr: warning")).c_str());
+}
+
+TEST(TrainRun, AnUnreadableFrameIsReportedCountedAndSkippedUnlessStrict) {
+  const TrainWorld shared = smallWorld();
+  TempDir dir;
+  // A copy of the world (the shared one stays intact for the other tests) whose first training
+  // query's sweep is 7 bytes: not whole points.
+  const TrainWorld w{dir / "world", shared.splits};
+  fs::copy(shared.dataroot, w.dataroot, fs::copy_options::recursive);
+  const EvalSamples samples = EvalSamples::load(w.dataroot, w.splits, SplitRole::Train);
+  ASSERT_FALSE(samples.queries.empty());
+  const std::string token = samples.queries[0].token;
+  const fs::path sweep = samples.queries[0].lidar.path;
+  writeText(sweep, "1234567");
+
+  const std::string common = "--epochs 1 --no-validate --accumulate 5 --seed 4";
+  const CommandResult r = runLcpr(trainArgs(w, dir / "skip", common));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("lcpr: warning: cache: frame " + token + " skipped: "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(sweep.filename().string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 frame(s) could not be read and were skipped"), std::string::npos) << r.output;
+  // Listed in the metrics log, and counted in the epoch's summary (and so in the checkpoint's history).
+  std::size_t failures = 0;
+  bool summary = false;
+  std::istringstream lines(readText(dir / "skip" / "metrics.jsonl"));
+  for (std::string line; std::getline(lines, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j["kind"] == "frame_failure") {
+      ++failures;
+      EXPECT_EQ(j["token"], token);
+      EXPECT_EQ(j["phase"], "cache");
+      EXPECT_NE(j["message"].get<std::string>().find(sweep.filename().string()), std::string::npos) << line;
+    }
+    if (j["kind"] == "epoch") {
+      summary = true;
+      EXPECT_EQ(j["failed_frames"], 1) << line;
+      EXPECT_EQ(j["skipped_unreadable"], 1) << line;
+      EXPECT_EQ(j["training_queries"], samples.queries.size()) << line;
+    }
+  }
+  EXPECT_EQ(failures, 1u);
+  EXPECT_TRUE(summary);
+  EXPECT_TRUE(fs::exists(dir / "skip" / "last.pth.tar"));
+
+  // --strict: the run stops at that frame, one error line naming the file, no checkpoint.
+  const CommandResult strict = runLcpr(trainArgs(w, dir / "strict", common + " --strict"));
+  EXPECT_EQ(strict.exit_code, 1) << strict.output;
+  std::size_t error_lines = 0;
+  std::istringstream out(strict.output);
+  for (std::string line; std::getline(out, line);) {
+    if (line.rfind("lcpr: error: ", 0) != 0) continue;
+    ++error_lines;
+    EXPECT_NE(line.find(sweep.string()), std::string::npos) << line;
+  }
+  EXPECT_EQ(error_lines, 1u) << strict.output;
+  EXPECT_FALSE(fs::exists(dir / "strict" / "last.pth.tar"));
 }
 
 /// One line "lcpr: error: ..." containing `what`, exit status 1.
