@@ -16,6 +16,7 @@ option(LCPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(LCPR_WITH_NCCL "Data-parallel training on NCCL (needs a LibTorch with CUDA)" OFF)
 option(LCPR_TESTS_BUILD_CLI "Test executables depend on the lcpr executable (tests that run it need it)" ON)
 option(LCPR_USE_PCH "Precompile <torch/torch.h> once for every torch translation unit" ON)
+option(LCPR_CTEST_PER_SUITE "One CTest entry per GoogleTest suite (OFF: one per test)" ON)
 option(LCPR_UNITY_BUILD "Compile the torch targets' sources in batches (cmake/LcprLayer.cmake)" ON)
 set(LCPR_UNITY_BATCH 8 CACHE STRING "Torch sources per unity translation unit")
 set(LCPR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH

@@ -20,7 +20,7 @@ space := $(empty) $(empty)
 ifneq ($(strip $(SANITIZE_LAYERS)),)
 SANITIZE_TARGETS = --target fuzzers $(addprefix test_,$(SANITIZE_LAYERS))
 # Without the lcpr executable: the tests that run it (GoogleTest suites named *Cli) are left out.
-SANITIZE_LABELS = -L '^($(subst $(space),|,$(strip $(SANITIZE_LAYERS))))$$' -E 'Cli\.'
+SANITIZE_LABELS = -L '^($(subst $(space),|,$(strip $(SANITIZE_LAYERS))))$$' -E 'Cli(\.|$$)'
 SANITIZE_CLI = OFF
 else
 SANITIZE_CLI = ON

@@ -74,6 +74,33 @@ function(lcpr_add_test)
     list(APPEND _env ${LCPR_SANITIZER_ENV})
     set(_discovery 600)  # listing the tests starts LibTorch under ASan
   endif()
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT ${_discovery}
-    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${_env}")
+  if(NOT LCPR_CTEST_PER_SUITE)
+    gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT ${_discovery}
+      PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${_env}")
+    return()
+  endif()
+  # One CTest entry per GoogleTest suite (TEST/TEST_F/TEST_P(<suite>, ...) at the start of a line
+  # in the sources; parameterised instances are <prefix>/<suite>.*), each a process of its own.
+  # Under ASan a process that loads LibTorch takes about 2 s to start: per test, that was a
+  # quarter of the sanitized run. The suites of the slow layers start first (COST).
+  set(_suites "")
+  foreach(_src IN LISTS T_SOURCES)
+    file(STRINGS "${_src}" _lines REGEX "^TEST(_F|_P)?\\([A-Za-z0-9_]+,")
+    foreach(_line IN LISTS _lines)
+      string(REGEX REPLACE "^TEST(_F|_P)?\\(([A-Za-z0-9_]+),.*" "\\2" _suite "${_line}")
+      list(APPEND _suites "${_suite}")
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES _suites)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${T_SOURCES})
+  set(_cost 1)
+  if(T_LABELS MATCHES "^(train|eval)$")
+    set(_cost 100)
+  elseif(T_LABELS MATCHES "^(model|checkpoint|pipeline|cli)$")
+    set(_cost 10)
+  endif()
+  foreach(_suite IN LISTS _suites)
+    add_test(NAME "${_suite}" COMMAND ${T_NAME} "--gtest_filter=${_suite}.*:*/${_suite}.*")
+    set_tests_properties("${_suite}" PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "${_env}" COST ${_cost})
+  endforeach()
 endfunction()

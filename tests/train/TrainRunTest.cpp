@@ -88,6 +88,13 @@ pid_t spawnLcpr(const std::string& args, const fs::path& log) {
   return pid;
 }
 
+/// " --config <dir>/few_negatives.yaml": two negatives per triplet instead of the reference's six
+/// (nNeg), for the tests whose point is not the mining: a training step costs half as much.
+std::string fewNegatives(const fs::path& dir) {
+  writeText(dir / "few_negatives.yaml", "nNeg: 2\n");
+  return " --config " + shellQuote((dir / "few_negatives.yaml").string());
+}
+
 std::size_t countOf(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
@@ -101,7 +108,8 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
   // checkpoint every 3 steps; validation off to keep it short.
   // Three queries per step (5 steps an epoch) keeps it short and covers --accumulate.
   const std::string common =
-      "--epochs 2 --no-validate --checkpoint-every 3 --accumulate 3 --seed 3 --lr 1e-4";
+      "--epochs 2 --no-validate --checkpoint-every 3 --accumulate 3 --seed 3 --lr 1e-4" +
+      fewNegatives(dir.path());
   const CommandResult full = runLcpr(trainArgs(w, dir / "full", common));
   ASSERT_EQ(full.exit_code, 0) << full.output;
 
@@ -282,7 +290,7 @@ TEST(TrainRun, AnUnreadableFrameIsReportedCountedAndSkippedUnlessStrict) {
   const fs::path sweep = samples.queries[0].lidar.path;
   writeText(sweep, "1234567");
 
-  const std::string common = "--epochs 1 --no-validate --accumulate 5 --seed 4";
+  const std::string common = "--epochs 1 --no-validate --accumulate 5 --seed 4" + fewNegatives(dir.path());
   const CommandResult r = runLcpr(trainArgs(w, dir / "skip", common));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("lcpr: warning: cache: frame " + token + " skipped: "), std::string::npos)
