@@ -233,15 +233,9 @@ TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {
                                     f.common() + " --experiments none --strict --quiet --out " +
                                     test::shellQuote((f.dir / "strict").string()));
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
-  std::size_t error_lines = 0;
-  std::istringstream lines(strict.output);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("lcpr: error: ", 0) == 0) {
-      ++error_lines;
-      EXPECT_NE(line.find(sweep.string()), std::string::npos) << line;
-    }
-  }
-  EXPECT_EQ(error_lines, 1u) << strict.output;
+  const std::vector<std::string> errors = test::errorLines(strict.output);
+  EXPECT_EQ(errors.size(), 1u) << strict.output;
+  for (const std::string& line : errors) EXPECT_NE(line.find(sweep.string()), std::string::npos) << line;
   EXPECT_FALSE(std::filesystem::exists(f.dir / "strict/results.json"));
 }
 

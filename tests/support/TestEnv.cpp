@@ -32,9 +32,15 @@ fs::path sharedDir() {
   return fs::canonical(p);
 }
 
-fs::path binaryDir() { return fromEnv("LCPR_BINARY_DIR", LCPR_DEFAULT_BINARY_DIR); }
-fs::path sourceDir() { return fromEnv("LCPR_SOURCE_DIR", LCPR_DEFAULT_SOURCE_DIR); }
-fs::path lcprBinary() { return binaryDir() / "lcpr"; }
+fs::path binaryDir() {
+  return fromEnv("LCPR_BINARY_DIR", LCPR_DEFAULT_BINARY_DIR);
+}
+fs::path sourceDir() {
+  return fromEnv("LCPR_SOURCE_DIR", LCPR_DEFAULT_SOURCE_DIR);
+}
+fs::path lcprBinary() {
+  return binaryDir() / "lcpr";
+}
 
 std::vector<char> readBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -48,7 +54,9 @@ void writeBytes(const fs::path& path, const void* data, std::size_t size) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
-void writeText(const fs::path& path, const std::string& text) { writeBytes(path, text.data(), text.size()); }
+void writeText(const fs::path& path, const std::string& text) {
+  writeBytes(path, text.data(), text.size());
+}
 
 std::string readText(const fs::path& path) {
   auto b = readBytes(path);
@@ -58,7 +66,8 @@ std::string readText(const fs::path& path) {
 TempDir::TempDir() {
   std::random_device rd;
   for (int attempt = 0; attempt < 100; ++attempt) {
-    fs::path p = fs::temp_directory_path() / ("lcpr-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    fs::path p =
+        fs::temp_directory_path() / ("lcpr-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
     if (fs::create_directory(p)) {
       path_ = p;
       return;
@@ -72,11 +81,21 @@ TempDir::~TempDir() {
   if (!std::getenv("LCPR_KEEP_TEMP")) fs::remove_all(path_, ec);
 }
 
+std::vector<std::string> errorLines(const std::string& output) {
+  std::vector<std::string> out;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("lcpr: error: ", 0) == 0) out.push_back(line);
+  return out;
+}
+
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -90,12 +109,16 @@ CommandResult run(const std::string& command_line) {
   std::size_t n;
   while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
   int status = ::pclose(pipe);
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+  if (WIFEXITED(status))
+    r.exit_code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    r.exit_code = 128 + WTERMSIG(status);
   return r;
 }
 
-CommandResult runLcpr(const std::string& args) { return run(shellQuote(lcprBinary().string()) + " " + args); }
+CommandResult runLcpr(const std::string& args) {
+  return run(shellQuote(lcprBinary().string()) + " " + args);
+}
 
 CommandResult runPython(const std::string& script, const std::vector<std::string>& args) {
   const fs::path python = "/usr/bin/python3";

@@ -24,7 +24,7 @@ std::string readText(const std::filesystem::path& path);
 
 /// A fresh folder under the system temp dir, removed when the object dies.
 class TempDir {
-public:
+ public:
   TempDir();
   ~TempDir();
   TempDir(const TempDir&) = delete;
@@ -32,7 +32,7 @@ public:
   const std::filesystem::path& path() const { return path_; }
   std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 
-private:
+ private:
   std::filesystem::path path_;
 };
 
@@ -48,6 +48,9 @@ CommandResult runLcpr(const std::string& args);
 /// Runs a Python script with /usr/bin/python3 (Debian's, with python3-torch). Fails the calling
 /// test loudly (never skips) if that interpreter or torch is missing.
 CommandResult runPython(const std::string& script, const std::vector<std::string>& args = {});
+
+/// The lines of a command's output that start with "lcpr: error: ", in order.
+std::vector<std::string> errorLines(const std::string& output);
 
 /// Single-quotes a string for the shell.
 std::string shellQuote(const std::string& s);

@@ -323,14 +323,9 @@ TEST(TrainRun, AnUnreadableFrameIsReportedCountedAndSkippedUnlessStrict) {
   // --strict: the run stops at that frame, one error line naming the file, no checkpoint.
   const CommandResult strict = runLcpr(trainArgs(w, dir / "strict", common + " --strict"));
   EXPECT_EQ(strict.exit_code, 1) << strict.output;
-  std::size_t error_lines = 0;
-  std::istringstream out(strict.output);
-  for (std::string line; std::getline(out, line);) {
-    if (line.rfind("lcpr: error: ", 0) != 0) continue;
-    ++error_lines;
-    EXPECT_NE(line.find(sweep.string()), std::string::npos) << line;
-  }
-  EXPECT_EQ(error_lines, 1u) << strict.output;
+  const std::vector<std::string> errors = errorLines(strict.output);
+  EXPECT_EQ(errors.size(), 1u) << strict.output;
+  for (const std::string& line : errors) EXPECT_NE(line.find(sweep.string()), std::string::npos) << line;
   EXPECT_FALSE(fs::exists(dir / "strict" / "last.pth.tar"));
 }
 
