@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "GuardedMain.hpp"
 #include "core/ImageNormalization.hpp"
 #include "core/PilResize.hpp"
 #include "data/CameraPipeline.hpp"
@@ -123,9 +124,7 @@ BENCHMARK(BM_CameraPipeline)
     ->ComputeStatistics("min", minOf)
     ->Unit(benchmark::kMillisecond);
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
@@ -134,4 +133,10 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_camera_pipeline", argc, argv, run);
 }

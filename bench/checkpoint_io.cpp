@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "GuardedMain.hpp"
 #include "checkpoint/CheckpointReader.hpp"
 #include "checkpoint/CheckpointWriter.hpp"
 #include "checkpoint/ReferenceCheckpoint.hpp"
@@ -61,6 +62,16 @@ void BM_ReadReferenceCheckpoint(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadReferenceCheckpoint)->Unit(benchmark::kMillisecond);
 
+int run(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_checkpoint_io", argc, argv, run);
+}

@@ -9,7 +9,6 @@
 //                              differences and the descriptor cosine, fp32 (and bf16).
 // Weights: LcprNet's initialisation (torchvision's for the ResNet parts) from --seed; no trained
 // weights exist in this repository, so the recall figures compare the precisions, nothing more.
-#include "LoadAverage.hpp"
 #include <ATen/Parallel.h>
 #include <malloc.h>
 #include <torch/torch.h>
@@ -23,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "GuardedMain.hpp"
+#include "LoadAverage.hpp"
 #include "core/RecallAtN.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "model/InputBatch.hpp"
@@ -200,9 +201,7 @@ int keyframeRun(const fs::path& dir, int seed) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"bench_descriptor_quality: bf16 vs fp32 and fast vs exact images, on the descriptor"};
@@ -225,4 +224,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_descriptor_quality: %s\n", e.what());
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_descriptor_quality", argc, argv, run);
 }

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "GuardedMain.hpp"
 #include "LoadAverage.hpp"
 #include "model/LcprNet.hpp"
 
@@ -185,9 +186,7 @@ void report(const char* label, const Samples& s, const Options& o) {
   std::printf("\n");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 
@@ -273,4 +272,10 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_forward", argc, argv, run);
 }

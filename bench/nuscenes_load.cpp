@@ -9,10 +9,13 @@
 #include <filesystem>
 #include <string>
 
+#include "GuardedMain.hpp"
 #include "core/Error.hpp"
 #include "data/NuScenesDataset.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   lcpr::NuScenesOptions options;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -46,4 +49,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_nuscenes_load", argc, argv, run);
 }

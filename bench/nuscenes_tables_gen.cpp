@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "GuardedMain.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -319,9 +321,7 @@ struct Generator {
   }
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   try {
     const Options o = parse(argc, argv);
     fs::create_directories(o.out / o.version);
@@ -332,4 +332,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_nuscenes_tables_gen", argc, argv, run);
 }

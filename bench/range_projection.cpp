@@ -10,6 +10,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "GuardedMain.hpp"
 #include "core/RangeProjection.hpp"
 #include "core/RotateYaw.hpp"
 
@@ -53,9 +54,7 @@ void BM_RotateYaw(benchmark::State& state) {
 }
 BENCHMARK(BM_RotateYaw)->ComputeStatistics("min", minOf)->Unit(benchmark::kMicrosecond);
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
@@ -64,4 +63,10 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_range_projection", argc, argv, run);
 }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "GuardedMain.hpp"
 #include "retrieval/ExactScan.hpp"
 #include "retrieval/PlaceIndex.hpp"
 #include "retrieval/PlaceIndexState.hpp"
@@ -184,9 +185,7 @@ std::vector<T> parseList(const std::string& s) {
   return v;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"lcpr retrieval benchmark"};
   std::string sizes = "10000", indexes = "HNSW32", ef = "64", nprobe = "32";
   Options o;
@@ -198,8 +197,10 @@ int main(int argc, char** argv) {
   app.add_option("--batch", o.batch, "batch size of the batched timing");
   app.add_option("-k", o.k, "neighbours per query");
   app.add_option("--train", o.train, "training descriptors for IVF/PQ (the first ones)");
-  app.add_option("--exact-blas-min-batch", o.exact_blas_min_batch, "exact batches from this size use FAISS's BLAS path");
-  app.add_option("--latent-dim", o.latent_dim, "place centres in a random subspace of this size (0: whole sphere)");
+  app.add_option("--exact-blas-min-batch", o.exact_blas_min_batch,
+                 "exact batches from this size use FAISS's BLAS path");
+  app.add_option("--latent-dim", o.latent_dim,
+                 "place centres in a random subspace of this size (0: whole sphere)");
   CLI11_PARSE(app, argc, argv);
   o.sizes = parseList<std::size_t>(sizes);
   o.indexes = parseList<std::string>(indexes);
@@ -216,4 +217,10 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t n : o.sizes) benchSize(o, n);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_retrieval", argc, argv, run);
 }

@@ -5,7 +5,6 @@
 // ratio of each round and of the medians, with the load average.
 //
 //   bench_streaming --dataroot /tmp/synth --frames 12 --rounds 3 [--precision bf16] [--fast-images]
-#include "LoadAverage.hpp"
 #include <ATen/Parallel.h>
 #include <malloc.h>
 #include <torch/torch.h>
@@ -18,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "GuardedMain.hpp"
+#include "LoadAverage.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "model/InputBatch.hpp"
 #include "model/LcprNet.hpp"
@@ -45,9 +46,7 @@ struct Options {
   bool fast_images = false;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 
@@ -142,4 +141,10 @@ int main(int argc, char** argv) {
   std::printf("  streamed descriptors vs the network alone: max abs difference %.3g, %zu failures\n", diff,
               streamed.failures.size());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_streaming", argc, argv, run);
 }

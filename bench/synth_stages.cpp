@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "GuardedMain.hpp"
 #include "data/JpegCodec.hpp"
 #include "data/PcdBin.hpp"
 #include "synth/CityBuilder.hpp"
@@ -32,7 +33,9 @@ static double since(Stamp t) {
   return cpuNow() - t.cpu;
 }
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   SynthSettings s;
   s.out = "/nonexistent";  // nothing is written
   s.locations = {"synth-city-a"};
@@ -75,4 +78,10 @@ int main(int argc, char** argv) {
         render / frames, rays * frames / render / 1e6, encode / frames, frame, 2.0 / frame);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lcpr::bench::guardedMain("bench_synth_stages", argc, argv, run);
 }

@@ -146,11 +146,20 @@ void LcprNetImpl::setFastAttention(bool on) {
   fast_attention_ = on;
 }
 
-void LcprNetImpl::setPrecision(Precision precision) {
+namespace {
+
+/// The precision `precision` resolves to on this CPU; throws lcpr::Error where it cannot run.
+Precision runnablePrecision(Precision precision) {
   const Precision resolved = resolvePrecision(precision);
   if (resolved == Precision::Bf16 && !cpuRunsBf16())
     throw Error::at("precision bf16", "this CPU lacks AVX-512 (BW, VL, DQ), which bfloat16 inference needs");
-  precision_ = resolved;
+  return resolved;
+}
+
+}  // namespace
+
+void LcprNetImpl::setPrecision(Precision precision) {
+  precision_ = runnablePrecision(precision);
   if (folded_) foldBatchNorm(true);
 }
 
@@ -161,8 +170,9 @@ void LcprNetImpl::optimiseForInference() {
 }
 
 void LcprNetImpl::optimiseForInference(Precision precision) {
-  if (folded_) foldBatchNorm(false);  // fold once, below
-  setPrecision(precision);
+  const Precision resolved = runnablePrecision(precision);  // a refusal leaves the network as it was
+  if (folded_) foldBatchNorm(false);                        // fold once, below
+  setPrecision(resolved);
   optimiseForInference();
 }
 

@@ -87,10 +87,19 @@ TEST(ReducedPrecision, BackToFp32AndUnfoldedPathsStayWithinParity) {
   const auto in = test::makeParityInputs(c);
   torch::InferenceMode guard;
   if (cpuRunsBf16()) {
+    std::printf("[bf16] this CPU runs bf16: optimised in bf16, then back to fp32\n");
     net->setPrecision(Precision::Bf16);  // not folded yet: the plain path ignores it
     EXPECT_LT(test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor), 1e-5f);
     net->optimiseForInference(Precision::Bf16);
     EXPECT_GT(test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor), 1e-6f);
+  } else {
+    // The AVX2 counterpart: bf16 is refused and leaves the optimised fp32 network as it was.
+    std::printf("[bf16] this CPU cannot run bf16 (no AVX-512): optimised in fp32, bf16 refused\n");
+    net->optimiseForInference(Precision::Fp32);
+    EXPECT_THROW(net->setPrecision(Precision::Bf16), Error);
+    EXPECT_THROW(net->optimiseForInference(Precision::Bf16), Error);
+    EXPECT_TRUE(net->batchNormFolded());
+    EXPECT_EQ(net->precision(), Precision::Fp32);
   }
   net->setPrecision(Precision::Fp32);  // re-folds in float32
   EXPECT_EQ(net->precision(), Precision::Fp32);
