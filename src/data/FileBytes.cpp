@@ -1,8 +1,11 @@
 #include "data/FileBytes.hpp"
 
 #include <fcntl.h>
+#include <limits.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -13,6 +16,97 @@ namespace {
 
 std::string errnoText() {
   return std::strerror(errno);
+}
+
+// Temporary files of writes in progress, for removePendingTempFiles() in a signal handler: fixed
+// storage (no allocation) and a state per slot: free, being filled, ready.
+constexpr int kPendingSlots = 64;
+enum SlotState : int { kFree = 0, kFilling = 1, kReady = 2 };
+std::atomic<int> g_slot_state[kPendingSlots];
+char g_slot_path[kPendingSlots][PATH_MAX];
+
+int registerPending(const char* path) noexcept {
+  const std::size_t len = std::strlen(path);
+  if (len >= PATH_MAX) return -1;
+  for (int i = 0; i < kPendingSlots; ++i) {
+    int expected = kFree;
+    if (g_slot_state[i].compare_exchange_strong(expected, kFilling)) {
+      std::memcpy(g_slot_path[i], path, len + 1);
+      g_slot_state[i].store(kReady);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregisterPending(int slot) noexcept {
+  if (slot >= 0) g_slot_state[slot].store(kFree);
+}
+
+/// Writes all of [data, data + size) to fd; returns false with errno set on failure.
+bool writeAll(int fd, const void* data, std::size_t size) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  std::size_t left = size;
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+const char* specialKind(mode_t mode) {
+  if (S_ISCHR(mode)) return "character device";
+  if (S_ISBLK(mode)) return "block device";
+  if (S_ISFIFO(mode)) return "FIFO";
+  return "special file";
+}
+
+/// A device or FIFO: written in place (opened without O_CREAT / O_TRUNC), never replaced.
+void writeInPlace(const std::filesystem::path& path, mode_t mode, const void* data, std::size_t size) {
+  const bool fifo = S_ISFIFO(mode);
+  // A FIFO opened for writing blocks until a reader comes; O_NONBLOCK fails at once instead.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
+  if (fd < 0) {
+    if (fifo && errno == ENXIO) throw Error::at(path.string(), "FIFO has no reader; nothing written");
+    throw Error::at(path.string(), std::string("cannot open the ") + specialKind(mode) + ": " + errnoText());
+  }
+  if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  if (!writeAll(fd, data, size)) {
+    const std::string why = errnoText();
+    ::close(fd);
+    throw Error::at(path.string(), std::string("write to the ") + specialKind(mode) + " failed (" + why + ")");
+  }
+  ::close(fd);
+}
+
+/// The file an atomic write replaces: `path` itself, or the target of a symbolic link to a
+/// regular file (the link stays). Returns false (and sets mode) for a device or a FIFO, which
+/// are written in place; throws for what can be neither.
+bool atomicTarget(const std::filesystem::path& path, std::filesystem::path& target, mode_t& mode) {
+  if (path.empty()) throw Error("output path is empty");
+  target = path;
+  struct stat lst {};
+  if (::lstat(path.c_str(), &lst) != 0) return true;  // a new file (or an unreachable folder: open says)
+  struct stat st = lst;
+  if (S_ISLNK(lst.st_mode)) {
+    if (::stat(path.c_str(), &st) != 0)
+      throw Error::at(path.string(), "is a symbolic link to a missing file (" + errnoText() + ")");
+    if (S_ISREG(st.st_mode)) {
+      std::error_code ec;
+      target = std::filesystem::canonical(path, ec);
+      if (ec) throw Error::at(path.string(), "cannot resolve the symbolic link: " + ec.message());
+    }
+  }
+  mode = st.st_mode;
+  if (S_ISREG(mode)) return true;
+  if (S_ISDIR(mode)) throw Error::at(path.string(), "is a directory, not a file");
+  if (S_ISSOCK(mode)) throw Error::at(path.string(), "is a socket; cannot write a file there");
+  return false;
 }
 
 }  // namespace
@@ -38,46 +132,52 @@ std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
 }
 
 void writeFileAtomic(const std::filesystem::path& path, const void* data, std::size_t size) {
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  std::filesystem::path target;
+  mode_t mode = 0;
+  if (!atomicTarget(path, target, mode)) {
+    writeInPlace(path, mode, data, size);
+    return;
+  }
+  const std::filesystem::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
+  const PendingTempFile pending(tmp);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw Error::at(path.string(), "cannot create " + tmp.string() + ": " + errnoText());
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  std::size_t left = size;
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = errnoText();
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw Error::at(path.string(), "write failed (" + why + "); the previous file, if any, is intact");
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  const auto fail = [&](const char* what, const std::string& why) {
+    ::unlink(tmp.c_str());
+    return Error::at(path.string(), std::string(what) + " (" + why + "); the previous file, if any, is intact");
+  };
+  if (!writeAll(fd, data, size)) {
+    const std::string why = errnoText();
+    ::close(fd);
+    throw fail("write failed", why);
   }
   if (::fsync(fd) != 0) {
     const std::string why = errnoText();
     ::close(fd);
-    ::unlink(tmp.c_str());
-    throw Error::at(path.string(), "fsync failed (" + why + "); the previous file, if any, is intact");
+    throw fail("fsync failed", why);
   }
-  if (::close(fd) != 0) {  // NFS and some FUSE file systems report a failed write only here
-    const std::string why = errnoText();
-    ::unlink(tmp.c_str());
-    throw Error::at(path.string(), "close failed (" + why + "); the previous file, if any, is intact");
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = errnoText();
-    ::unlink(tmp.c_str());
-    throw Error::at(path.string(), "rename failed (" + why + "); the previous file, if any, is intact");
-  }
+  if (::close(fd) != 0)  // NFS and some FUSE file systems report a failed write only here
+    throw fail("close failed", errnoText());
+  if (::rename(tmp.c_str(), target.c_str()) != 0) throw fail("rename failed", errnoText());
   // Make the rename itself durable.
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : ".";
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+void removePendingTempFiles() noexcept {
+  for (int i = 0; i < kPendingSlots; ++i)
+    if (g_slot_state[i].load() == kReady) ::unlink(g_slot_path[i]);
+}
+
+PendingTempFile::PendingTempFile(const std::filesystem::path& path) noexcept
+    : slot_(registerPending(path.c_str())) {}
+
+PendingTempFile::~PendingTempFile() {
+  unregisterPending(slot_);
 }
 
 }  // namespace lcpr

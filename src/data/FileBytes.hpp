@@ -9,11 +9,36 @@ namespace lcpr {
 /// Reads a whole file. Throws lcpr::Error naming the file if it is missing or unreadable.
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path);
 
-/// Writes a whole file atomically: a temporary file beside it, fsync, then rename, so a crash or
-/// a full disk leaves either the old file or the new one, never a torn one. Throws lcpr::Error.
+/// Writes a whole file.
+/// - A regular file (or a new name) is written atomically: a temporary file beside it
+///   ("<path>.tmp.<pid>"), fsync, then rename, so a crash, a signal or a full disk leaves either
+///   the old file or the new one, never a torn one. A symbolic link to a regular file is kept and
+///   its target is replaced.
+/// - A character or block device (/dev/null, /dev/stdout) or a FIFO is written in place, never
+///   replaced by a regular file. A FIFO with no reader is refused rather than waited on.
+/// - A directory, a socket, a dangling symbolic link or an empty path is refused.
+/// Throws lcpr::Error naming the file; the temporary file is removed on every error.
 void writeFileAtomic(const std::filesystem::path& path, const void* data, std::size_t size);
 inline void writeFileAtomic(const std::filesystem::path& path, const std::string& text) {
   writeFileAtomic(path, text.data(), text.size());
 }
+
+/// Removes the temporary files of atomic writes in progress in this process (writeFileAtomic and
+/// the PendingTempFile users). Async-signal-safe: called from the CLI's signal handler, so that an
+/// interrupted write leaves neither a torn file nor a "*.tmp.<pid>" behind.
+void removePendingTempFiles() noexcept;
+
+/// Registers a temporary path for removePendingTempFiles() for its lifetime (for writers that
+/// make their own temporary file). At most 64 at once; beyond that the path is not registered.
+class PendingTempFile {
+ public:
+  explicit PendingTempFile(const std::filesystem::path& path) noexcept;
+  ~PendingTempFile();
+  PendingTempFile(const PendingTempFile&) = delete;
+  PendingTempFile& operator=(const PendingTempFile&) = delete;
+
+ private:
+  int slot_ = -1;
+};
 
 }  // namespace lcpr

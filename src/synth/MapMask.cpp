@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/Error.hpp"
+#include "data/FileBytes.hpp"
 
 namespace lcpr::synth {
 namespace {
@@ -113,6 +114,7 @@ void MapMask::write(const std::filesystem::path& path, const StreetNetwork& net,
   const Capsules capsules(net, size);
   const std::string where = path.string();
   const std::filesystem::path tmp = where + ".tmp";
+  const PendingTempFile pending(tmp);  // removed if a signal stops the write
   PngWriter w;
   w.file = std::fopen(tmp.c_str(), "wb");
   if (!w.file) throw Error::at(where, "cannot create " + tmp.string());

@@ -1,9 +1,21 @@
 // writeFileAtomic (temporary file beside the target, fsync, rename) under a full disk: the
 // previous file is intact, no temporary is left, and the error names the file and says so.
+// Devices and FIFOs are written in place, never replaced by a regular file; what cannot be
+// written is refused with one line.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <string>
+#include <thread>
 
+#include "core/Error.hpp"
 #include "data/FileBytes.hpp"
 #include "support/ErrorMatchers.hpp"
 #include "support/FileSizeLimit.hpp"
@@ -43,6 +55,100 @@ TEST(WriteFileAtomic, AMissingFolderNamesTheFile) {
   test::TempDir dir;
   test::expectError([&] { writeFileAtomic(dir / "no/such/folder/f.bin", std::string("x")); },
                     {(dir / "no/such/folder/f.bin").string(), "cannot create"});
+}
+
+mode_t modeOf(const fs::path& p) {
+  struct stat st {};
+  EXPECT_EQ(::lstat(p.c_str(), &st), 0) << p;
+  return st.st_mode;
+}
+
+TEST(WriteFileAtomic, ACharacterDeviceIsWrittenInPlaceNotReplaced) {
+  test::TempDir dir;
+  // A null device of our own (major 1, minor 3, as /dev/null). Creating device nodes needs root;
+  // without it the system's /dev/null is the target (its folder is not writable then, so even a
+  // broken writer could not replace it).
+  fs::path dev = dir / "null";
+  if (::mknod(dev.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0) {
+    ASSERT_TRUE(errno == EPERM || errno == EACCES) << std::strerror(errno);
+    ASSERT_NE(::geteuid(), 0u);
+    dev = "/dev/null";
+    std::printf("[special files] not root: testing against /dev/null\n");
+  } else {
+    std::printf("[special files] testing against a null device made with mknod\n");
+  }
+  writeFileAtomic(dev, std::string("descriptors"));
+  EXPECT_TRUE(S_ISCHR(modeOf(dev))) << dev << " was replaced";
+  if (dev != "/dev/null") {
+    EXPECT_EQ(entriesIn(dir.path()), 1u) << "a temporary file was left behind";
+  }
+}
+
+TEST(WriteFileAtomic, AFifoWithAReaderGetsTheBytesAndStaysAFifo) {
+  test::TempDir dir;
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // No reader: refused at once instead of waiting for one.
+  test::expectError([&] { writeFileAtomic(fifo, std::string("x")); }, {fifo.string(), "FIFO has no reader"});
+  std::string received;
+  std::thread reader([&] {
+    const int fd = ::open(fifo.c_str(), O_RDONLY);
+    char buf[256];
+    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) received.append(buf, static_cast<std::size_t>(n));
+    ::close(fd);
+  });
+  // The reader may not have opened yet: retry the refused write until it has.
+  for (int attempt = 0;; ++attempt) {
+    try {
+      writeFileAtomic(fifo, std::string("through the pipe"));
+      break;
+    } catch (const Error&) {
+      ASSERT_LT(attempt, 2000) << "the reader never opened the FIFO";
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_TRUE(S_ISFIFO(modeOf(fifo)));
+  EXPECT_EQ(entriesIn(dir.path()), 1u);
+}
+
+TEST(WriteFileAtomic, ASymlinkIsKeptAndItsTargetReplaced) {
+  test::TempDir dir;
+  writeFileAtomic(dir / "real.json", std::string("old"));
+  fs::create_symlink("real.json", dir / "link.json");
+  writeFileAtomic(dir / "link.json", std::string("new"));
+  EXPECT_TRUE(S_ISLNK(modeOf(dir / "link.json")));
+  EXPECT_EQ(test::readText(dir / "real.json"), "new");
+  EXPECT_EQ(entriesIn(dir.path()), 2u);
+}
+
+TEST(WriteFileAtomic, WhatCannotBeWrittenIsRefusedWithOneLine) {
+  test::TempDir dir;
+  fs::create_directory(dir / "folder");
+  test::expectError([&] { writeFileAtomic(dir / "folder", std::string("x")); },
+                    {(dir / "folder").string(), "is a directory"});
+  fs::create_symlink("missing.json", dir / "dangling");
+  test::expectError([&] { writeFileAtomic(dir / "dangling", std::string("x")); },
+                    {(dir / "dangling").string(), "symbolic link to a missing file"});
+  test::expectError([&] { writeFileAtomic("", std::string("x")); }, {"output path is empty"});
+  EXPECT_TRUE(fs::is_directory(dir / "folder"));
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling"));
+  EXPECT_EQ(entriesIn(dir.path()), 2u);
+}
+
+TEST(WriteFileAtomic, PendingTemporaryFilesAreRemovedOnRequest) {
+  test::TempDir dir;
+  const fs::path tmp = dir / "out.bin.tmp.1";
+  test::writeText(tmp, "partial");
+  {
+    const PendingTempFile pending(tmp);
+    removePendingTempFiles();  // as the signal handler does
+    EXPECT_FALSE(fs::exists(tmp));
+  }
+  test::writeText(tmp, "kept");  // no longer registered: left alone
+  removePendingTempFiles();
+  EXPECT_TRUE(fs::exists(tmp));
 }
 
 }  // namespace
