@@ -12,6 +12,7 @@
 #include "cli/ModelLoading.hpp"
 #include "cli/ProgressPrinter.hpp"
 #include "core/Error.hpp"
+#include "core/MachineLimits.hpp"
 #include "data/FileBytes.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "eval/RuntimeBenchmark.hpp"
@@ -75,13 +76,18 @@ PlaceDatabase runtimeDatabase(const RuntimeOptions& o, const nlohmann::json& set
 }
 
 void runRuntime(const RuntimeOptions& o) {
+  pipelineSettings(o.model);  // the sizes and their memory, before anything is loaded
+  if (o.database.empty())     // descriptors, the index's copy and the positions
+    checkMemoryFits("--database-size " + std::to_string(o.database_size),
+                    static_cast<std::uint64_t>(o.database_size) * 256 * sizeof(float) * 3,
+                    "the synthetic database");
   const int threads = applyThreads(o.model.threads);
   if (o.model.checkpoints.size() > 1) throw Error("--checkpoint: give at most one");
   const std::string variant = o.model.variants.empty() ? "" : o.model.variants[0];
-  const LoadedModel m = o.model.checkpoints.empty()
-                            ? randomModel(variant, o.model.circular_padding, o.model.precision)
-                            : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding,
-                                        o.model.precision);
+  const LoadedModel m =
+      o.model.checkpoints.empty()
+          ? randomModel(variant, o.model.circular_padding, o.model.precision)
+          : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding, o.model.precision);
   std::filesystem::path generated;
   const std::vector<SampleRecord> samples = querySamples(o, &generated);
   PlaceRecognizer recognizer(m.net, pipelineSettings(o.model),

@@ -118,7 +118,7 @@ void checkInputs(const DescribeOptions& o) {
 }
 
 void runDescribe(const DescribeOptions& o) {
-  applyThreads(o.model.threads, o.model.loader_threads);
+  applyModelOptions(o.model);
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   checkInputs(o);
   const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],

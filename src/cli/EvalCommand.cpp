@@ -11,8 +11,11 @@
 #include "cli/Commands.hpp"
 #include "cli/ModelLoading.hpp"
 #include "cli/ProgressPrinter.hpp"
+#include "cli/SignalHandling.hpp"
 #include "core/Error.hpp"
+#include "core/StopRequest.hpp"
 #include "data/FileBytes.hpp"
+#include "data/StagedFolder.hpp"
 #include "eval/DescriptorExport.hpp"
 #include "eval/Evaluator.hpp"
 #include "eval/HtmlReport.hpp"
@@ -136,9 +139,21 @@ void printSummary(const EvalResults& r) {
   }
 }
 
+/// The files an evaluation writes (an old set's are dropped with it when a new set replaces it).
+bool isEvalOutput(const std::string& name) {
+  const auto ends = [&](const std::string& suffix) {
+    return name.size() >= suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  return name == "results.json" || name == "report.html" || name == "query_night.npy" ||
+         (name.rfind("descriptors", 0) == 0 && ends(".npy")) || ends("_positions.npy") ||
+         ends("_timestamps.npy") || ends("_tokens.json");
+}
+
 void runEval(const EvalOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int threads = applyThreads(o.model.threads, o.model.loader_threads);
+  const StopPoint stop_point;  // a signal stops the evaluation at the next frame, outputs unchanged
+  const int threads = applyModelOptions(o.model);
   // Everything cheap is checked before the checkpoints and the tables are read.
   const EvalSettings settings = evalSettings(o);
   const std::size_t passes = settings.experiments.experiments().size();  // validates factors and angles
@@ -152,7 +167,10 @@ void runEval(const EvalOptions& o) {
     res.validate(m.net->config().variant);
   }
   const EvalSamples samples = EvalSamples::load(o.dataroot, o.splits, query_role);
-  std::filesystem::create_directories(o.out);
+  // The outputs replace the previous ones as a set: written into a staging folder, swapped in.
+  StagedFolder staged(o.out);
+  const std::string kept =
+      "evaluation stopped; the previous outputs in " + staged.target().string() + " are kept";
   std::cout << "lcpr eval: " << samples.location << ", " << samples.database.size() << " database samples, "
             << samples.queries.size() << " " << o.queries << " queries (" << samples.nightQueries()
             << " at night), " << loaded.size() << " model(s), " << passes << " experiments, " << threads
@@ -167,14 +185,17 @@ void runEval(const EvalOptions& o) {
     printer.update("[" + std::to_string(p.model_index + 1) + "/" + std::to_string(p.num_models) + " " +
                        p.model + "] " + p.stage,
                    p.done, p.total, p.failed, p.seconds);
+    throwIfStopRequested(kept);
   });
 
-  nlohmann::json files = writeDescriptorFiles(o.out, results, samples);
+  nlohmann::json files = writeDescriptorFiles(staged.path(), results, samples);
   files["results"] = "results.json";
   files["report"] = "report.html";
   const nlohmann::json doc = resultsToJson(results, settingsJson(o, settings, samples, threads), files);
-  writeFileAtomic(std::filesystem::path(o.out) / "results.json", doc.dump(1) + "\n");
-  writeFileAtomic(std::filesystem::path(o.out) / "report.html", renderHtmlReport(doc));
+  writeFileAtomic(staged.path() / "results.json", doc.dump(1) + "\n");
+  writeFileAtomic(staged.path() / "report.html", renderHtmlReport(doc));
+  throwIfStopRequested(kept);
+  staged.commit(isEvalOutput);
   printSummary(results);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const ExperimentResult& base = results.models.front().experiments.front();

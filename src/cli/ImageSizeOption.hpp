@@ -7,10 +7,16 @@
 
 namespace lcpr::cli {
 
-/// Parses "HxW" into (height, width), each 1..65536. Throws lcpr::Error naming the option.
+/// The largest side of any image the options accept, pixels.
+constexpr int kMaxImageSide = 16384;
+
+/// Parses "HxW" into (height, width), each 1..16384 (docs/LIMITS.md; what fits in memory is
+/// checked by the command). Throws lcpr::Error naming the option.
 inline std::pair<int, int> parseImageSize(const std::string& text, const std::string& option) {
   const auto bad = [&] {
-    return Error(option + ": expected HEIGHTxWIDTH such as 32x1056, got '" + text + "'");
+    return Error(option + ": expected HEIGHTxWIDTH such as 32x1056, each side 1.." +
+                 std::to_string(kMaxImageSide) + ", got '" + text.substr(0, 40) +
+                 (text.size() > 40 ? "...'" : "'"));
   };
   const auto x = text.find('x');
   if (x == std::string::npos || x == 0 || x + 1 == text.size()) throw bad();
@@ -19,7 +25,7 @@ inline std::pair<int, int> parseImageSize(const std::string& text, const std::st
   for (int i = 0; i < 2; ++i) {
     if (pieces[i].size() > 5 || pieces[i].find_first_not_of("0123456789") != std::string::npos) throw bad();
     parts[i] = std::stoi(pieces[i]);
-    if (parts[i] < 1 || parts[i] > 65536) throw bad();
+    if (parts[i] < 1 || parts[i] > kMaxImageSide) throw bad();
   }
   return {parts[0], parts[1]};
 }

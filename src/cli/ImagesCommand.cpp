@@ -4,7 +4,9 @@
 #include <vector>
 
 #include "cli/Commands.hpp"
+#include "cli/CountLimits.hpp"
 #include "cli/ImageSizeOption.hpp"
+#include "core/MachineLimits.hpp"
 #include "data/CameraPipeline.hpp"
 #include "data/FileBytes.hpp"
 
@@ -20,6 +22,9 @@ struct ImagesOptions {
 void runImages(const ImagesOptions& o) {
   CameraPipelineSettings s = o.settings;
   std::tie(s.height, s.width) = parseImageSize(o.size, "--size");
+  // Six images of 3 bytes per pixel, their float32 normalisation and the resize's buffers.
+  checkMemoryFits("--size " + o.size, 6ull * static_cast<std::uint64_t>(s.height) * s.width * 32,
+                  "the six images");
   const CameraPipeline pipeline(s);
   std::array<std::filesystem::path, kNumCameras> files;
   for (std::size_t i = 0; i < kNumCameras; ++i) files[i] = o.cameras[i];
@@ -62,7 +67,9 @@ void addImagesCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--black-missing", o->settings.substitute_missing,
                 "a missing or unreadable camera becomes a black image instead of an error");
-  cmd->add_option("--threads", o->settings.threads, "worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--threads", o->settings.threads, "worker threads (0 = all cores)")
+      ->check(threadCount(0))
+      ->capture_default_str();
   cmd->callback([o] { runImages(*o); });
 }
 

@@ -81,7 +81,7 @@ void printCandidates(const std::vector<LoopCandidate>& candidates, bool all) {
 }
 
 void runLoops(const LoopsOptions& o) {
-  applyThreads(o.model.threads, o.model.loader_threads);
+  applyModelOptions(o.model);
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   if (o.scenes.empty() == o.log.empty()) throw Error("lcpr loops: give --scene (one or more) or --log");
   NuScenesOptions opts;

@@ -7,6 +7,8 @@
 #include "checkpoint/StateDict.hpp"
 #include "cli/ImageSizeOption.hpp"
 #include "core/Error.hpp"
+#include "core/MachineLimits.hpp"
+#include "model/MemoryEstimate.hpp"
 #include "model/Precision.hpp"
 
 namespace lcpr::cli {
@@ -105,6 +107,14 @@ DescriptorPipelineSettings pipelineSettings(const ModelOptions& o) {
   std::tie(s.frames.range.height, s.frames.range.width) = parseImageSize(o.range_size, "--range-size");
   s.batch_size = o.batch_size;
   s.loader_threads = o.loader_threads;
+  InputResolution r;
+  r.image_height = s.frames.loader.cameras.height;
+  r.image_width = s.frames.loader.cameras.width;
+  r.range_height = s.frames.range.height;
+  r.range_width = s.frames.range.width;
+  checkMemoryFits("--image-size " + o.image_size + " --range-size " + o.range_size + " --batch-size " +
+                      std::to_string(o.batch_size),
+                  inferenceMemoryBytes(r, o.batch_size), "the network's forward pass");
   s.prefetch = std::max(4, 2 * o.batch_size);
   s.strict = o.strict;
   return s;
@@ -115,6 +125,11 @@ int applyThreads(int threads, int loader_threads) {
   const int n = threads > 0 ? threads : std::max(1, cores - std::max(0, loader_threads));
   at::set_num_threads(n);
   return n;
+}
+
+int applyModelOptions(const ModelOptions& o) {
+  pipelineSettings(o);
+  return applyThreads(o.threads, o.loader_threads);
 }
 
 nlohmann::json modelSettingsJson(const LoadedModel& m, const ModelOptions& o) {

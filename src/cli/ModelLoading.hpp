@@ -41,6 +41,10 @@ DescriptorPipelineSettings pipelineSettings(const ModelOptions& options);
 /// evaluation 5x slower on 2 cores (127 s against 25 s). Returns the count used.
 int applyThreads(int threads, int loader_threads = 0);
 
+/// Checks the sizes, the batch and their memory (pipelineSettings), then applyThreads. Every
+/// command that runs the network calls it first, before reading any file. Returns the threads.
+int applyModelOptions(const ModelOptions& options);
+
 /// {"checkpoint", "variant", "circular_padding", "image_size", "range_size"}: what a place
 /// database records about the descriptors it holds.
 nlohmann::json modelSettingsJson(const LoadedModel& model, const ModelOptions& options);

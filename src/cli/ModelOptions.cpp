@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/CountLimits.hpp"
+
 namespace lcpr::cli {
 
 void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required) {
@@ -28,17 +30,18 @@ void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required
       ->capture_default_str();
   cmd->add_option("--range-size", o.range_size, "range image size HxW")->capture_default_str();
   cmd->add_option("--threads", o.threads, "threads for the network (0: every core not reading frames)")
-      ->check(CLI::Range(0, 1024));
+      ->check(threadCount(0));
   cmd->add_option("--batch-size", o.batch_size, "frames per forward pass")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
   cmd->add_option("--loader-threads", o.loader_threads,
                   "threads reading and preprocessing frames ahead of the network")
-      ->check(CLI::Range(1, 64))
+      ->check(loaderThreadCount())
       ->capture_default_str();
-  cmd->add_option("--precision", o.precision,
-                  "arithmetic of the network: fp32 (the reference's), bf16 (backbone and fusion in bfloat16, "
-                  "descriptor cosine >= 0.999 to fp32; needs AVX-512) or auto (bf16 where the CPU has AVX512_BF16)")
+  cmd->add_option(
+         "--precision", o.precision,
+         "arithmetic of the network: fp32 (the reference's), bf16 (backbone and fusion in bfloat16, "
+         "descriptor cosine >= 0.999 to fp32; needs AVX-512) or auto (bf16 where the CPU has AVX512_BF16)")
       ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "stop at the first unreadable frame (default: skip it and report it)");

@@ -7,7 +7,7 @@ namespace lcpr::cli {
 
 PlaceInputs placeInputsFromModel(const ModelOptions& model, const std::string& dataroot,
                                  const std::string& splits, const std::string& role, bool quiet) {
-  applyThreads(model.threads, model.loader_threads);
+  applyModelOptions(model);
   if (model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   if (dataroot.empty() || splits.empty()) throw Error("--checkpoint needs --dataroot and --splits");
   const LoadedModel m = loadModel(model.checkpoints[0], model.variants.empty() ? "" : model.variants[0],

@@ -4,6 +4,7 @@
 
 #include "cli/Commands.hpp"
 #include "cli/ImageSizeOption.hpp"
+#include "core/MachineLimits.hpp"
 #include "core/RangeProjection.hpp"
 #include "core/RotateYaw.hpp"
 #include "data/FileBytes.hpp"
@@ -21,6 +22,9 @@ struct ProjectOptions {
 void runProject(const ProjectOptions& o) {
   RangeProjectionSettings s = o.settings;
   std::tie(s.height, s.width) = parseImageSize(o.size, "--range-size");
+  // The range image and the projection's per-pixel depth and index buffers.
+  checkMemoryFits("--range-size " + o.size, static_cast<std::uint64_t>(s.height) * s.width * 16,
+                  "the range image");
   const RangeProjection projection(s);
   PointCloud cloud = PcdBin::read(o.lidar);
   if (o.rotate_yaw != 0.0) cloud = rotateYaw(cloud, o.rotate_yaw);

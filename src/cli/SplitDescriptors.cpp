@@ -4,7 +4,9 @@
 #include <optional>
 
 #include "cli/ProgressPrinter.hpp"
+#include "cli/SignalHandling.hpp"
 #include "core/Error.hpp"
+#include "core/StopRequest.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "data/SplitsFile.hpp"
 
@@ -42,8 +44,10 @@ SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& opt
   std::vector<const SampleRecord*> ptrs;
   for (const SampleRecord& s : samples) ptrs.push_back(&s);
   ProgressPrinter printer(quiet);
+  const StopPoint stop_point;
   const DescriptorSet set = pipeline.describe(ptrs, {}, [&](const DescriptorProgress& p) {
     printer.update(role, p.done, p.total, p.failed, p.seconds);
+    throwIfStopRequested("stopped while describing the " + role + " frames; nothing was written");
   });
   SplitDescriptors out;
   out.location = splits.location;

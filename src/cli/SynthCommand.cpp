@@ -5,7 +5,10 @@
 #include <memory>
 
 #include "cli/Commands.hpp"
+#include "cli/CountLimits.hpp"
+#include "cli/ImageSizeOption.hpp"
 #include "core/Error.hpp"
+#include "core/MachineLimits.hpp"
 #include "synth/SynthGenerator.hpp"
 
 namespace lcpr::cli {
@@ -16,16 +19,6 @@ struct SynthOptions {
   std::string image_size = "900x1600";
   bool quiet = false;
 };
-
-// "HxW" (rows x columns), e.g. 900x1600.
-void parseImageSize(const std::string& text, synth::SynthSettings& s) {
-  int h = 0, w = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &extra) != 3 || (x != 'x' && x != 'X'))
-    throw Error("synth: --image-size must be HxW (rows x columns), e.g. 900x1600, got '" + text + "'");
-  s.height = h;
-  s.width = w;
-}
 
 std::string megabytes(std::int64_t bytes) {
   char buf[32];
@@ -80,7 +73,9 @@ void addSynthCommand(CLI::App& app) {
   cmd->add_option("--frames", s.frames, "Keyframes (samples, 2 Hz) per scene")->capture_default_str();
   cmd->add_option("--image-size", opt->image_size, "Camera image size HxW (rows x columns)")
       ->capture_default_str();
-  cmd->add_option("--threads", s.threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--threads", s.threads, "Worker threads (0: all cores)")
+      ->check(threadCount(0))
+      ->capture_default_str();
   cmd->add_option("--city-size", s.city_size, "Side of each square city, metres")->capture_default_str();
   cmd->add_option("--night-every", s.night_every, "Every n-th log of a location is driven at night (0: none)")
       ->capture_default_str();
@@ -95,8 +90,15 @@ void addSynthCommand(CLI::App& app) {
   cmd->add_flag("--quiet", opt->quiet, "Print only the summary");
   cmd->callback([opt] {
     synth::SynthSettings& st = opt->settings;
-    parseImageSize(opt->image_size, st);
+    std::tie(st.height, st.width) = parseImageSize(opt->image_size, "--image-size");
     st.validate();
+    // Each worker renders one frame at a time: six images with their depth, normal and colour
+    // buffers (about 64 bytes a pixel), and its JPEG encoding.
+    const int workers = st.threads > 0 ? st.threads : MachineLimits::current().cores;
+    checkMemoryFits(
+        "--image-size " + opt->image_size + " --threads " + std::to_string(workers),
+        static_cast<std::uint64_t>(workers) * 6 * static_cast<std::uint64_t>(st.height) * st.width * 64,
+        "rendering");
     double last = -1.0;
     auto progress = [&](const synth::SynthProgress& p) {
       if (opt->quiet) return;

@@ -7,7 +7,9 @@
 
 #include "cli/Commands.hpp"
 #include "cli/ImageSizeOption.hpp"
+#include "cli/SignalHandling.hpp"
 #include "core/Error.hpp"
+#include "core/MachineLimits.hpp"
 #include "train/DistributedContext.hpp"
 #include "train/ProcessLauncher.hpp"
 #include "train/TrainConfigFile.hpp"
@@ -28,7 +30,7 @@ struct TrainArgs {
   double lr = 0, margin = 0;
   std::uint64_t seed = 0;
   bool circular = false, init_scheduler = false, resume = false, strict = false, no_validate = false,
-       validate_initial = false, channels_last = false;
+       validate_initial = false, channels_last = false, freeze_batchnorm = false;
   std::map<std::string, CLI::Option*> given;  ///< option name -> option (count() > 0 when given)
 
   bool has(const std::string& name) const { return given.at(name)->count() > 0; }
@@ -92,6 +94,7 @@ TrainSettings settingsOf(const TrainArgs& a) {
   if (a.has("--keep-checkpoints")) s.keep_checkpoints = a.keep;
   if (a.has("--accumulate")) s.accumulate = a.accumulate;
   if (a.has("--channels-last")) s.channels_last = true;
+  if (a.has("--freeze-batchnorm")) s.freeze_batchnorm = true;
   if (a.has("--no-validate")) s.validate = false;
   if (a.has("--strict")) s.strict = true;
   s.resume = a.resume;
@@ -107,6 +110,15 @@ void runTrain(const TrainArgs& a) {
   if (a.nproc > 1) {
     if (a.has("--rank") || a.has("--world-size"))
       throw Error("--nproc starts the ranks itself; it cannot be combined with --rank / --world-size");
+    // Every rank is checked by its own settings; the launcher bounds how many start at all.
+    TrainSettings one = settingsOf(a);
+    one.threads = 0;  // each rank gets its share below
+    one.check();
+    const MachineLimits& machine = MachineLimits::current();
+    checkCountLimit("--nproc", a.nproc, machine.maxProcesses(one.memoryBytes()),
+                    "one process per core (" + std::to_string(machine.cores) + ") and about " +
+                        bytesText(one.memoryBytes()) + " each within the " + bytesText(machine.memory_bytes) +
+                        " this process may use");
     std::vector<std::string> args = ownArguments();
     if (!a.has("--threads")) {
       const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -118,6 +130,7 @@ void runTrain(const TrainArgs& a) {
   }
   const TrainSettings settings = settingsOf(a);
   settings.check();
+  const StopPoint stop_point;  // a signal stops after the current step, writing last.pth.tar
   DistributedContext dist(settings.distributed);
   Trainer trainer(settings, dist, std::cout);
   const TrainResult result = trainer.run(a.validate_initial);
@@ -181,11 +194,15 @@ void addTrainCommand(CLI::App& app) {
   opt("--keep-checkpoints", a->keep, "epoch checkpoints to keep (default 0: all)");
   opt("--accumulate", a->accumulate, "queries per optimiser step on each process (default 1)");
   flag("--channels-last", a->channels_last, "channels-last feature maps in training");
+  flag("--freeze-batchnorm", a->freeze_batchnorm,
+       "BatchNorm in eval mode while training (running statistics fixed; the reference updates them)");
   flag("--no-validate", a->no_validate, "skip the validation after each epoch");
   flag("--validate-initial", a->validate_initial, "validate the weights before the first step");
   flag("--resume", a->resume, "continue <out>/last.pth.tar exactly");
   flag("--strict", a->strict, "stop at the first frame that cannot be read (default: report, skip)");
-  opt("--nproc", a->nproc, "data-parallel processes on this machine (spawned; c10d Gloo)");
+  opt("--nproc", a->nproc,
+      "data-parallel processes on this machine (spawned; c10d Gloo; at most one per core, as memory allows)")
+      ->check(CLI::Range(1, 1 << 20));
   opt("--rank", a->rank, "this process's rank (several machines)");
   opt("--world-size", a->world_size, "processes in the run (several machines)");
   opt("--master-addr", a->master_addr, "rank 0's host (default 127.0.0.1)");

@@ -4,9 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "cli/Commands.hpp"
+#include "cli/OneLine.hpp"
+#include "cli/SignalHandling.hpp"
 #include "core/Error.hpp"
+#include "core/StopRequest.hpp"
 #include "model/AsanTensorCache.hpp"
 
 int main(int argc, char** argv) {
@@ -14,6 +19,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   lcpr::useAsanTensorCache();  // the same for a sanitizer build, whose allocator ignores mallopt
+  lcpr::cli::installSignalHandlers();
 
   CLI::App app{"lcpr: multimodal (LiDAR + six cameras) place recognition, a C++ LCPR"};
   app.require_subcommand(1);
@@ -35,12 +41,30 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const lcpr::Error& e) {
-    std::cerr << "lcpr: error: " << e.what() << "\n";
+    // --help / --version (exit code 0) print what was asked for; a failing rank of
+    // `train --nproc` passes its exit status on. Every other parse error is one line and 1.
+    if (e.get_exit_code() == 0 || dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr) return app.exit(e);
+    const auto subcommands = app.get_subcommands();
+    if (subcommands.empty() && argc > 1 && argv[1][0] != '-') {
+      std::string known;
+      for (const CLI::App* c : app.get_subcommands({})) known += (known.empty() ? "" : ", ") + c->get_name();
+      std::cerr << "lcpr: error: unknown command '" << lcpr::cli::oneLine(argv[1], 80)
+                << "' (the commands: " << known << ")\n";
+      return 1;
+    }
+    const std::string where = subcommands.empty() ? "" : subcommands.back()->get_name() + ": ";
+    std::cerr << "lcpr: error: " << lcpr::cli::oneLine(where + e.what()) << " (lcpr "
+              << (subcommands.empty() ? "" : subcommands.back()->get_name() + " ")
+              << "--help lists the options)\n";
+    return 1;
+  } catch (const lcpr::Interrupted& e) {
+    std::cerr << "lcpr: " << lcpr::signalName(e.signal()) << ": " << lcpr::cli::oneLine(e.what()) << "\n";
+    return 128 + e.signal();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "lcpr: error: out of memory (smaller sizes, batches or fewer threads may fit)\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "lcpr: error: " << e.what() << "\n";
+    std::cerr << "lcpr: error: " << lcpr::cli::oneLine(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -15,22 +15,24 @@ StepCounts GradientSync::reduce(const StepCounts& local) {
     return local;
   }
   // Counts, and which parameters have a gradient anywhere, in float64.
-  torch::Tensor meta = torch::zeros({static_cast<int64_t>(4 + n)}, torch::kFloat64);
+  constexpr std::size_t kCounts = 5;
+  torch::Tensor meta = torch::zeros({static_cast<int64_t>(kCounts + n)}, torch::kFloat64);
   double* m = meta.data_ptr<double>();
   m[0] = local.queries;
   m[1] = local.loss_sum;
   m[2] = local.failed;
   m[3] = local.nan;
-  for (std::size_t i = 0; i < n; ++i) m[4 + i] = params_[i].grad().defined() ? 1.0 : 0.0;
+  m[4] = local.stop;
+  for (std::size_t i = 0; i < n; ++i) m[kCounts + i] = params_[i].grad().defined() ? 1.0 : 0.0;
   dist_.allreduceSum(meta);
   m = meta.data_ptr<double>();
-  const StepCounts total{m[0], m[1], m[2], m[3]};
+  const StepCounts total{m[0], m[1], m[2], m[3], m[4]};
   if (total.queries <= 0) return total;
 
   torch::NoGradGuard no_grad;
   std::vector<torch::Tensor> flat;
   for (std::size_t i = 0; i < n; ++i) {
-    if (m[4 + i] == 0.0) continue;
+    if (m[kCounts + i] == 0.0) continue;
     const torch::Tensor& g = params_[i].grad();
     flat.push_back(g.defined() ? g.reshape({-1}) : torch::zeros({params_[i].numel()}, params_[i].options()));
   }
@@ -40,7 +42,7 @@ StepCounts GradientSync::reduce(const StepCounts& local) {
   buffer.div_(total.queries);
   int64_t offset = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (m[4 + i] == 0.0) continue;
+    if (m[kCounts + i] == 0.0) continue;
     torch::Tensor& p = params_[i];
     const torch::Tensor slice = buffer.narrow(0, offset, p.numel()).view(p.sizes());
     if (p.grad().defined())

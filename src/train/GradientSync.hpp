@@ -13,6 +13,7 @@ struct StepCounts {
   double loss_sum = 0;  ///< sum of their losses
   double failed = 0;    ///< queries skipped for a frame that failed
   double nan = 0;       ///< queries skipped for a NaN loss
+  double stop = 0;      ///< ranks asked to stop (a signal): every rank stops after the same step
 };
 
 /// Data-parallel gradient averaging, as DistributedDataParallel does it but over whole steps:

@@ -75,6 +75,8 @@ int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int po
   }, old_term{};
   ::sigaction(SIGINT, &sa, &old_int);
   ::sigaction(SIGTERM, &sa, &old_term);
+  struct sigaction old_hup {};
+  ::sigaction(SIGHUP, &sa, &old_hup);
 
   std::vector<pid_t> ranks;
   std::vector<bool> alive;
@@ -83,7 +85,7 @@ int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int po
       if (alive[r]) ::kill(ranks[r], sig);
   };
   try {
-    for (int r = 0; r < nproc; ++r) {
+    for (int r = 0; r < nproc && g_signal == 0; ++r) {  // a signal stops the spawning at once
       std::vector<std::string> a = args;
       a.insert(a.end(), {"--rank", std::to_string(r), "--world-size", std::to_string(nproc), "--master-addr",
                          "127.0.0.1", "--master-port", std::to_string(port)});
@@ -102,6 +104,10 @@ int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int po
     if (g_signal != 0) {
       stopAll(g_signal);
       g_signal = 0;
+      // The ranks stop after their current step and write the checkpoint; one that does not
+      // (stuck in a collective with a rank that died) is killed.
+      if (deadline == std::chrono::steady_clock::time_point::max())
+        deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     }
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);
@@ -129,6 +135,7 @@ int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int po
   }
   ::sigaction(SIGINT, &old_int, nullptr);
   ::sigaction(SIGTERM, &old_term, nullptr);
+  ::sigaction(SIGHUP, &old_hup, nullptr);
   return result;
 }
 

@@ -11,7 +11,8 @@ namespace lcpr {
 class ProcessLauncher {
  public:
   /// Starts the ranks and waits for all of them. If one fails, the others are stopped (SIGTERM,
-  /// then SIGKILL after 10 s); SIGINT / SIGTERM to the launcher are passed on to the ranks; a rank
+  /// then SIGKILL after 10 s); SIGINT / SIGTERM / SIGHUP to the launcher stop the spawning and are
+  /// passed on to the ranks; a rank
   /// dies with the launcher (PR_SET_PDEATHSIG). `port` 0 picks a free port. Returns 0 when every
   /// rank succeeded, else the first failing rank's exit status (128 + signal when killed).
   /// Throws lcpr::Error if a process cannot be started.

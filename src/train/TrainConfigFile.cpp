@@ -118,6 +118,7 @@ const std::map<std::string, Setter>& setters() {
       {"cache_batch", [](const Key& k, S& s, const P&) { s.cache_batch = k.integer(); }},
       {"optimise_cache", [](const Key& k, S& s, const P&) { s.optimise_cache = k.flag(); }},
       {"channels_last", [](const Key& k, S& s, const P&) { s.channels_last = k.flag(); }},
+      {"freeze_batchnorm", [](const Key& k, S& s, const P&) { s.freeze_batchnorm = k.flag(); }},
       {"validate", [](const Key& k, S& s, const P&) { s.validate = k.flag(); }},
       {"strict", [](const Key& k, S& s, const P&) { s.strict = k.flag(); }},
       {"checkpoint_every_steps",

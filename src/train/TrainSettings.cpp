@@ -1,8 +1,11 @@
 #include "train/TrainSettings.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/Error.hpp"
+#include "core/MachineLimits.hpp"
+#include "model/MemoryEstimate.hpp"
 
 namespace lcpr {
 namespace {
@@ -48,6 +51,19 @@ void TrainSettings::check() const {
   require(loader_threads >= 1, "loader threads must be >= 1");
   require(prefetch_steps >= 1, "prefetch steps must be >= 1");
   require(cache_batch >= 1, "cache batch must be >= 1");
+  // Bounds from the machine (docs/LIMITS.md), before anything is loaded or started.
+  const MachineLimits& machine = MachineLimits::current();
+  checkCountLimit("training: threads", threads, machine.maxThreads(),
+                  "4 x the " + std::to_string(machine.cores) + " cores this process may use, at least 8");
+  checkCountLimit(
+      "training: loader threads", loader_threads, machine.maxLoaderThreads(),
+      "4 x the " + std::to_string(machine.cores) + " cores this process may use, between 4 and 64");
+  checkCountLimit("training: prefetch steps", prefetch_steps, 64, "steps prepared ahead, 8 frames each");
+  checkCountLimit("training: cache batch", cache_batch, 4096, "frames per forward pass");
+  checkCountLimit("training: accumulate", accumulate, 1 << 20, "queries per optimiser step");
+  checkMemoryFits("training at " + sizeText(resolution.image_height, resolution.image_width) + " / " +
+                      sizeText(resolution.range_height, resolution.range_width),
+                  memoryBytes(), "one training step");
   require(checkpoint_every_steps >= 0, "checkpoint_every_steps must be >= 0");
   require(checkpoint_every_minutes >= 0.0 && std::isfinite(checkpoint_every_minutes),
           "checkpoint_every_minutes must be >= 0");
@@ -56,6 +72,12 @@ void TrainSettings::check() const {
   require(!(resume && !init.empty()),
           "--resume continues <out>/last.pth.tar; it cannot be combined with --init");
   distributed.validate();
+}
+
+std::uint64_t TrainSettings::memoryBytes() const {
+  const std::uint64_t step = trainingMemoryBytes(resolution, 2 + mining.max_negatives);
+  // The descriptor cache's forward passes run between steps, not beside them: the larger counts.
+  return std::max(step, inferenceMemoryBytes(resolution, cache_batch));
 }
 
 }  // namespace lcpr

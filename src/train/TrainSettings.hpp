@@ -55,8 +55,13 @@ struct TrainSettings {
   int cache_batch = 4;         ///< frames per forward pass in the descriptor cache and validation
   bool optimise_cache = true;  ///< cache and validation with folded BatchNorm (within 1e-4; faster)
   bool channels_last = false;  ///< channels-last feature maps in the training forward/backward
-  bool validate = true;        ///< validation Recall@N after every epoch (needs val queries)
-  bool strict = false;         ///< a frame that cannot be read stops the run (default: reported, skipped)
+  /// BatchNorm in training: false (the reference) normalises each step's batch (query, positive,
+  /// negatives) with its own statistics and updates the running ones; true keeps every BatchNorm
+  /// in eval mode (running statistics fixed, scale and shift still learnt), so that training
+  /// optimises exactly the function that is evaluated (docs/LEARNING.md).
+  bool freeze_batchnorm = false;
+  bool validate = true;            ///< validation Recall@N after every epoch (needs val queries)
+  bool strict = false;             ///< a frame that cannot be read stops the run (default: reported, skipped)
   int checkpoint_every_steps = 0;  ///< also write last.pth.tar every N steps (0: only per epoch)
   /// Also write last.pth.tar mid-epoch once this many minutes have passed since the last
   /// checkpoint (0: never), so a killed run loses at most this much work. Where it happens does
@@ -69,8 +74,11 @@ struct TrainSettings {
   bool resume = false;       ///< continue <out>/last.pth.tar exactly
   DistributedSettings distributed;
 
-  /// Throws lcpr::Error naming the first setting out of range.
+  /// Throws lcpr::Error naming the first setting out of range, or above the bounds of this
+  /// machine (threads, memory: docs/LIMITS.md).
   void check() const;
+  /// Estimated peak memory of one training process with these settings, bytes.
+  std::uint64_t memoryBytes() const;
 };
 
 }  // namespace lcpr

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "checkpoint/StateDict.hpp"
 #include "core/Error.hpp"
 #include "core/RetrievalMatches.hpp"
+#include "core/StopRequest.hpp"
 #include "data/FileBytes.hpp"
 #include "retrieval/PlaceIndex.hpp"
 #include "train/AdamStateDict.hpp"
@@ -65,22 +67,31 @@ std::string recallText(const RecallAtN& r) {
 /// Which settings a resumed run must share with the run it continues (everything that changes
 /// what is computed; threads, loader and checkpoint settings and the epoch count may differ).
 nlohmann::json protocolOf(const TrainSettings& s, int world_size) {
-  return {{"variant", variantName(s.model.variant)},
-          {"circular_padding", s.model.circular_padding},
-          {"image_size", {s.resolution.image_height, s.resolution.image_width}},
-          {"range_size", {s.resolution.range_height, s.resolution.range_width}},
-          {"positive_radius", s.positive_radius_m},
-          {"negative_radius", s.negative_radius_m},
-          {"negative_samples", s.mining.negative_samples},
-          {"closest_negatives", s.mining.closest_negatives},
-          {"max_negatives", s.mining.max_negatives},
-          {"margin", s.mining.margin},
-          {"adam", {s.adam_beta1, s.adam_beta2, s.adam_eps}},
-          {"channels_last", s.channels_last},
-          {"optimise_cache", s.optimise_cache},
-          {"cache_batch", s.cache_batch},
-          {"queries_per_step", s.accumulate * world_size},
-          {"seed", s.seed}};
+  nlohmann::json p = {{"variant", variantName(s.model.variant)},
+                      {"circular_padding", s.model.circular_padding},
+                      {"image_size", {s.resolution.image_height, s.resolution.image_width}},
+                      {"range_size", {s.resolution.range_height, s.resolution.range_width}},
+                      {"positive_radius", s.positive_radius_m},
+                      {"negative_radius", s.negative_radius_m},
+                      {"negative_samples", s.mining.negative_samples},
+                      {"closest_negatives", s.mining.closest_negatives},
+                      {"max_negatives", s.mining.max_negatives},
+                      {"margin", s.mining.margin},
+                      {"adam", {s.adam_beta1, s.adam_beta2, s.adam_eps}},
+                      {"channels_last", s.channels_last},
+                      {"optimise_cache", s.optimise_cache},
+                      {"cache_batch", s.cache_batch},
+                      {"queries_per_step", s.accumulate * world_size},
+                      {"seed", s.seed}};
+  if (s.freeze_batchnorm) p["batchnorm"] = "frozen";  // absent for the reference's (older runs resume)
+  return p;
+}
+
+/// Every BatchNorm of `net` in eval mode: it normalises with its running statistics (and no longer
+/// updates them) while its weight and bias still learn.
+void freezeBatchNorm(torch::nn::Module& net) {
+  for (const auto& m : net.modules(/*include_self=*/false))
+    if (m->as<torch::nn::BatchNorm1d>() || m->as<torch::nn::BatchNorm2d>()) m->eval();
 }
 
 }  // namespace
@@ -253,6 +264,9 @@ SharedDescriptors Trainer::describe(const std::vector<const SampleRecord*>& samp
   }
   SharedDescriptors d = describer_->describe(samples, settings_.strict, [&](const DescriptorProgress& p) {
     if (bar) bar->update(p.done, p.failed ? std::to_string(p.failed) + " failed" : "");
+    // One process stops here at once; ranks of a data-parallel run agree on stopping after a step.
+    if (!dist_.enabled())
+      throwIfStopRequested("training stopped while describing frames (" + label + "); " + keptText());
   });
   if (bar) bar->finish();
   return d;
@@ -361,6 +375,7 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
                                settings_.loader_threads,
                                static_cast<std::size_t>(settings_.prefetch_steps) * per_rank);
   net_->train();
+  if (settings_.freeze_batchnorm) freezeBatchNorm(*net_);
   net_->setChannelsLast(settings_.channels_last);
   std::unique_ptr<ProgressBar> bar;
   if (dist_.isMain())
@@ -373,6 +388,13 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
       const EpochTotals& t = state_.totals;
       bar->update(static_cast<std::size_t>(s + 1),
                   t.queries ? "loss " + fixed(t.loss_sum / static_cast<double>(t.queries), 4) : "");
+    }
+    if (stop_requested_) {  // a signal: keep this step's work, then stop
+      if (bar && tty_) out_ << "\n";
+      writeCheckpoint(false);
+      throw Interrupted(stopSignal() != 0 ? stopSignal() : SIGTERM,
+                        "training stopped in epoch " + std::to_string(epoch) + " after step " +
+                            std::to_string(s + 1) + " of " + std::to_string(steps) + "; " + keptText());
     }
     if (settings_.max_steps > 0 && ++steps_this_run_ >= settings_.max_steps) {
       stopped_ = true;
@@ -429,7 +451,9 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
     ++local.queries;
     local.loss_sum += value;
   }
+  local.stop = stopSignal() != 0 ? 1.0 : 0.0;  // agreed on by every rank in the reduction
   const StepCounts total = sync_->reduce(local);
+  if (total.stop > 0) stop_requested_ = true;
   if (total.failed > 0) {
     std::vector<FrameFailure> all;
     for (const std::string& text : dist_.allgatherText(encodeFrameFailures(failures)))
@@ -506,6 +530,15 @@ void Trainer::finishEpoch(std::int64_t epoch) {
          << (t.queries ? fixed(t.loss_sum / t.queries, 4) : std::string("-")) << " over " << t.queries
          << " queries" << (recall ? ", validation " + recallText(*recall) : std::string()) << "\n";
   writeCheckpoint(true);
+}
+
+std::string Trainer::keptText() const {
+  if (!files_) return "nothing written";
+  if (checkpoint_failed_)
+    return "the last checkpoint could not be written; " + files_->last().string() +
+           (last_written_.empty() ? " does not exist" : " holds " + last_written_);
+  if (last_written_.empty()) return "no checkpoint was written yet";
+  return files_->last().string() + " holds " + last_written_ + " (--resume goes on)";
 }
 
 void Trainer::writeCheckpoint(bool epoch_end) {

@@ -111,6 +111,9 @@ class Trainer {
   std::chrono::steady_clock::time_point last_checkpoint_time_ = std::chrono::steady_clock::now();
   std::int64_t steps_this_run_ = 0;  ///< optimiser steps taken by this invocation (max_steps)
   bool stopped_ = false;             ///< max_steps reached
+  bool stop_requested_ = false;      ///< a rank was asked to stop (core/StopRequest.hpp)
+  /// What last.pth.tar holds, for the message of a stopped run.
+  std::string keptText() const;
 };
 
 }  // namespace lcpr

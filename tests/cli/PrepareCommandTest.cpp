@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/NuScenesFixture.hpp"
+#include "support/NullDevice.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr::test {
@@ -104,6 +105,23 @@ TEST_F(PrepareCommand, TestOnlyLocationsAndOverrides) {
   r = prepare("boston-seaport", "--version v1.0-test,v1.0-trainval --val-seed 5 --train-days 1000");
   EXPECT_NE(r.output.find("read v1.0-test + v1.0-trainval"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("= 23 / 7 / 16 / 0 / 0"), std::string::npos) << r.output;
+}
+
+TEST_F(PrepareCommand, ADeviceAsOutIsWrittenThroughNotReplaced) {
+  const fs::path dev = makeNullDevice(dir.path());
+  const CommandResult r = runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) +
+                                  " --location boston-seaport --out " + shellQuote(dev.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(isCharacterDevice(dev)) << dev << " was replaced by a regular file";
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // A FIFO nobody reads: refused at once rather than waited on, and left a FIFO.
+  const CommandResult f = runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) +
+                                  " --location boston-seaport --out " + shellQuote(fifo.string()));
+  EXPECT_EQ(f.exit_code, 1) << f.output;
+  EXPECT_NE(f.output.find("FIFO has no reader"), std::string::npos) << f.output;
+  struct stat st {};
+  EXPECT_TRUE(::lstat(fifo.c_str(), &st) == 0 && S_ISFIFO(st.st_mode));
 }
 
 TEST_F(PrepareCommand, UnknownLocationListsTheKnownOnes) {

@@ -5,7 +5,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -19,6 +18,7 @@
 #include "data/FileBytes.hpp"
 #include "support/ErrorMatchers.hpp"
 #include "support/FileSizeLimit.hpp"
+#include "support/NullDevice.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr {
@@ -65,20 +65,9 @@ mode_t modeOf(const fs::path& p) {
 
 TEST(WriteFileAtomic, ACharacterDeviceIsWrittenInPlaceNotReplaced) {
   test::TempDir dir;
-  // A null device of our own (major 1, minor 3, as /dev/null). Creating device nodes needs root;
-  // without it the system's /dev/null is the target (its folder is not writable then, so even a
-  // broken writer could not replace it).
-  fs::path dev = dir / "null";
-  if (::mknod(dev.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0) {
-    ASSERT_TRUE(errno == EPERM || errno == EACCES) << std::strerror(errno);
-    ASSERT_NE(::geteuid(), 0u);
-    dev = "/dev/null";
-    std::printf("[special files] not root: testing against /dev/null\n");
-  } else {
-    std::printf("[special files] testing against a null device made with mknod\n");
-  }
+  const fs::path dev = test::makeNullDevice(dir.path());
   writeFileAtomic(dev, std::string("descriptors"));
-  EXPECT_TRUE(S_ISCHR(modeOf(dev))) << dev << " was replaced";
+  EXPECT_TRUE(test::isCharacterDevice(dev)) << dev << " was replaced";
   if (dev != "/dev/null") {
     EXPECT_EQ(entriesIn(dir.path()), 1u) << "a temporary file was left behind";
   }

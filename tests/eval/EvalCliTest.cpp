@@ -2,9 +2,13 @@
 // NumPy recomputes from descriptors.npy and the position files, report.html is well-formed XML
 // holding every plot, an unreadable frame is listed and skipped (and --strict stops at it).
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "eval/EvalSamples.hpp"
 #include "eval/EvalTestData.hpp"
@@ -170,6 +174,50 @@ TEST(EvalCli, AllExperimentsMatchTheDescriptorsAndTheReportHoldsEveryPlot) {
                                      "lighting,chart-brightness,table-day-night,chart-day-night,yaw,"
                                      "chart-yaw,table-experiments,failures,settings"});
   EXPECT_EQ(html.exit_code, 0) << html.output;
+}
+
+TEST(EvalCli, SigtermKeepsThePreviousOutputsWhole) {
+  EvalFixture f;
+  const auto out = f.dir / "eval";
+  const auto args = [&](const std::filesystem::path& checkpoint) {
+    return "eval --checkpoint " + test::shellQuote(checkpoint.string()) + f.common() + " --out " +
+           test::shellQuote(out.string());
+  };
+  const auto first = test::runLcpr(args(f.checkpoint));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::string old_results = test::readText(out / "results.json");
+  const std::string old_descriptors = test::readText(out / "descriptors.npy");
+  test::writeText(out / "notes.txt", "the user's own file");
+  // Other weights, so that a new set would differ from the old one.
+  const std::filesystem::path other = f.dir / "other.pth";
+  test::writeRandomCheckpoint(other, Variant::Lcpr, 22);
+  const std::filesystem::path log = f.dir / "terminated.log";
+  const int pid = test::spawnLcpr(args(other), log);
+  ASSERT_GT(pid, 0);
+  const auto staging = out.string() + ".tmp." + std::to_string(pid);
+  for (int i = 0; i < 6000 && !std::filesystem::exists(staging); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(std::filesystem::exists(staging)) << test::readText(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(test::waitForExit(pid, 120), 128 + SIGTERM) << test::readText(log);
+  const std::string text = test::readText(log);
+  EXPECT_NE(
+      text.find("lcpr: SIGTERM: evaluation stopped; the previous outputs in " + out.string() + " are kept"),
+      std::string::npos)
+      << text;
+  EXPECT_EQ(test::readText(out / "results.json"), old_results);
+  EXPECT_EQ(test::readText(out / "descriptors.npy"), old_descriptors);
+  EXPECT_TRUE(std::filesystem::exists(out / "notes.txt"));
+  EXPECT_FALSE(std::filesystem::exists(staging));
+  // Uninterrupted, the new set replaces the old one whole and the user's file stays.
+  const auto second = test::runLcpr(args(other));
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(test::readText(out / "descriptors.npy"), old_descriptors);
+  EXPECT_EQ(test::readText(out / "notes.txt"), "the user's own file");
+  for (const auto& e : std::filesystem::directory_iterator(f.dir.path()))
+    EXPECT_EQ(e.path().filename().string().find("eval.tmp."), std::string::npos)
+        << "left behind: " << e.path();
 }
 
 TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {

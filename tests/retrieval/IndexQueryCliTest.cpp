@@ -9,6 +9,7 @@
 #include "data/NpyArray.hpp"
 #include "retrieval/PlaceDatabase.hpp"
 #include "retrieval/SyntheticDescriptors.hpp"
+#include "support/NullDevice.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr {
@@ -93,6 +94,29 @@ TEST(IndexQueryCli, BuildsQueriesAndScores) {
   const test::CommandResult again = test::runLcpr(f.indexArgs("Flat.lcprdb") + " --append");
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(PlaceDatabase::load(f.tmp / "Flat.lcprdb").size(), 600u);
+}
+
+TEST(IndexQueryCli, OutputsOntoADeviceAreWrittenThroughNotReplaced) {
+  CliFixture f;
+  ASSERT_EQ(test::runLcpr(f.indexArgs("places.lcprdb")).exit_code, 0);
+  const std::filesystem::path dev = test::makeNullDevice(f.tmp.path());
+  const test::CommandResult q = test::runLcpr("query --db " + f.p("places.lcprdb") + " --descriptors " +
+                                              f.p("q.npy") + " --out " + shellQuote(dev.string()));
+  EXPECT_EQ(q.exit_code, 0) << q.output;
+  EXPECT_TRUE(test::isCharacterDevice(dev)) << dev << " was replaced by a regular file";
+  const test::CommandResult i =
+      test::runLcpr("index --descriptors " + f.p("db.npy") + " --tokens " + f.p("tokens.txt") +
+                    " --positions " + f.p("xy.npy") + " --out " + shellQuote(dev.string()));
+  EXPECT_EQ(i.exit_code, 0) << i.output;
+  EXPECT_TRUE(test::isCharacterDevice(dev)) << dev << " was replaced by a regular file";
+  for (const auto& e : std::filesystem::directory_iterator(f.tmp.path()))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  // An empty --out is one clear line, not ": rename failed".
+  const test::CommandResult empty =
+      test::runLcpr("index --descriptors " + f.p("db.npy") + " --tokens " + f.p("tokens.txt") +
+                    " --positions " + f.p("xy.npy") + " --out ''");
+  EXPECT_EQ(empty.exit_code, 1) << empty.output;
+  EXPECT_NE(empty.output.find("output path is empty"), std::string::npos) << empty.output;
 }
 
 TEST(IndexQueryCli, BadInputsExitOneWithTheFile) {

@@ -1,18 +1,24 @@
 #include "support/TestEnv.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace fs = std::filesystem;
+
+extern char** environ;
 
 namespace lcpr::test {
 namespace {
@@ -118,6 +124,32 @@ CommandResult run(const std::string& command_line) {
 
 CommandResult runLcpr(const std::string& args) {
   return run(shellQuote(lcprBinary().string()) + " " + args);
+}
+
+int spawnLcpr(const std::string& args, const fs::path& log) {
+  const std::string cmd =
+      "exec " + shellQuote(lcprBinary().string()) + " " + args + " > " + shellQuote(log.string()) + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  pid_t pid = 0;
+  if (::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
+    return -1;
+  return pid;
+}
+
+int waitForExit(int pid, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) != pid) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
 }
 
 CommandResult runPython(const std::string& script, const std::vector<std::string>& args) {

@@ -45,6 +45,12 @@ struct CommandResult {
 CommandResult run(const std::string& command_line);
 /// Runs the lcpr binary with the given arguments (shell-quoted by the caller).
 CommandResult runLcpr(const std::string& args);
+/// Starts `lcpr <args>` in the background, stdout and stderr to `log`, as a child process the
+/// test can signal and wait for (waitpid). Returns its pid, or -1 if it could not start.
+int spawnLcpr(const std::string& args, const std::filesystem::path& log);
+/// Waits up to `seconds` for the child `pid` to end; returns its exit status (128 + signal when
+/// killed), or -1 after SIGKILLing it when it did not end in time.
+int waitForExit(int pid, double seconds);
 /// Runs a Python script with /usr/bin/python3 (Debian's, with python3-torch). Fails the calling
 /// test loudly (never skips) if that interpreter or torch is missing.
 CommandResult runPython(const std::string& script, const std::vector<std::string>& args = {});

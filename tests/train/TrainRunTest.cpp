@@ -4,7 +4,6 @@
 // reported, counted and skipped unless --strict; bad inputs are one line.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <torch/torch.h>
 
@@ -15,13 +14,12 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "checkpoint/CheckpointReader.hpp"
 #include "eval/EvalSamples.hpp"
 #include "support/TestEnv.hpp"
 #include "train/TrainTestWorld.hpp"
-
-extern char** environ;
 
 namespace lcpr::test {
 namespace {
@@ -77,17 +75,6 @@ double movement(const std::map<std::string, torch::Tensor>& a,
   return maxDifference(a, b, false);
 }
 
-/// Starts `lcpr <args>` (stdout/stderr to `log`) as a child we can SIGKILL.
-pid_t spawnLcpr(const std::string& args, const fs::path& log) {
-  const std::string cmd =
-      "exec " + shellQuote(lcprBinary().string()) + " " + args + " > " + shellQuote(log.string()) + " 2>&1";
-  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-  pid_t pid = 0;
-  if (::posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
-    return -1;
-  return pid;
-}
-
 /// " --config <dir>/few_negatives.yaml": two negatives per triplet instead of the reference's six
 /// (nNeg), for the tests whose point is not the mining: a training step costs half as much.
 std::string fewNegatives(const fs::path& dir) {
@@ -101,7 +88,30 @@ std::size_t countOf(const std::string& text, const std::string& what) {
   return n;
 }
 
-TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
+/// Waits until the run `pid` writing `metrics` has logged a step after its mid-epoch checkpoint of
+/// epoch 2. False if it ended first or took more than 4 minutes.
+bool waitForAStepAfterTheEpoch2Checkpoint(pid_t pid, const fs::path& metrics) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;  // ended on its own
+    const std::string text = fs::exists(metrics) ? readText(metrics) : "";
+    const std::size_t at = text.find("\"epoch\":2,\"kind\":\"checkpoint\"");
+    if (at != std::string::npos && text.find("\"kind\":\"step\"", at) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+/// Entries under `dir` (recursively) with ".tmp." in their name.
+std::vector<std::string> temporaryFilesIn(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) found.push_back(e.path().string());
+  return found;
+}
+
+TEST(TrainRun, SigkillOrSigtermMidEpochThenResumeEqualsAnUninterruptedRun) {
   const TrainWorld w = smallWorld();
   TempDir dir;
   // Two epochs (the negative cache, the schedule and the RNG cross an epoch boundary), a
@@ -112,6 +122,9 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
       fewNegatives(dir.path());
   const CommandResult full = runLcpr(trainArgs(w, dir / "full", common));
   ASSERT_EQ(full.exit_code, 0) << full.output;
+  const auto a = netOf(dir / "full" / "last.pth.tar");
+  const auto first = netOf(dir / "full" / "checkpoints" / "LCPR_epoch_1.pth.tar");
+  const std::string full_log = readText(dir / "full" / "metrics.jsonl");
 
   // The same run, killed (SIGKILL) in epoch 2 after the step that follows a mid-epoch checkpoint:
   // that step's work is lost and must be redone exactly.
@@ -119,30 +132,16 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
   const pid_t pid = spawnLcpr(trainArgs(w, dir / "killed", common), log);
   ASSERT_GT(pid, 0);
   const fs::path metrics = dir / "killed" / "metrics.jsonl";
-  bool killed = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
-  while (std::chrono::steady_clock::now() < deadline) {
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) break;  // ended on its own: the test fails below
-    const std::string text = fs::exists(metrics) ? readText(metrics) : "";
-    const std::size_t at = text.find("\"epoch\":2,\"kind\":\"checkpoint\"");
-    if (at != std::string::npos && text.find("\"kind\":\"step\"", at) != std::string::npos) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_TRUE(killed) << "the run was not killed mid-epoch:\n" << readText(log);
+  ASSERT_TRUE(waitForAStepAfterTheEpoch2Checkpoint(pid, metrics)) << "not killed mid-epoch:\n"
+                                                                  << readText(log);
+  ::kill(pid, SIGKILL);
+  ASSERT_EQ(waitForExit(pid, 60), 128 + SIGKILL);
   const std::string before = readText(metrics);
   const CommandResult resumed = runLcpr(trainArgs(w, dir / "killed", common + " --resume"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("resuming"), std::string::npos) << resumed.output;
 
-  const auto a = netOf(dir / "full" / "last.pth.tar");
   const auto b = netOf(dir / "killed" / "last.pth.tar");
-  const auto first = netOf(dir / "full" / "checkpoints" / "LCPR_epoch_1.pth.tar");
   const double diff = maxDifference(a, b, true);
   std::printf(
       "resumed vs uninterrupted: max |difference| %.3g over weights and buffers (epoch 1 -> 2 moved %.3g)\n",
@@ -150,11 +149,30 @@ TEST(TrainRun, SigkillMidEpochThenResumeEqualsAnUninterruptedRun) {
   EXPECT_LE(diff, 1e-6);
   EXPECT_GT(movement(first, a), 1e-6);  // epoch 2 trained: the equality is not of untouched weights
   // The log of the resumed run reads as the uninterrupted one's: each step once.
-  const std::string full_log = readText(dir / "full" / "metrics.jsonl");
   const std::string resumed_log = readText(metrics);
   EXPECT_EQ(countOf(resumed_log, "\"kind\":\"step\""), countOf(full_log, "\"kind\":\"step\""));
   EXPECT_EQ(countOf(resumed_log, "\"kind\":\"epoch\""), 2u);
   EXPECT_LT(countOf(before, "\"kind\":\"step\""), countOf(full_log, "\"kind\":\"step\""));
+
+  // SIGTERM at the same point: the run finishes its step, writes last.pth.tar, says so in one
+  // line and exits with 143; no temporary file is left, and --resume ends equal to the full run.
+  const fs::path tlog = dir / "terminated.log";
+  const pid_t tpid = spawnLcpr(trainArgs(w, dir / "terminated", common), tlog);
+  ASSERT_GT(tpid, 0);
+  ASSERT_TRUE(waitForAStepAfterTheEpoch2Checkpoint(tpid, dir / "terminated" / "metrics.jsonl"))
+      << "not terminated mid-epoch:\n"
+      << readText(tlog);
+  ::kill(tpid, SIGTERM);
+  EXPECT_EQ(waitForExit(tpid, 120), 128 + SIGTERM) << readText(tlog);
+  const std::string tout = readText(tlog);
+  EXPECT_NE(tout.find("lcpr: SIGTERM: training stopped in epoch 2 after step "), std::string::npos) << tout;
+  EXPECT_NE(tout.find("last.pth.tar holds epoch 1 + "), std::string::npos) << tout;
+  EXPECT_TRUE(temporaryFilesIn(dir / "terminated").empty());
+  const CommandResult tresumed = runLcpr(trainArgs(w, dir / "terminated", common + " --resume"));
+  ASSERT_EQ(tresumed.exit_code, 0) << tresumed.output;
+  EXPECT_LE(maxDifference(a, netOf(dir / "terminated" / "last.pth.tar"), true), 1e-6);
+  EXPECT_EQ(countOf(readText(dir / "terminated" / "metrics.jsonl"), "\"kind\":\"step\""),
+            countOf(full_log, "\"kind\":\"step\""));
 }
 
 TEST(TrainRun, TwoProcessesEqualOneAccumulatingTheSameTwoQueries) {
