@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string_view>
 #include <unordered_set>
 
 #include "core/Error.hpp"
 #include "core/PointGrid2D.hpp"
+#include "core/PythonIntSet.hpp"
 #include "core/TokenHash.hpp"
 
 namespace lcpr {
@@ -22,6 +24,8 @@ void checkSettings(const SplitSettings& s) {
   if (!std::isfinite(s.train_days)) throw Error("split settings: train days must be finite");
   if (!(s.validation_fraction >= 0.0 && s.validation_fraction <= 1.0))
     throw Error("split settings: validation fraction must lie in [0, 1]");
+  if (!(s.sampled_train_fraction >= 0.0 && s.sampled_train_fraction <= 1.0))
+    throw Error("split settings: sampled training fraction must lie in [0, 1]");
 }
 
 void checkSamples(const std::vector<SplitSample>& samples) {
@@ -61,25 +65,55 @@ std::vector<double> daysSinceFirst(const std::vector<SplitSample>& samples, bool
   return days;
 }
 
-void assignQueries(const std::vector<SplitSample>& samples, const std::vector<double>& days,
-                   const SplitSettings& settings, std::vector<SplitRole>& roles) {
-  std::vector<std::size_t> later;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (roles[i] == SplitRole::Database) continue;
-    if (settings.location_trains && days[i] < settings.train_days)
-      roles[i] = SplitRole::Train;
-    else if (settings.location_trains)
-      later.push_back(i);
-    else
-      roles[i] = SplitRole::Test;
+/// The queries among `candidates` (indices, ascending, database ones included as the reference's
+/// day rule includes them) that the draw picks: int(n * fraction) of the n non-database ones.
+std::vector<std::size_t> drawQueries(const std::vector<SplitSample>& samples,
+                                     const std::vector<std::size_t>& candidates,
+                                     const std::vector<std::size_t>& database, double fraction,
+                                     const SplitSettings& settings, PythonRandom* draws) {
+  if (settings.validation_draw == ValidationDraw::TokenHash) {
+    std::vector<std::size_t> queries;
+    std::vector<std::string> tokens;
+    std::vector<bool> in_db(samples.size(), false);
+    for (std::size_t i : database) in_db[i] = true;
+    for (std::size_t i : candidates)
+      if (!in_db[i]) {
+        queries.push_back(i);
+        tokens.push_back(samples[i].token);
+      }
+    std::vector<std::size_t> out;
+    for (std::size_t k : SplitProtocol::selectValidation(tokens, fraction, settings.validation_seed))
+      out.push_back(queries[k]);
+    return out;
   }
-  std::vector<std::string> tokens;
-  tokens.reserve(later.size());
-  for (std::size_t i : later) tokens.push_back(samples[i].token);
-  for (std::size_t i : later) roles[i] = SplitRole::Test;
-  for (std::size_t k :
-       SplitProtocol::selectValidation(tokens, settings.validation_fraction, settings.validation_seed))
-    roles[later[k]] = SplitRole::Validation;
+  std::optional<PythonRandom> own;
+  if (draws == nullptr) draws = &own.emplace(settings.validation_seed);
+  const std::vector<std::int64_t> c(candidates.begin(), candidates.end()),
+      d(database.begin(), database.end());
+  std::vector<std::size_t> out;
+  for (std::int64_t i : SplitProtocol::referenceDraw(c, d, fraction, *draws))
+    out.push_back(static_cast<std::size_t>(i));
+  return out;
+}
+
+void assignQueries(const std::vector<SplitSample>& samples, const std::vector<double>& days,
+                   const std::vector<std::size_t>& database, const SplitSettings& settings,
+                   PythonRandom* draws, std::vector<SplitRole>& roles) {
+  std::vector<std::size_t> later, all;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    all.push_back(i);
+    if (settings.location_trains && !(days[i] < settings.train_days)) later.push_back(i);
+    if (roles[i] == SplitRole::Database) continue;
+    roles[i] = settings.location_trains && days[i] < settings.train_days ? SplitRole::Train : SplitRole::Test;
+  }
+  if (settings.location_trains) {
+    for (std::size_t i : drawQueries(samples, later, database, settings.validation_fraction, settings, draws))
+      roles[i] = SplitRole::Validation;
+  } else if (settings.sampled_train_fraction > 0.0) {
+    for (std::size_t i :
+         drawQueries(samples, all, database, settings.sampled_train_fraction, settings, draws))
+      roles[i] = SplitRole::Train;
+  }
 }
 
 void collect(SplitResult& r) {
@@ -146,7 +180,24 @@ std::vector<std::size_t> SplitProtocol::selectValidation(const std::vector<std::
   return order;
 }
 
-SplitResult SplitProtocol::run(const std::vector<SplitSample>& samples, const SplitSettings& settings) {
+bool SplitProtocol::draws(const SplitSettings& settings) {
+  return settings.validation_draw == ValidationDraw::Reference &&
+         (settings.location_trains || settings.sampled_train_fraction > 0.0);
+}
+
+std::vector<std::int64_t> SplitProtocol::referenceDraw(const std::vector<std::int64_t>& candidates,
+                                                       const std::vector<std::int64_t>& database,
+                                                       double fraction, PythonRandom& draws) {
+  const std::vector<std::int64_t> population =
+      PythonIntSet::difference(PythonIntSet::fromSequence(candidates), PythonIntSet::fromSequence(database))
+          .toList();
+  // int(len(population) * fraction): a float product, truncated.
+  const auto k = static_cast<std::size_t>(static_cast<double>(population.size()) * fraction);
+  return draws.sample(population, k);
+}
+
+SplitResult SplitProtocol::run(const std::vector<SplitSample>& samples, const SplitSettings& settings,
+                               PythonRandom* draws) {
   checkSettings(settings);
   checkSamples(samples);
   const bool f32 = settings.reference_float32;
@@ -160,7 +211,7 @@ SplitResult SplitProtocol::run(const std::vector<SplitSample>& samples, const Sp
   r.roles.assign(samples.size(), SplitRole::Test);
   const std::vector<std::size_t> db = selectDatabase(x, y, settings.database_spacing_m);
   for (std::size_t i : db) r.roles[i] = SplitRole::Database;
-  assignQueries(samples, daysSinceFirst(samples, f32), settings, r.roles);
+  assignQueries(samples, daysSinceFirst(samples, f32), db, settings, draws, r.roles);
   r.query_role = r.roles;
 
   PointGrid2D grid(settings.positive_radius_m);

@@ -5,15 +5,20 @@
 //      from every sample kept so far (the first sample is always kept);
 //   2. queries = the other samples. Training location: day = (t - min t) / 86400e6 over all
 //      samples of the location; day < train_days -> training query; the rest (n of them) are
-//      split: the floor(n * validation_fraction) with the smallest validationKey(token, seed)
-//      (ties by token) -> validation, the others -> test. Test-only location: every query -> test;
+//      split: int(n * validation_fraction) of them drawn -> validation, the others -> test.
+//      Test-only location: every query -> test; a sampled location (singapore-queenstown):
+//      int(n * sampled_train_fraction) of its queries drawn -> training, the others -> test;
 //   3. a query is dropped if no database sample lies closer than positive_radius_m.
-// The reference draws step 2's validation set with Python's random.sample (seed 1), which C++
-// cannot reproduce; the key rule above is deterministic and independent of the input order.
+// The draw is the reference's by default: random.seed(validation_seed), random.sample over
+// list(set(indices) - set(database indices)) in CPython's set order (ValidationDraw::Reference;
+// the reference draws the boston-seaport validation first, then the singapore-queenstown
+// training queries from the same generator: pass one PythonRandom to both runs). The token-hash
+// rule (ValidationDraw::TokenHash) is independent of the input order and of other locations.
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/PythonRandom.hpp"
 #include "core/SplitResult.hpp"
 #include "core/SplitSample.hpp"
 #include "core/SplitSettings.hpp"
@@ -22,8 +27,23 @@ namespace lcpr {
 
 struct SplitProtocol {
   /// Runs the protocol on the samples of one location, in walk order (scene by scene, each along
-  /// `next`). Throws lcpr::Error for invalid settings, a non-finite position or a duplicate token.
-  static SplitResult run(const std::vector<SplitSample>& samples, const SplitSettings& settings);
+  /// `next`): index i is the sample's index in the reference's per-location arrays. `draws`: the
+  /// generator the reference draw continues (several locations in the reference's order); null:
+  /// a fresh PythonRandom(validation_seed). Throws lcpr::Error for invalid settings, a
+  /// non-finite position or a duplicate token.
+  static SplitResult run(const std::vector<SplitSample>& samples, const SplitSettings& settings,
+                         PythonRandom* draws = nullptr);
+
+  /// Whether a run with `settings` draws from the generator (validation or sampled training
+  /// queries, by the reference draw).
+  static bool draws(const SplitSettings& settings);
+
+  /// The reference's draw: random.sample(list(set(candidates) - set(database)), int(n *
+  /// fraction)) with n the size of that difference; candidates and database in the order the
+  /// reference builds its sets from (ascending indices). Returns the drawn indices.
+  static std::vector<std::int64_t> referenceDraw(const std::vector<std::int64_t>& candidates,
+                                                 const std::vector<std::int64_t>& database, double fraction,
+                                                 PythonRandom& draws);
 
   /// Step 1 on positions (metres, any order given is the walk order): indices of the kept samples.
   static std::vector<std::size_t> selectDatabase(const std::vector<double>& x, const std::vector<double>& y,

@@ -21,11 +21,15 @@ nlohmann::ordered_json settingsJson(const SplitSettings& s) {
           {"train_days", s.train_days},
           {"validation_fraction", s.validation_fraction},
           {"validation_seed", s.validation_seed},
+          {"validation_draw", s.validation_draw == ValidationDraw::Reference ? "reference" : "token-hash"},
           {"location_trains", s.location_trains},
+          {"sampled_train_fraction", s.sampled_train_fraction},
           {"reference_float32", s.reference_float32},
-          {"validation_rule",
-           "floor(n * validation_fraction) smallest "
-           "splitMix64(fnv1a64(token) ^ splitMix64(seed))"}};
+          {"validation_rule", s.validation_draw == ValidationDraw::Reference
+                                  ? "random.seed(validation_seed); random.sample(list(set(candidates) - "
+                                    "set(database)), int(n * fraction)), CPython's order"
+                                  : "floor(n * validation_fraction) smallest "
+                                    "splitMix64(fnv1a64(token) ^ splitMix64(seed))"}};
 }
 
 nlohmann::ordered_json countsJson(const SplitCounts& c) {
@@ -108,6 +112,20 @@ SplitSettings readSettings(const Reader& r, const Json& s) {
   out.validation_seed = seed.get<std::uint64_t>();
   out.location_trains = r.boolean(s, "location_trains", w);
   out.reference_float32 = r.boolean(s, "reference_float32", w);
+  // Files written before the reference draw existed used the token hash and had no sampled
+  // location.
+  out.validation_draw = ValidationDraw::TokenHash;
+  if (s.contains("validation_draw")) {
+    const std::string draw = r.string(s, "validation_draw", w);
+    if (draw == "reference")
+      out.validation_draw = ValidationDraw::Reference;
+    else if (draw != "token-hash")
+      r.fail(w, "field 'validation_draw' is '" + draw.substr(0, 40) + "', not reference or token-hash");
+  }
+  out.sampled_train_fraction =
+      s.contains("sampled_train_fraction") ? r.number(s, "sampled_train_fraction", w) : 0.0;
+  if (!(out.sampled_train_fraction >= 0.0 && out.sampled_train_fraction <= 1.0))
+    r.fail(w, "field 'sampled_train_fraction' must lie in [0, 1]");
   return out;
 }
 
@@ -173,7 +191,7 @@ SplitCounts countEntries(const std::vector<SplitsFile::Entry>& entries) {
 }  // namespace
 
 SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& location,
-                            const SplitSettings& settings) {
+                            const SplitSettings& settings, PythonRandom* draws) {
   SplitsFile out;
   out.location = location;
   out.dataroot = dataset.dataroot.string();
@@ -188,7 +206,7 @@ SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& l
     throw Error::at(dataset.dataroot.string(), "no samples at location '" + location +
                                                    "' (locations: " + (known.empty() ? "none" : known) + ")");
   }
-  const SplitResult r = SplitProtocol::run(input, settings);
+  const SplitResult r = SplitProtocol::run(input, settings, draws);
   out.counts = r.counts;
   for (std::size_t i = 0; i < input.size(); ++i) {
     Entry e{input[i].token, input[i].x, input[i].y, input[i].timestamp, r.roles[i], r.query_role[i]};

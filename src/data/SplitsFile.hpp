@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/PythonRandom.hpp"
 #include "core/SplitCounts.hpp"
 #include "core/SplitRole.hpp"
 #include "core/SplitSettings.hpp"
@@ -37,10 +38,11 @@ struct SplitsFile {
   SplitCounts counts;                 ///< the sizes of the splits (checked against `samples` on read)
   std::vector<Entry> samples;         ///< every keyframe of the location, in walk order
 
-  /// Runs SplitProtocol on the samples of `location` in `dataset` (in its order). Throws
-  /// lcpr::Error naming the dataroot and the locations present if there is none at `location`.
+  /// Runs SplitProtocol on the samples of `location` in `dataset` (in its order), continuing the
+  /// reference draw in `draws` if given (SplitProtocol::run). Throws lcpr::Error naming the
+  /// dataroot and the locations present if there is none at `location`.
   static SplitsFile make(const NuScenesDataset& dataset, const std::string& location,
-                         const SplitSettings& settings);
+                         const SplitSettings& settings, PythonRandom* draws = nullptr);
 
   /// Indices into `samples` of the entries with `role`, in order.
   std::vector<std::size_t> indicesOf(SplitRole role) const;

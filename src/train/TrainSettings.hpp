@@ -38,7 +38,7 @@ struct TrainSettings {
   double adam_beta1 = 0.9;    ///< PyTorch's default
   double adam_beta2 = 0.999;  ///< PyTorch's default
   double adam_eps = 1e-8;     ///< PyTorch's default
-  int lr_step_size = 1;       ///< StepLR step_size, epochs
+  int lr_step_size = 6;       ///< StepLR step_size, epochs (the reference's config.yaml at HEAD)
   double lr_gamma = 0.5;      ///< StepLR gamma
   /// Epochs to run, numbered 1 .. epochs. The reference's num_epochs: 120 runs epochs 1 .. 119
   /// (range(starting_epoch + 1, num_epochs)), hence 119; the config key num_epochs keeps that meaning.
@@ -60,6 +60,11 @@ struct TrainSettings {
   /// in eval mode (running statistics fixed, scale and shift still learnt), so that training
   /// optimises exactly the function that is evaluated (docs/LEARNING.md).
   bool freeze_batchnorm = false;
+  /// A negative control for experiments and tests, never for real training: every triplet gets
+  /// the positive of the next triplet in the epoch's random order (a frame of another place), so
+  /// the recipe keeps its form but loses its signal; a network trained so must not learn to
+  /// recognise places (the learning test checks that it does not).
+  bool shuffled_positives = false;
   bool validate = true;            ///< validation Recall@N after every epoch (needs val queries)
   bool strict = false;             ///< a frame that cannot be read stops the run (default: reported, skipped)
   int checkpoint_every_steps = 0;  ///< also write last.pth.tar every N steps (0: only per epoch)

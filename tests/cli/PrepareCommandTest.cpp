@@ -124,6 +124,48 @@ TEST_F(PrepareCommand, ADeviceAsOutIsWrittenThroughNotReplaced) {
   EXPECT_TRUE(::lstat(fifo.c_str(), &st) == 0 && S_ISFIFO(st.st_mode));
 }
 
+TEST_F(PrepareCommand, AllLocationsInTheReferenceDrawOrderEqualSingleLocationRuns) {
+  // A singapore-queenstown scene: 40 samples 0.4 m apart, so about half are queries, 10 % of which
+  // the reference draws as training queries after the boston-seaport validation draw.
+  std::vector<FixturePose> q;
+  for (int i = 0; i < 40; ++i) q.push_back({100.0 + 0.4 * i, 5.0, 0.0, kT0 + 10 * kDayUs + 500000LL * i});
+  std::vector<FixturePose> a, b;
+  for (int i = 0; i < 10; ++i) {
+    a.push_back({0.5 * i, 0.0, 0.0, kT0 + 500000LL * i});
+    b.push_back({0.5 * i, 0.3, 0.0, kT0 + 200 * kDayUs + 500000LL * i});
+  }
+  trainval = fixture.tables({{"scene-1", "boston-seaport", a},
+                             {"scene-2", "boston-seaport", b},
+                             {"scene-q", "singapore-queenstown", q}},
+                            true);
+  write();
+  const fs::path all = dir / "all";
+  const CommandResult r = runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) +
+                                  " --all-locations --out " + shellQuote(all.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* l : {"boston-seaport", "singapore-onenorth", "singapore-queenstown"})
+    EXPECT_TRUE(fs::exists(all / (std::string(l) + ".json"))) << l << "\n" << r.output;
+  EXPECT_NE(r.output.find("singapore-queenstown (sampled training queries)"), std::string::npos) << r.output;
+  for (const char* l : {"boston-seaport", "singapore-queenstown"}) {
+    const CommandResult one = prepare(l);
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    const auto whole = nlohmann::json::parse(readText(all / (std::string(l) + ".json")));
+    const auto single = nlohmann::json::parse(readText(out()));
+    EXPECT_EQ(single["samples"], whole["samples"]) << l;
+    EXPECT_EQ(single["settings"]["validation_draw"], "reference");
+  }
+  const auto sq = nlohmann::json::parse(readText(all / "singapore-queenstown.json"));
+  const std::size_t queries =
+      sq["counts"]["train"].get<std::size_t>() + sq["counts"]["test"].get<std::size_t>();
+  EXPECT_EQ(sq["counts"]["train"], static_cast<std::size_t>(queries * 0.10));
+  EXPECT_GT(sq["counts"]["train"], 0u);
+  // --location and --all-locations together: one clear line.
+  fs::remove(out());
+  expectOneLineError(runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) +
+                             " --location boston-seaport --all-locations --out " + shellQuote(out())),
+                     {"either --location"});
+}
+
 TEST_F(PrepareCommand, UnknownLocationListsTheKnownOnes) {
   expectOneLineError(prepare("boston"), {fixture.dataroot().string(), "no samples at location 'boston'",
                                          "singapore-onenorth, boston-seaport"});

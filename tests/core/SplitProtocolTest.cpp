@@ -7,6 +7,7 @@
 
 #include "core/LocationPolicy.hpp"
 #include "core/PointGrid2D.hpp"
+#include "core/PythonRandom.hpp"
 #include "core/SplitProtocol.hpp"
 #include "core/TokenHash.hpp"
 #include "support/ErrorMatchers.hpp"
@@ -177,24 +178,26 @@ std::vector<SplitSample> clusteredQueries(std::size_t n, std::uint64_t seed) {
   return s;
 }
 
-TEST(SplitProtocol, IdenticalAcrossRunsAndIndependentOfQueryOrder) {
+TEST(SplitProtocol, TheTokenHashDrawIsIdenticalAcrossRunsAndIndependentOfQueryOrder) {
   const std::vector<SplitSample> s = clusteredQueries(200, 11);
-  const SplitResult a = SplitProtocol::run(s, SplitSettings{});
-  const SplitResult b = SplitProtocol::run(s, SplitSettings{});
+  SplitSettings hash;
+  hash.validation_draw = ValidationDraw::TokenHash;
+  const SplitResult a = SplitProtocol::run(s, hash);
+  const SplitResult b = SplitProtocol::run(s, hash);
   EXPECT_EQ(a.roles, b.roles);
   EXPECT_EQ(a.counts, b.counts);
   EXPECT_EQ(a.counts.validation, 25u);  // floor(100 * 0.25)
   // The database sample stays first (so the database is the same); the queries are shuffled.
   std::vector<SplitSample> shuffled = s;
   std::shuffle(shuffled.begin() + 1, shuffled.end(), std::mt19937_64(5));
-  const SplitResult c = SplitProtocol::run(shuffled, SplitSettings{});
+  const SplitResult c = SplitProtocol::run(shuffled, hash);
   for (std::size_t i = 0; i < shuffled.size(); ++i) {
     const auto orig =
         std::find_if(s.begin(), s.end(), [&](const SplitSample& x) { return x.token == shuffled[i].token; });
     EXPECT_EQ(c.roles[i], a.roles[static_cast<std::size_t>(orig - s.begin())]) << shuffled[i].token;
   }
   // Another seed draws another validation set of the same size.
-  SplitSettings other;
+  SplitSettings other = hash;
   other.validation_seed = 2;
   const SplitResult d = SplitProtocol::run(s, other);
   EXPECT_EQ(d.counts, a.counts);
@@ -256,6 +259,99 @@ print(" ".join(str(i) for i in chosen))
   for (std::size_t i : SplitProtocol::selectValidation(tokens, 0.25, 1))
     expect += (expect.empty() ? "" : " ") + std::to_string(i);
   EXPECT_EQ(r.output, expect + "\n");
+}
+
+// Drives over a loop on several days, as a location's logs are: positions jittered around a
+// route, so that later drives are mostly queries.
+std::vector<SplitSample> drives(std::size_t first_token, int logs, int frames, double span_days,
+                                std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> jitter(0.0, 0.7);
+  std::vector<SplitSample> s;
+  for (int l = 0; l < logs; ++l)
+    for (int f = 0; f < frames; ++f) {
+      const double a = 0.02 * f;
+      s.push_back(
+          at(first_token + s.size(), 300.0 * std::cos(a) + jitter(rng), 200.0 * std::sin(a) + jitter(rng),
+             kT0 + static_cast<std::int64_t>(span_days * kDay * l / std::max(1, logs - 1)) + 500000LL * f));
+    }
+  return s;
+}
+
+TEST(SplitProtocol, TheReferenceDrawEqualsGenIndexPyOnTwoLocations) {
+  // gen_index.py's own steps in Python (numpy float32 arrays, the database walk, np.where on the
+  // float32 day numbers, the set differences, random.seed(1), the boston-seaport validation draw
+  // and then the singapore-queenstown training draw from the same generator) against
+  // SplitProtocol with one PythonRandom passed to both locations.
+  const std::vector<SplitSample> bs = drives(0, 9, 260, 160.0, 3);
+  const std::vector<SplitSample> sq = drives(100000, 4, 300, 60.0, 4);
+  test::TempDir dir;
+  std::string text;
+  for (const auto* loc : {&bs, &sq}) {
+    for (const SplitSample& x : *loc)
+      text += std::to_string(x.x) + " " + std::to_string(x.y) + " " + std::to_string(x.timestamp) + "\n";
+    text += "end\n";
+  }
+  test::writeText(dir / "locations.txt", text);
+  const auto r = test::runPython(R"PY(
+import random, sys
+import numpy as np
+random.seed(1)
+blocks = open(sys.argv[1]).read().split("end\n")[:2]
+def parse(b):
+    rows = [l.split() for l in b.strip().split("\n")]
+    return (np.array([[float(r[0]), float(r[1])] for r in rows], dtype=np.float32),
+            np.array([int(r[2]) for r in rows], dtype=np.float32).reshape(-1, 1))
+def database(pos):
+    whole = np.concatenate((np.arange(len(pos), dtype=np.int32).reshape(-1, 1), pos), axis=1).astype(np.float32)
+    db = whole[0, :].reshape(1, -1)
+    for i in range(1, whole.shape[0]):
+        d = np.sqrt(((db[:, 1:3].astype(np.float64) - whole[i, 1:3].astype(np.float64)) ** 2).sum(1)).min()
+        if d > 1:
+            db = np.concatenate((db, whole[i, :].reshape(1, -1)), axis=0)
+    return whole, db
+(pos_bs, t_bs), (pos_sq, _) = parse(blocks[0]), parse(blocks[1])
+whole_bs, db_bs = database(pos_bs)
+timestamps = np.array(t_bs - min(t_bs)) / (3600 * 24 * 1e6)
+fi_bs_testval, _ = np.where(timestamps >= 105)
+fi_bs_db = db_bs[:, 0].astype(int)
+fi_bs_testval_query = list(set(fi_bs_testval) - set(fi_bs_db))
+fi_bs_val_query = random.sample(fi_bs_testval_query, int(len(fi_bs_testval_query) * 0.25))
+whole_sq, db_sq = database(pos_sq)
+fi_sq_query = list(set(whole_sq[:, 0].astype(int)) - set(db_sq[:, 0].astype(int)))
+fi_sq_train_query = random.sample(fi_sq_query, int(len(fi_sq_query) * 0.10))
+print(" ".join(str(i) for i in sorted(fi_bs_val_query)))
+print(" ".join(str(i) for i in sorted(fi_sq_train_query)))
+print(len(fi_bs_testval_query), len(fi_sq_query))
+)PY",
+                                 {(dir / "locations.txt").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  PythonRandom draws(1);
+  SplitSettings bs_settings;
+  const SplitResult a = SplitProtocol::run(bs, bs_settings, &draws);
+  SplitSettings sq_settings;
+  sq_settings.location_trains = false;
+  sq_settings.sampled_train_fraction = 0.10;
+  const SplitResult b = SplitProtocol::run(sq, sq_settings, &draws);
+  // Dropped queries (no database sample within 9 m) are none here: every drive follows the route.
+  ASSERT_EQ(a.counts.dropped + b.counts.dropped, 0u);
+  const auto line = [](const std::vector<std::size_t>& v) {
+    std::string out;
+    for (std::size_t i : v) out += (out.empty() ? "" : " ") + std::to_string(i);
+    return out;
+  };
+  const std::size_t a_later = a.counts.validation + a.counts.test, b_queries = b.counts.train + b.counts.test;
+  EXPECT_EQ(r.output, line(a.validation) + "\n" + line(b.train) + "\n" + std::to_string(a_later) + " " +
+                          std::to_string(b_queries) + "\n");
+  std::printf(
+      "[reference draw] boston-seaport-like: %zu validation of %zu later queries; queenstown-like: %zu "
+      "training of %zu queries\n",
+      a.counts.validation, a_later, b.counts.train, b_queries);
+  EXPECT_GT(a.counts.validation, 21u) << "the set branch of random.sample must be exercised";
+  // The token-hash rule draws other members.
+  SplitSettings hash;
+  hash.validation_draw = ValidationDraw::TokenHash;
+  EXPECT_NE(SplitProtocol::run(bs, hash).validation, a.validation);
 }
 
 TEST(SplitProtocol, Float32TimeMatchesTheReferenceNumpyArithmetic) {

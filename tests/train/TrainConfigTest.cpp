@@ -10,7 +10,8 @@
 namespace lcpr {
 namespace {
 
-/// The reference's config/config.yaml (its keys and values; paths shortened).
+/// The reference's config/config.yaml at its HEAD (keys and values; paths shortened): step_size 6
+/// since 2023-12-22 (it was 1 before).
 const char* kReferenceConfig = R"(
 data:
   data_root_dir: /data/nuscenes
@@ -27,7 +28,7 @@ runner:
   posDistThr: 18
   margin: 0.5
   lr: 0.00001
-  step_size: 1
+  step_size: 6
   gamma: 0.5
   num_epochs: 120
   num_workers_train: 4
@@ -52,7 +53,7 @@ TEST(TrainConfigFile, ReadsTheReferenceConfig) {
   EXPECT_EQ(s.negative_radius_m, 18.0);
   EXPECT_EQ(s.mining.margin, 0.5);
   EXPECT_EQ(s.lr, 1e-5);
-  EXPECT_EQ(s.lr_step_size, 1);
+  EXPECT_EQ(s.lr_step_size, 6);
   EXPECT_EQ(s.lr_gamma, 0.5);
   EXPECT_EQ(s.epochs, 119);  // range(1, 120)
   EXPECT_EQ(s.loader_threads, 4);
@@ -64,8 +65,9 @@ TEST(TrainConfigFile, ReadsTheReferenceConfig) {
 TEST(TrainConfigFile, DefaultsAreTheReferences) {
   const TrainSettings s;
   EXPECT_EQ(s.lr, 1e-5);
-  EXPECT_EQ(s.lr_step_size, 1);
+  EXPECT_EQ(s.lr_step_size, 6);
   EXPECT_EQ(s.lr_gamma, 0.5);
+  EXPECT_EQ(s.epochs, 119);
   EXPECT_EQ(s.mining.margin, 0.5);
   EXPECT_EQ(s.mining.negative_samples, 1000);
   EXPECT_EQ(s.mining.closest_negatives, 60);
