@@ -6,8 +6,8 @@
 #include <unordered_map>
 
 #include "checkpoint/StorageTypes.hpp"
-#include "checkpoint/Utf8.hpp"
 #include "core/Error.hpp"
+#include "core/Utf8.hpp"
 
 namespace lcpr {
 namespace {

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
 
 #include "cli/Commands.hpp"
@@ -20,6 +21,7 @@
 #include "eval/Evaluator.hpp"
 #include "eval/HtmlReport.hpp"
 #include "eval/ResultsJson.hpp"
+#include "eval/TrainingLog.hpp"
 
 namespace lcpr::cli {
 namespace {
@@ -27,7 +29,7 @@ namespace {
 struct EvalOptions {
   ModelOptions model;
   std::vector<std::string> labels;
-  std::string dataroot, splits, out, experiments = "all", queries = "test";
+  std::string dataroot, splits, out, experiments = "all", queries = "test", training_log;
   std::vector<double> brightness, yaw;
   int occlusion_quarter = 0;
   float occlusion_fill = -1.0f;
@@ -191,7 +193,11 @@ void runEval(const EvalOptions& o) {
   nlohmann::json files = writeDescriptorFiles(staged.path(), results, samples);
   files["results"] = "results.json";
   files["report"] = "report.html";
-  const nlohmann::json doc = resultsToJson(results, settingsJson(o, settings, samples, threads), files);
+  nlohmann::json doc = resultsToJson(results, settingsJson(o, settings, samples, threads), files);
+  // The training curves of the (first) checkpoint's run, for the report.
+  if (const auto log = o.training_log.empty() ? trainingLogOf(o.model.checkpoints.front())
+                                              : std::optional<std::filesystem::path>(o.training_log))
+    doc["training"] = readTrainingLog(*log);
   writeFileAtomic(staged.path() / "results.json", doc.dump(1) + "\n");
   writeFileAtomic(staged.path() / "report.html", renderHtmlReport(doc));
   throwIfStopRequested(kept);
@@ -236,6 +242,10 @@ void addEvalCommand(CLI::App& app) {
                   "value of occluded range pixels (-1: empty, as no return)")
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
+  cmd->add_option(
+      "--training-log", o->training_log,
+      "metrics.jsonl of the training run, for the report's training curves (default: the one beside "
+      "the first checkpoint, if any)");
   cmd->callback([o] { runEval(*o); });
 }
 

@@ -2,6 +2,7 @@
 // from a splits role described with a checkpoint (--checkpoint --dataroot --splits).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cli/Commands.hpp"
 #include "cli/ModelOptions.hpp"
@@ -50,6 +51,38 @@ PlaceInputs gatherInputs(const IndexOptions& o) {
   return placeInputsFromFiles(o.descriptors, o.tokens, o.positions, o.timestamps, o.settings);
 }
 
+/// --append adds descriptors of the same model only: the model settings recorded in the database
+/// (checkpoint, variant, padding, precision, sizes) must equal the new descriptors'. Throws
+/// lcpr::Error naming the database and the first setting that differs.
+void checkSameModel(const nlohmann::json& database, const nlohmann::json& incoming, const std::string& file) {
+  const auto shown = [](const nlohmann::json& j) {
+    const std::string s = j.dump();
+    return s.size() > 120 ? s.substr(0, 120) + "..." : s;
+  };
+  const bool has_db = database.is_object() && !database.empty();
+  const bool has_new = incoming.is_object() && !incoming.empty();
+  if (has_db && !has_new)
+    throw Error::at(file,
+                    "--append: the database records the model that made its descriptors (" + shown(database) +
+                        "); the new descriptors carry none (give the same --settings or model options)");
+  if (!has_db && has_new)
+    throw Error::at(file, "--append: the database records no model settings, the new descriptors do (" +
+                              shown(incoming) + "); descriptors of unknown origin cannot be mixed with them");
+  if (!has_db) return;
+  for (const auto& [key, value] : database.items()) {
+    const auto it = incoming.find(key);
+    if (it == incoming.end() || *it != value)
+      throw Error::at(file, "--append: model setting '" + key + "' is " + shown(value) +
+                                " in the database but " +
+                                (it == incoming.end() ? std::string("absent") : shown(*it)) +
+                                " for the new descriptors; only descriptors of the same model can be added");
+  }
+  for (const auto& [key, value] : incoming.items())
+    if (!database.contains(key))
+      throw Error::at(file, "--append: model setting '" + key + "' (" + shown(value) +
+                                ") of the new descriptors is not in the database's settings");
+}
+
 void runIndex(const IndexOptions& o) {
   PlaceInputs in = gatherInputs(o);
   PlaceDatabase db = [&] {
@@ -59,6 +92,7 @@ void runIndex(const IndexOptions& o) {
       throw Error::at(o.out, "new descriptors have dim " + std::to_string(in.dim) + ", the database " +
                                  std::to_string(existing.dim()));
     }
+    checkSameModel(existing.modelSettings(), in.model_settings, o.out);
     return existing;
   }();
   PlaceIndexState::checkSavableFactory(db.index().settings().factory, db.dim());

@@ -17,8 +17,32 @@ namespace {
 struct SynthOptions {
   synth::SynthSettings settings;
   std::string image_size = "900x1600";
+  std::string preset;
   bool quiet = false;
 };
+
+/// The settings of a named world, for every option not given on the command line.
+/// bench (docs/LEARNING.md): a training city and a zero-shot city, 12 drives each over 160 days
+/// (every third at night), 4 scenes of 36 keyframes a drive, 64x192 pixels a camera. With 32
+/// keyframes it measured 575 training, 102 validation and 308 test queries in the training city
+/// and 1061 test queries in the other; 36 gives about an eighth more of each.
+void applyPreset(const std::string& preset, const CLI::App& cmd, SynthOptions& o) {
+  if (preset.empty()) return;
+  synth::SynthSettings& s = o.settings;
+  const auto unset = [&](const char* option) { return cmd.count(option) == 0; };
+  if (preset == "bench") {
+    if (unset("--locations")) s.locations = {"synth-city-a", "synth-city-b"};
+    if (unset("--logs")) s.logs = 12;
+    if (unset("--scenes")) s.scenes = 4;
+    if (unset("--frames")) s.frames = 36;
+    if (unset("--image-size")) o.image_size = "64x192";
+    if (unset("--city-size")) s.city_size = 800;
+    if (unset("--night-every")) s.night_every = 3;
+    if (unset("--span-days")) s.span_days = 160;
+    return;
+  }
+  throw Error("--preset: unknown preset '" + preset + "' (bench)");
+}
 
 std::string megabytes(std::int64_t bytes) {
   char buf[32];
@@ -88,7 +112,12 @@ void addSynthCommand(CLI::App& app) {
   cmd->add_flag("--shadows", s.shadows, "Cast sun shadows on day drives (slower)");
   cmd->add_flag("--overwrite", s.overwrite, "Replace a dataset that lcpr synth wrote before in --out");
   cmd->add_flag("--quiet", opt->quiet, "Print only the summary");
-  cmd->callback([opt] {
+  cmd->add_option(
+      "--preset", opt->preset,
+      "bench: the place-recognition benchmark world (two cities, 12 drives each, more than 600 training "
+      "and 300 test queries; docs/LEARNING.md); options given beside it override it");
+  cmd->callback([opt, cmd] {
+    applyPreset(opt->preset, *cmd, *opt);
     synth::SynthSettings& st = opt->settings;
     std::tie(st.height, st.width) = parseImageSize(opt->image_size, "--image-size");
     st.validate();

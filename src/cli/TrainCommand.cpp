@@ -197,7 +197,8 @@ void addTrainCommand(CLI::App& app) {
   flag("--freeze-batchnorm", a->freeze_batchnorm,
        "BatchNorm in eval mode while training (running statistics fixed; the reference updates them)");
   flag("--no-validate", a->no_validate, "skip the validation after each epoch");
-  flag("--validate-initial", a->validate_initial, "validate the weights before the first step");
+  flag("--validate-initial", a->validate_initial,
+       "validate the weights before the first step, and keep them as checkpoints/LCPR_epoch_0.pth.tar");
   flag("--resume", a->resume, "continue <out>/last.pth.tar exactly");
   flag("--strict", a->strict, "stop at the first frame that cannot be read (default: report, skip)");
   opt("--nproc", a->nproc,

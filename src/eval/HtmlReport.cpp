@@ -447,6 +447,62 @@ std::string experimentsSection(const json& r) {
   return s.str() + "</tbody></table></section>";
 }
 
+/// The training run's curves (results.json "training", from its metrics.jsonl): the loss and the
+/// validation Recall@N per epoch, epoch 0 being the untrained network.
+std::string trainingSection(const json& r) {
+  if (!r.contains("training") || !r["training"].is_object() || !r["training"].contains("epochs")) return "";
+  const json& epochs = r["training"]["epochs"];
+  SvgSeries loss{"triplet loss (mean over the epoch's queries)", colorOf(0), {}, true, false, {}, ""};
+  std::vector<SvgSeries> recall;
+  std::vector<double> all;
+  int k = 0;
+  double last_epoch = 1.0;
+  for (int n : {1, 5}) {
+    SvgSeries v{"validation Recall@" + std::to_string(n),
+                colorOf(static_cast<std::size_t>(k++)),
+                {},
+                true,
+                n != 1,
+                {},
+                ""};
+    for (const json& e : epochs) {
+      const std::string key = "recall@" + std::to_string(n);
+      if (e.contains(key) && e[key].is_number()) {
+        v.points.push_back({numberOr(e["epoch"]), numberOr(e[key])});
+        all.push_back(numberOr(e[key]));
+      }
+    }
+    if (!v.points.empty()) recall.push_back(std::move(v));
+  }
+  double lo = 0.0, hi = 0.0;
+  for (const json& e : epochs) {
+    last_epoch = std::max(last_epoch, numberOr(e["epoch"], 0.0));
+    if (e.contains("loss") && e["loss"].is_number()) {
+      loss.points.push_back({numberOr(e["epoch"]), numberOr(e["loss"])});
+      hi = std::max(hi, numberOr(e["loss"]));
+    }
+  }
+  std::ostringstream s;
+  s << "<section id=\"training\"><h2>Training</h2><p class=\"note\">From "
+    << xmlEscape(text(r["training"]["file"], "metrics.jsonl"))
+    << ": validation Recall@N after every epoch (epoch 0: the network before training) and the mean triplet "
+       "loss of each epoch.</p>";
+  const SvgAxis x = SvgAxis::nice("Epoch", 0.0, last_epoch, static_cast<int>(std::min(10.0, last_epoch)));
+  if (!recall.empty()) {
+    SvgLineChart chart("chart-training-recall", "Validation Recall@N per epoch", x,
+                       recallAxis(all, "Recall (%)"));
+    for (auto& v : recall) chart.add(std::move(v));
+    s << chart.render();
+  }
+  if (!loss.points.empty()) {
+    SvgLineChart chart("chart-training-loss", "Triplet loss per epoch", x,
+                       SvgAxis::nice("Loss", lo, std::max(hi, 1e-3), 5));
+    chart.add(std::move(loss));
+    s << chart.render();
+  }
+  return s.str() + "</section>";
+}
+
 std::string failuresSection(const json& r) {
   std::ostringstream s;
   s << "<section id=\"failures\"><h2>Unreadable frames</h2>";
@@ -501,10 +557,10 @@ std::string renderHtmlReport(const json& r) {
        "&#8212; "
     << xmlEscape(text(r["settings"]["location"], "")) << "</title><style>" << kStyle
     << "</style></head><body>";
-  h << header(r) << "<main class=\"wrap\">" << summary(r) << prSection(r) << ablationSection(r)
-    << occlusionSection(r) << lightingSection(r) << yawSection(r) << experimentsSection(r)
-    << failuresSection(r) << settingsSection(r) << "</main><footer class=\"wrap\">Written by lcpr "
-    << xmlEscape(text(r["settings"]["lcpr_version"], ""))
+  h << header(r) << "<main class=\"wrap\">" << summary(r) << trainingSection(r) << prSection(r)
+    << ablationSection(r) << occlusionSection(r) << lightingSection(r) << yawSection(r)
+    << experimentsSection(r) << failuresSection(r) << settingsSection(r)
+    << "</main><footer class=\"wrap\">Written by lcpr " << xmlEscape(text(r["settings"]["lcpr_version"], ""))
     << ". Every number on this page is in results.json beside it; descriptors.npy and the position and token "
        "files "
        "let anyone recompute them.</footer></body></html>\n";

@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <string_view>
+#include <unordered_set>
 
 #include "core/Error.hpp"
+#include "core/Utf8.hpp"
 #include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
 #include "retrieval/ByteReader.hpp"
@@ -115,6 +118,10 @@ void checkRecord(const PlaceRecord& r, std::size_t i, const std::string& where) 
   if (!std::isfinite(r.xy.x) || !std::isfinite(r.xy.y)) {
     throw Error::at(where, "entry " + std::to_string(i) + ": position is not finite");
   }
+  if (!Utf8::validStrict(r.token)) {
+    throw Error::at(where, "entry " + std::to_string(i) + ": token is not valid UTF-8 (byte " +
+                               std::to_string(Utf8::firstInvalid(r.token)) + ")");
+  }
 }
 
 std::vector<std::uint8_t> readWholeFile(const std::filesystem::path& path) {
@@ -150,6 +157,14 @@ void PlaceDatabase::setModelSettings(nlohmann::json settings) {
 
 void PlaceDatabase::add(const float* descriptors, const std::vector<PlaceRecord>& records) {
   for (std::size_t i = 0; i < records.size(); ++i) checkRecord(records[i], size() + i, "place database");
+  // A token names one place: a repeat (in the new entries or of an existing one) is an error.
+  std::unordered_set<std::string_view> seen;
+  seen.reserve(records_.size() + records.size());
+  for (const PlaceRecord& r : records_) seen.insert(r.token);
+  for (std::size_t i = 0; i < records.size(); ++i)
+    if (!seen.insert(records[i].token).second)
+      throw Error::at("place database", "entry " + std::to_string(size() + i) + ": token '" +
+                                            records[i].token.substr(0, 80) + "' is already in the database");
   if (size() + records.size() >= (std::size_t{1} << 31))
     throw Error::at("place database", "more than 2^31 entries");
   index_.add(descriptors, records.size());  // validates the descriptors before changing anything

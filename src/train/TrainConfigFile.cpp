@@ -119,6 +119,8 @@ const std::map<std::string, Setter>& setters() {
       {"optimise_cache", [](const Key& k, S& s, const P&) { s.optimise_cache = k.flag(); }},
       {"channels_last", [](const Key& k, S& s, const P&) { s.channels_last = k.flag(); }},
       {"freeze_batchnorm", [](const Key& k, S& s, const P&) { s.freeze_batchnorm = k.flag(); }},
+      {"shuffled_positives", [](const Key& k, S& s, const P&) { s.shuffled_positives = k.flag(); }},
+      {"shuffled_places", [](const Key& k, S& s, const P&) { s.shuffled_places = k.flag(); }},
       {"validate", [](const Key& k, S& s, const P&) { s.validate = k.flag(); }},
       {"strict", [](const Key& k, S& s, const P&) { s.strict = k.flag(); }},
       {"checkpoint_every_steps",

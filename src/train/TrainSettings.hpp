@@ -60,11 +60,15 @@ struct TrainSettings {
   /// in eval mode (running statistics fixed, scale and shift still learnt), so that training
   /// optimises exactly the function that is evaluated (docs/LEARNING.md).
   bool freeze_batchnorm = false;
-  /// A negative control for experiments and tests, never for real training: every triplet gets
-  /// the positive of the next triplet in the epoch's random order (a frame of another place), so
-  /// the recipe keeps its form but loses its signal; a network trained so must not learn to
-  /// recognise places (the learning test checks that it does not).
+  /// Negative controls for experiments and tests, never for real training (docs/LEARNING.md).
+  /// shuffled_positives: every triplet gets the positive of the next triplet in the epoch's random
+  /// order (a frame of another place); the negatives stay true ones.
   bool shuffled_positives = false;
+  /// shuffled_places: the positions of the database frames, and of the training queries, are
+  /// permuted among themselves before mining (validation keeps the true ones), so positives and
+  /// negatives are chosen by wrong places: the recipe keeps its form but loses all of its signal,
+  /// and a network trained so must not learn to recognise places.
+  bool shuffled_places = false;
   bool validate = true;            ///< validation Recall@N after every epoch (needs val queries)
   bool strict = false;             ///< a frame that cannot be read stops the run (default: reported, skipped)
   int checkpoint_every_steps = 0;  ///< also write last.pth.tar every N steps (0: only per epoch)

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <iomanip>
 #include <iostream>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -25,11 +26,11 @@
 #include "train/EpochPlan.hpp"
 #include "train/FrameFailureText.hpp"
 #include "train/ProgressBar.hpp"
+#include "train/TripletLoss.hpp"
 
 namespace lcpr {
 namespace {
 
-namespace F = torch::nn::functional;
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t) {
@@ -84,6 +85,8 @@ nlohmann::json protocolOf(const TrainSettings& s, int world_size) {
                       {"queries_per_step", s.accumulate * world_size},
                       {"seed", s.seed}};
   if (s.freeze_batchnorm) p["batchnorm"] = "frozen";  // absent for the reference's (older runs resume)
+  if (s.shuffled_positives) p["shuffled_positives"] = true;
+  if (s.shuffled_places) p["shuffled_places"] = true;
   return p;
 }
 
@@ -104,8 +107,13 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
   at::set_num_threads(settings_.threads > 0 ? settings_.threads : std::max(1, cores / dist_.worldSize()));
 
   data_ = TrainingData::load(settings_.dataroot, settings_.splits);
-  hoods_ = QueryNeighbourhoods::build(data_.database_xy, data_.train_xy, settings_.positive_radius_m,
-                                      settings_.negative_radius_m);
+  std::vector<PlaceXY> database_xy = data_.database_xy, train_xy = data_.train_xy;
+  if (settings_.shuffled_places) {  // the negative control: mining by wrong places
+    std::mt19937_64 shuffle(settings_.seed ^ 0x5eed5eed5eedULL);
+    std::shuffle(database_xy.begin(), database_xy.end(), shuffle);
+    std::shuffle(train_xy.begin(), train_xy.end(), shuffle);
+  }
+  hoods_ = QueryNeighbourhoods::build(database_xy, train_xy, settings_.positive_radius_m, settings_.negative_radius_m);
   state_.negative_cache.assign(data_.train.size(), {});
   state_.fingerprint = fingerprint();
   state_.splits_digest = data_.digest;
@@ -342,6 +350,12 @@ void Trainer::beginEpoch(std::int64_t epoch) {
   state_.totals = EpochTotals{};
   state_.totals.failed_frames = db.failures.size() + tq.failures.size();
   EpochPlan plan = planEpoch(db.rows(), tq.rows(), hoods_, state_.negative_cache, rng_, settings_.mining);
+  if (settings_.shuffled_positives && plan.triplets.size() > 1) {  // the negative control
+    const std::uint32_t first = plan.triplets.front().positive;
+    for (std::size_t i = 0; i + 1 < plan.triplets.size(); ++i)
+      plan.triplets[i].positive = plan.triplets[i + 1].positive;
+    plan.triplets.back().positive = first;
+  }
   state_.rng_state = rng_.state();
   state_.steps_done = 0;
   if (dist_.isMain())
@@ -435,13 +449,8 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
       continue;
     }
     // One batch: negatives, positive, query (the reference's layout), in train mode.
-    const torch::Tensor d = net_->forward(in.batch->images, in.batch->lidar);
-    const int64_t negs = d.size(0) - 2;
-    const torch::Tensor neg = d.narrow(0, 0, negs);
-    const torch::Tensor pos = d.narrow(0, negs, 1).expand({negs, -1});
-    const torch::Tensor query = d.narrow(0, negs + 1, 1).expand({negs, -1});
-    const torch::Tensor loss = F::triplet_margin_loss(
-        query, pos, neg, F::TripletMarginLossFuncOptions().margin(settings_.mining.margin));
+    const torch::Tensor loss =
+        tripletLoss(net_->forward(in.batch->images, in.batch->lidar), settings_.mining.margin);
     const double value = loss.item<double>();
     if (std::isnan(value)) {  // the reference's "something wrong!!!": skipped before backward
       ++local.nan;
@@ -591,8 +600,10 @@ TrainResult Trainer::run(bool validate_initial) {
              {"lr", settings_.lr},
              {"lr_step_size", settings_.lr_step_size},
              {"lr_gamma", settings_.lr_gamma}});
-  if (validate_initial && !settings_.resume && state_.history.empty())
+  if (validate_initial && !settings_.resume && state_.history.empty()) {
     result.initial_recall = validateInitial();
+    writeCheckpoint(true);  // checkpoints/LCPR_epoch_0.pth.tar: the untrained network, for comparisons
+  }
   for (std::int64_t epoch = state_.completed_epochs + 1; epoch <= settings_.epochs; ++epoch) {
     if (!state_.plan) beginEpoch(epoch);
     if (!trainEpoch(epoch)) break;

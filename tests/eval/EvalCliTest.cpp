@@ -254,6 +254,34 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
       test::runPython(kCheckReport, {(f.dir / "none/report.html").string(), "chart-pr,table-experiments"})
           .exit_code,
       0);
+  // A training run's metrics.jsonl puts its curves (validation Recall@N and loss per epoch) in the
+  // report; a line that is not JSON is an error naming the file and the line.
+  test::writeText(f.dir / "metrics.jsonl",
+                  "{\"kind\":\"run\",\"epochs\":2}\n"
+                  "{\"kind\":\"validation\",\"epoch\":0,\"recall@1\":70.0,\"recall@5\":90.0}\n"
+                  "{\"kind\":\"step\",\"epoch\":1,\"step\":1,\"loss\":0.4}\n"
+                  "{\"kind\":\"epoch\",\"epoch\":1,\"loss\":0.3,\"recall@1\":60.0,\"recall@5\":85.0}\n"
+                  "{\"kind\":\"epoch\",\"epoch\":2,\"loss\":0.2,\"recall@1\":80.0,\"recall@5\":95.0}\n");
+  const auto curves = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
+                                    " --experiments none --quiet --training-log " +
+                                    test::shellQuote((f.dir / "metrics.jsonl").string()) + " --out " +
+                                    test::shellQuote((f.dir / "curves").string()));
+  ASSERT_EQ(curves.exit_code, 0) << curves.output;
+  const auto doc = nlohmann::json::parse(test::readText(f.dir / "curves/results.json"));
+  ASSERT_EQ(doc["training"]["epochs"].size(), 3u);
+  EXPECT_EQ(doc["training"]["epochs"][2]["recall@1"], 80.0);
+  EXPECT_EQ(test::runPython(kCheckReport, {(f.dir / "curves/report.html").string(),
+                                           "training,chart-training-recall,chart-training-loss"})
+                .exit_code,
+            0);
+  test::writeText(f.dir / "metrics.jsonl", "{\"kind\":\"run\"}\n{broken\n");
+  const auto broken = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
+                                    " --experiments none --quiet --training-log " +
+                                    test::shellQuote((f.dir / "metrics.jsonl").string()) + " --out " +
+                                    test::shellQuote((f.dir / "curves").string()));
+  EXPECT_EQ(broken.exit_code, 1) << broken.output;
+  EXPECT_NE(broken.output.find((f.dir / "metrics.jsonl").string() + ":2: not a JSON line"), std::string::npos)
+      << broken.output;
 }
 
 TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {

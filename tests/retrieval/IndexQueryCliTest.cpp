@@ -90,10 +90,51 @@ TEST(IndexQueryCli, BuildsQueriesAndScores) {
     EXPECT_EQ(r["metrics"]["recall_at_n_percent"]["1"], 100.0);
     EXPECT_EQ(r["metrics"]["max_f1_exact"], 1.0);
   }
-  // --append adds to an existing database.
-  const test::CommandResult again = test::runLcpr(f.indexArgs("Flat.lcprdb") + " --append");
+  // --append adds to an existing database (other places: other tokens).
+  std::string more;
+  for (std::size_t i = 0; i < f.n; ++i) more += "more" + std::to_string(i) + "\n";
+  test::writeText(f.tmp / "more_tokens.txt", more);
+  std::string args = f.indexArgs("Flat.lcprdb") + " --append";
+  args.replace(args.find(f.p("tokens.txt")), f.p("tokens.txt").size(), f.p("more_tokens.txt"));
+  const test::CommandResult again = test::runLcpr(args);
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(PlaceDatabase::load(f.tmp / "Flat.lcprdb").size(), 600u);
+}
+
+TEST(IndexQueryCli, AppendOnlyAddsNewPlacesOfTheSameModel) {
+  CliFixture f;
+  ASSERT_EQ(test::runLcpr(f.indexArgs("places.lcprdb")).exit_code, 0);
+  const std::string before = test::readText(f.tmp / "places.lcprdb");
+  const auto expectRefused = [&](const std::string& args, const std::string& piece) {
+    const test::CommandResult r = test::runLcpr(args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_EQ(test::errorLines(r.output).size(), 1u) << r.output;
+    EXPECT_NE(r.output.find(piece), std::string::npos) << "'" << piece << "' not in: " << r.output;
+    EXPECT_EQ(test::readText(f.tmp / "places.lcprdb"), before) << "the database changed: " << args;
+  };
+  // The same tokens again: places that are already in the database.
+  expectRefused(f.indexArgs("places.lcprdb") + " --append", "token 'tok0' is already in the database");
+  // Descriptors of another model (other image sizes), or of no recorded model.
+  std::string more;
+  for (std::size_t i = 0; i < f.n; ++i) more += "more" + std::to_string(i) + "\n";
+  test::writeText(f.tmp / "more_tokens.txt", more);
+  test::writeText(f.tmp / "other.json", R"({"checkpoint": "LCPR.pth.tar", "image_size": [512, 1408]})");
+  const std::string base = "index --descriptors " + f.p("db.npy") + " --tokens " + f.p("more_tokens.txt") +
+                           " --positions " + f.p("xy.npy") + " --out " + f.p("places.lcprdb") + " --append";
+  expectRefused(base + " --settings " + f.p("other.json"),
+                "model setting 'image_size' is [256,704] in the database");
+  expectRefused(base, "the new descriptors carry none");
+  // Tokens that are not UTF-8 would make the database unreadable as JSON: refused at once.
+  std::string bad;
+  for (std::size_t i = 0; i < f.n; ++i)
+    bad += (i == 7 ? std::string("bad\xff\xfe") : "u" + std::to_string(i)) + "\n";
+  test::writeText(f.tmp / "bad_tokens.txt", bad);
+  const test::CommandResult r =
+      test::runLcpr("index --descriptors " + f.p("db.npy") + " --tokens " + f.p("bad_tokens.txt") +
+                    " --positions " + f.p("xy.npy") + " --out " + f.p("bad.lcprdb"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("entry 7: token is not valid UTF-8 (byte 3)"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(f.tmp / "bad.lcprdb"));
 }
 
 TEST(IndexQueryCli, OutputsOntoADeviceAreWrittenThroughNotReplaced) {
@@ -204,18 +245,17 @@ TEST(IndexQueryCli, HostileFilesExitOneNamingTheFile) {
 
 // A full disk while `lcpr index` writes (issue 5), in a child process: RLIMIT_FSIZE (`ulimit -f`,
 // in the shell's blocks of 512 or 1024 bytes) makes every write past 16 blocks fail with EFBIG as
-// ENOSPC would; SIGXFSZ, which would kill lcpr instead, is ignored (`trap`, inherited by exec).
-// No privileges needed. The previous database stays byte-identical and loadable. Not less than
-// 16 blocks: LLVM's OpenMP runtime (the clang sanitizer build) sizes a 1 KiB shared-memory file
-// at start-up and aborts if it cannot.
+// ENOSPC would; SIGXFSZ, whose default action would kill the process, is ignored by lcpr itself
+// (no `trap` here: that is what is tested). No privileges needed. The previous database stays byte-identical
+// and loadable. Not less than 16 blocks: LLVM's OpenMP runtime (the clang sanitizer build) sizes a 1 KiB
+// shared-memory file at start-up and aborts if it cannot.
 TEST(IndexQueryCli, AFullDiskKeepsThePreviousDatabase) {
   CliFixture f;
   ASSERT_EQ(test::runLcpr(f.indexArgs("places.lcprdb")).exit_code, 0);
   const std::vector<char> before = test::readBytes(f.tmp / "places.lcprdb");
   ASSERT_GT(before.size(), 65536u);
-  const test::CommandResult r =
-      test::run("trap '' XFSZ; ulimit -f 16; " + shellQuote(test::lcprBinary().string()) + " " +
-                f.indexArgs("places.lcprdb") + " --append");
+  const test::CommandResult r = test::run("ulimit -f 16; " + shellQuote(test::lcprBinary().string()) + " " +
+                                          f.indexArgs("places.lcprdb"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
   EXPECT_NE(r.output.find((f.tmp / "places.lcprdb").string() + ": write failed (File too large)"),
