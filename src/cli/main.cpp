@@ -1,4 +1,5 @@
 // lcpr: LiDAR-camera place recognition (LCPR, Zhou et al., RA-L 2024) in C++.
+#include <c10/util/Exception.h>
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
@@ -60,6 +61,17 @@ int main(int argc, char** argv) {
   } catch (const lcpr::Interrupted& e) {
     std::cerr << "lcpr: " << lcpr::signalName(e.signal()) << ": " << lcpr::cli::oneLine(e.what()) << "\n";
     return 128 + e.signal();
+  } catch (const c10::Error& e) {
+    // LibTorch's errors carry a C++ backtrace of 20 to 40 lines: the message alone, and an
+    // allocation failure said as such.
+    const std::string what = e.what_without_backtrace();
+    if (what.find("can't allocate memory") != std::string::npos ||
+        what.find("not enough memory") != std::string::npos)
+      std::cerr << "lcpr: error: out of memory: " << lcpr::cli::oneLine(what, 300)
+                << " (smaller sizes, batches or fewer threads may fit)\n";
+    else
+      std::cerr << "lcpr: error: " << lcpr::cli::oneLine(what) << "\n";
+    return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "lcpr: error: out of memory (smaller sizes, batches or fewer threads may fit)\n";
     return 1;
