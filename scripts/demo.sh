@@ -3,7 +3,9 @@
 #   1. lcpr synth    a small nuScenes-format city (5 drives on different days, 2 of them at night)
 #   2. lcpr prepare  database / train / validation / test splits of the training city
 #   3. lcpr train    a short triplet training at reduced resolution (validation Recall@N each epoch)
-#   4. lcpr eval     every experiment of the paper on the test queries -> results.json, report.html
+#   4. lcpr eval     the untrained network (the epoch-0 checkpoint) on the test queries, then the
+#                    trained one with every experiment of the paper -> results.json, report.html
+#                    (with the training curves); both test Recall@1 are printed at the end
 # Usage: scripts/demo.sh [BUILD_DIR]   (environment: LCPR_DEMO_DIR, default ./demo-run)
 # Each step is skipped when its output exists from an earlier complete run (delete the folder to
 # start over); an interrupted training resumes where it stopped.
@@ -47,16 +49,28 @@ if [ -f "$train/.complete" ]; then
 else
   resume=()
   [ -f "$train/last.pth.tar" ] && resume=(--resume)
-  "$lcpr" train --dataroot "$world" --splits "$splits" --out "$train" \
-    --image-size "$image_size" --range-size "$range_size" --epochs 2 --lr 3e-4 --threads 1 \
+  # Four epochs: training first moves BatchNorm's running statistics away from the untrained
+  # network's, which costs retrieval for an epoch or two before the learnt weights pay it back;
+  # lr 3e-4 (30x the reference's, for a short run) halved every epoch (StepLR step 1): a constant
+  # 3e-4 was measured to be unstable on this small world (docs/LEARNING.md).
+  printf 'step_size: 1\ngamma: 0.5\n' > "$out/demo-schedule.yaml"
+  "$lcpr" train --dataroot "$world" --splits "$splits" --out "$train" --config "$out/demo-schedule.yaml" \
+    --image-size "$image_size" --range-size "$range_size" --epochs 4 --lr 3e-4 --threads 1 \
     --validate-initial "${resume[@]}"
   touch "$train/.complete"
 fi
 
 eval_dir="$out/eval"
-step "4/4 evaluation with every experiment -> $eval_dir"
-rm -rf "$eval_dir"
+untrained_dir="$out/eval-untrained"
+step "4/4 evaluation: the untrained network, then the trained one with every experiment -> $eval_dir"
+rm -rf "$eval_dir" "$untrained_dir"
+recall1() { sed -n 's/^Recall@1 \([0-9.]*\) %.*/\1/p' "$1" | tail -1; }
+"$lcpr" eval --checkpoint "$train/checkpoints/LCPR_epoch_0.pth.tar" --dataroot "$world" --splits "$splits" \
+  --image-size "$image_size" --range-size "$range_size" --experiments none --quiet --out "$untrained_dir" \
+  | tee "$out/eval-untrained.log"
 "$lcpr" eval --checkpoint "$train/last.pth.tar" --dataroot "$world" --splits "$splits" \
-  --image-size "$image_size" --range-size "$range_size" --out "$eval_dir"
+  --image-size "$image_size" --range-size "$range_size" --out "$eval_dir" | tee "$out/eval.log"
 
-step "done in $(($(date +%s) - start)) s: Recall@1, max F1 and the report's path are the lines above"
+step "done in $(($(date +%s) - start)) s"
+echo "test Recall@1: untrained $(recall1 "$out/eval-untrained.log") % -> trained $(recall1 "$out/eval.log") %"
+echo "report (with the training curves): $eval_dir/report.html"
