@@ -23,9 +23,9 @@ struct SynthOptions {
 
 /// The settings of a named world, for every option not given on the command line.
 /// bench (docs/LEARNING.md): a training city and a zero-shot city, 12 drives each over 160 days
-/// (every third at night), 4 scenes of 36 keyframes a drive, 64x192 pixels a camera. With 32
-/// keyframes it measured 575 training, 102 validation and 308 test queries in the training city
-/// and 1061 test queries in the other; 36 gives about an eighth more of each.
+/// (every third at night), 4 scenes of 36 keyframes a drive, 64x192 pixels a camera: 641
+/// training, 125 validation and 375 test queries in the training city and 1194 test queries in
+/// the other (seed 7).
 void applyPreset(const std::string& preset, const CLI::App& cmd, SynthOptions& o) {
   if (preset.empty()) return;
   synth::SynthSettings& s = o.settings;
@@ -114,8 +114,8 @@ void addSynthCommand(CLI::App& app) {
   cmd->add_flag("--quiet", opt->quiet, "Print only the summary");
   cmd->add_option(
       "--preset", opt->preset,
-      "bench: the place-recognition benchmark world (two cities, 12 drives each, more than 600 training "
-      "and 300 test queries; docs/LEARNING.md); options given beside it override it");
+      "bench: the place-recognition benchmark world (two cities, 12 drives each; with seed 7: 641 training, "
+      "375 test and 1194 zero-shot queries; docs/LEARNING.md); options given beside it override it");
   cmd->callback([opt, cmd] {
     applyPreset(opt->preset, *cmd, *opt);
     synth::SynthSettings& st = opt->settings;
