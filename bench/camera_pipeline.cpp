@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "GuardedMain.hpp"
+#include "GoogleBenchmarkMain.hpp"
 #include "core/ImageNormalization.hpp"
 #include "core/PilResize.hpp"
 #include "data/CameraPipeline.hpp"
@@ -124,19 +124,11 @@ BENCHMARK(BM_CameraPipeline)
     ->ComputeStatistics("min", minOf)
     ->Unit(benchmark::kMillisecond);
 
-int run(int argc, char** argv) {
-  // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lcpr::bench::guardedMain("bench_camera_pipeline", argc, argv, run);
+  // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  return lcpr::bench::googleBenchmarkMain("bench_camera_pipeline", argc, argv);
 }

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "GuardedMain.hpp"
+#include "GoogleBenchmarkMain.hpp"
 #include "checkpoint/CheckpointReader.hpp"
 #include "checkpoint/CheckpointWriter.hpp"
 #include "checkpoint/ReferenceCheckpoint.hpp"
@@ -62,16 +62,8 @@ void BM_ReadReferenceCheckpoint(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadReferenceCheckpoint)->Unit(benchmark::kMillisecond);
 
-int run(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lcpr::bench::guardedMain("bench_checkpoint_io", argc, argv, run);
+  return lcpr::bench::googleBenchmarkMain("bench_checkpoint_io", argc, argv);
 }

@@ -10,7 +10,7 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "GuardedMain.hpp"
+#include "GoogleBenchmarkMain.hpp"
 #include "core/RangeProjection.hpp"
 #include "core/RotateYaw.hpp"
 
@@ -54,19 +54,11 @@ void BM_RotateYaw(benchmark::State& state) {
 }
 BENCHMARK(BM_RotateYaw)->ComputeStatistics("min", minOf)->Unit(benchmark::kMicrosecond);
 
-int run(int argc, char** argv) {
-  // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lcpr::bench::guardedMain("bench_range_projection", argc, argv, run);
+  // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  return lcpr::bench::googleBenchmarkMain("bench_range_projection", argc, argv);
 }

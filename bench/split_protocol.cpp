@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "GuardedMain.hpp"
+#include "GoogleBenchmarkMain.hpp"
 #include "core/SplitProtocol.hpp"
 
 namespace {
@@ -76,16 +76,8 @@ void BM_DatabaseBruteForce(benchmark::State& state) {
 }
 BENCHMARK(BM_DatabaseBruteForce)->Arg(22103)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-int run(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  return lcpr::bench::guardedMain("bench_split_protocol", argc, argv, run);
+  return lcpr::bench::googleBenchmarkMain("bench_split_protocol", argc, argv);
 }

@@ -17,11 +17,6 @@ bool integerOf(const std::string& text, long long& value) {
   return errno == 0 && end != nullptr && *end == '\0';
 }
 
-std::string coresText() {
-  const int cores = MachineLimits::current().cores;
-  return std::to_string(cores) + (cores == 1 ? " core" : " cores") + " this process may use";
-}
-
 /// A check of min .. max(), where max() and why() are evaluated when the option is validated
 /// (reading the machine's limits may fail, and must fail inside the command's error handling).
 template <typename Max, typename Why>
@@ -50,14 +45,14 @@ CLI::Validator countRange(long long min, long long max, const std::string& why) 
 CLI::Validator threadCount(int min) {
   return lazyRange(
       min, [] { return static_cast<long long>(MachineLimits::current().maxThreads()); },
-      [] { return "4 x the " + coresText() + ", at least 8"; },
+      [] { return MachineLimits::current().maxThreadsReason(); },
       "INT in [" + std::to_string(min) + " - 4 x cores]");
 }
 
 CLI::Validator loaderThreadCount() {
   return lazyRange(
       1, [] { return static_cast<long long>(MachineLimits::current().maxLoaderThreads()); },
-      [] { return "4 x the " + coresText() + ", between 4 and 64"; }, "INT in [1 - 4 x cores, at most 64]");
+      [] { return MachineLimits::current().maxLoaderThreadsReason(); }, "INT in [1 - 4 x cores, at most 64]");
 }
 
 }  // namespace lcpr::cli

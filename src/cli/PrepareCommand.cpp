@@ -76,8 +76,8 @@ void runPrepare(const PrepareArgs& a) {
   };
   std::cout << "read " << joined(dataset.versions, " + ") << " under " << a.dataroot << ": "
             << plural(dataset.scenes.size(), "scene") << ", " << plural(dataset.samples.size(), "keyframe")
-            << (a.all_locations || replay ? "" : " at " + a.location) << " (" << std::fixed
-            << std::setprecision(1) << seconds << " s)\n";
+            << (replay ? "" : " at " + a.location) << " (" << std::fixed << std::setprecision(1) << seconds
+            << " s)\n";
   const std::vector<std::string> order = referenceDrawOrder(locations);
   PythonRandom draws(base.validation_seed);
 

@@ -44,6 +44,10 @@ std::uint64_t rlimitBytes(int resource) {
   return r.rlim_cur;
 }
 
+std::string coresText(int cores) {
+  return std::to_string(cores) + (cores == 1 ? " core" : " cores") + " this process may use";
+}
+
 std::uint64_t memoryLimit() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
   std::uint64_t m = pages > 0 && page > 0
@@ -95,6 +99,14 @@ int MachineLimits::maxThreads() const {
 
 int MachineLimits::maxLoaderThreads() const {
   return std::clamp(4 * cores, 4, 64);
+}
+
+std::string MachineLimits::maxThreadsReason() const {
+  return "4 x the " + coresText(cores) + ", at least 8";
+}
+
+std::string MachineLimits::maxLoaderThreadsReason() const {
+  return "4 x the " + coresText(cores) + ", between 4 and 64";
 }
 
 int MachineLimits::maxProcesses(std::uint64_t bytes_per_process) const {

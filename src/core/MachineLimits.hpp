@@ -25,6 +25,10 @@ struct MachineLimits {
   int maxThreads() const;
   /// Upper bound of frame-loading threads: 4 x cores, at least 4, at most 64.
   int maxLoaderThreads() const;
+  /// Why the limits are what they are, for error messages: "4 x the 2 cores this process may
+  /// use, at least 8" and "4 x the 2 cores this process may use, between 4 and 64".
+  std::string maxThreadsReason() const;
+  std::string maxLoaderThreadsReason() const;
   /// Upper bound of processes started on this machine (train --nproc): the cores, and no more
   /// than fit in memory at `bytes_per_process` each.
   int maxProcesses(std::uint64_t bytes_per_process) const;

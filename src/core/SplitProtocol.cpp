@@ -180,11 +180,6 @@ std::vector<std::size_t> SplitProtocol::selectValidation(const std::vector<std::
   return order;
 }
 
-bool SplitProtocol::draws(const SplitSettings& settings) {
-  return settings.validation_draw == ValidationDraw::Reference &&
-         (settings.location_trains || settings.sampled_train_fraction > 0.0);
-}
-
 std::vector<std::int64_t> SplitProtocol::referenceDraw(const std::vector<std::int64_t>& candidates,
                                                        const std::vector<std::int64_t>& database,
                                                        double fraction, PythonRandom& draws) {

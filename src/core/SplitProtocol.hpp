@@ -34,10 +34,6 @@ struct SplitProtocol {
   static SplitResult run(const std::vector<SplitSample>& samples, const SplitSettings& settings,
                          PythonRandom* draws = nullptr);
 
-  /// Whether a run with `settings` draws from the generator (validation or sampled training
-  /// queries, by the reference draw).
-  static bool draws(const SplitSettings& settings);
-
   /// The reference's draw: random.sample(list(set(candidates) - set(database)), int(n *
   /// fraction)) with n the size of that difference; candidates and database in the order the
   /// reference builds its sets from (ascending indices). Returns the drawn indices.

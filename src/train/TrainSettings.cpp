@@ -53,11 +53,9 @@ void TrainSettings::check() const {
   require(cache_batch >= 1, "cache batch must be >= 1");
   // Bounds from the machine (docs/LIMITS.md), before anything is loaded or started.
   const MachineLimits& machine = MachineLimits::current();
-  checkCountLimit("training: threads", threads, machine.maxThreads(),
-                  "4 x the " + std::to_string(machine.cores) + " cores this process may use, at least 8");
-  checkCountLimit(
-      "training: loader threads", loader_threads, machine.maxLoaderThreads(),
-      "4 x the " + std::to_string(machine.cores) + " cores this process may use, between 4 and 64");
+  checkCountLimit("training: threads", threads, machine.maxThreads(), machine.maxThreadsReason());
+  checkCountLimit("training: loader threads", loader_threads, machine.maxLoaderThreads(),
+                  machine.maxLoaderThreadsReason());
   checkCountLimit("training: prefetch steps", prefetch_steps, 64, "steps prepared ahead, 8 frames each");
   checkCountLimit("training: cache batch", cache_batch, 4096, "frames per forward pass");
   checkCountLimit("training: accumulate", accumulate, 1 << 20, "queries per optimiser step");

@@ -13,12 +13,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::size_t entriesIn(const fs::path& dir) {
-  std::size_t n = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
-  return n;
-}
-
 TEST(StagedFolder, ANewFolderAppearsOnlyOnCommit) {
   test::TempDir dir;
   const fs::path out = dir / "eval";
@@ -29,7 +23,7 @@ TEST(StagedFolder, ANewFolderAppearsOnlyOnCommit) {
     staged.commit();
   }
   EXPECT_EQ(test::readText(out / "results.json"), "new");
-  EXPECT_EQ(entriesIn(dir.path()), 1u);
+  EXPECT_EQ(test::entriesIn(dir.path()), 1u);
 }
 
 TEST(StagedFolder, AnAbandonedSetLeavesTheOldOneAndNoStagingFolder) {
@@ -42,7 +36,7 @@ TEST(StagedFolder, AnAbandonedSetLeavesTheOldOneAndNoStagingFolder) {
     writeFileAtomic(staged.path() / "results.json", std::string("new"));
   }  // not committed: an error or a signal stopped the run
   EXPECT_EQ(test::readText(out / "results.json"), "old");
-  EXPECT_EQ(entriesIn(dir.path()), 1u);
+  EXPECT_EQ(test::entriesIn(dir.path()), 1u);
 }
 
 TEST(StagedFolder, CommitReplacesTheOldSetAndKeepsTheUsersFiles) {
@@ -59,7 +53,7 @@ TEST(StagedFolder, CommitReplacesTheOldSetAndKeepsTheUsersFiles) {
   EXPECT_EQ(test::readText(out / "results.json"), "new");
   EXPECT_FALSE(fs::exists(out / "descriptors_old-model.npy")) << "an output of the old set survived";
   EXPECT_EQ(test::readText(out / "notes.txt"), "mine");
-  EXPECT_EQ(entriesIn(dir.path()), 1u);
+  EXPECT_EQ(test::entriesIn(dir.path()), 1u);
 }
 
 TEST(StagedFolder, StaleStagingFoldersOfDeadProcessesAreRemoved) {

@@ -26,12 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::size_t entriesIn(const fs::path& dir) {
-  std::size_t n = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
-  return n;
-}
-
 TEST(WriteFileAtomic, AFullDiskKeepsThePreviousFile) {
   test::TempDir dir;
   const fs::path path = dir / "state.bin";
@@ -45,7 +39,7 @@ TEST(WriteFileAtomic, AFullDiskKeepsThePreviousFile) {
                                                               "the previous file, if any, is intact"});
     }
     EXPECT_EQ(test::readText(path), "previous contents") << limit;
-    EXPECT_EQ(entriesIn(dir.path()), 1u) << "a temporary file was left behind at limit " << limit;
+    EXPECT_EQ(test::entriesIn(dir.path()), 1u) << "a temporary file was left behind at limit " << limit;
   }
   writeFileAtomic(path, big);
   EXPECT_EQ(test::readText(path), big);
@@ -69,7 +63,7 @@ TEST(WriteFileAtomic, ACharacterDeviceIsWrittenInPlaceNotReplaced) {
   writeFileAtomic(dev, std::string("descriptors"));
   EXPECT_TRUE(test::isCharacterDevice(dev)) << dev << " was replaced";
   if (dev != "/dev/null") {
-    EXPECT_EQ(entriesIn(dir.path()), 1u) << "a temporary file was left behind";
+    EXPECT_EQ(test::entriesIn(dir.path()), 1u) << "a temporary file was left behind";
   }
 }
 
@@ -99,7 +93,7 @@ TEST(WriteFileAtomic, AFifoWithAReaderGetsTheBytesAndStaysAFifo) {
   reader.join();
   EXPECT_EQ(received, "through the pipe");
   EXPECT_TRUE(S_ISFIFO(modeOf(fifo)));
-  EXPECT_EQ(entriesIn(dir.path()), 1u);
+  EXPECT_EQ(test::entriesIn(dir.path()), 1u);
 }
 
 TEST(WriteFileAtomic, ASymlinkIsKeptAndItsTargetReplaced) {
@@ -109,7 +103,7 @@ TEST(WriteFileAtomic, ASymlinkIsKeptAndItsTargetReplaced) {
   writeFileAtomic(dir / "link.json", std::string("new"));
   EXPECT_TRUE(S_ISLNK(modeOf(dir / "link.json")));
   EXPECT_EQ(test::readText(dir / "real.json"), "new");
-  EXPECT_EQ(entriesIn(dir.path()), 2u);
+  EXPECT_EQ(test::entriesIn(dir.path()), 2u);
 }
 
 TEST(WriteFileAtomic, WhatCannotBeWrittenIsRefusedWithOneLine) {
@@ -123,7 +117,7 @@ TEST(WriteFileAtomic, WhatCannotBeWrittenIsRefusedWithOneLine) {
   test::expectError([&] { writeFileAtomic("", std::string("x")); }, {"output path is empty"});
   EXPECT_TRUE(fs::is_directory(dir / "folder"));
   EXPECT_TRUE(fs::is_symlink(dir / "dangling"));
-  EXPECT_EQ(entriesIn(dir.path()), 2u);
+  EXPECT_EQ(test::entriesIn(dir.path()), 2u);
 }
 
 TEST(WriteFileAtomic, PendingTemporaryFilesAreRemovedOnRequest) {

@@ -69,6 +69,12 @@ std::string readText(const fs::path& path) {
   return std::string(b.begin(), b.end());
 }
 
+std::size_t entriesIn(const fs::path& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  return n;
+}
+
 TempDir::TempDir() {
   std::random_device rd;
   for (int attempt = 0; attempt < 100; ++attempt) {

@@ -21,6 +21,8 @@ std::vector<char> readBytes(const std::filesystem::path& path);
 void writeBytes(const std::filesystem::path& path, const void* data, std::size_t size);
 void writeText(const std::filesystem::path& path, const std::string& text);
 std::string readText(const std::filesystem::path& path);
+/// The number of entries (files, folders, links) directly in `dir`.
+std::size_t entriesIn(const std::filesystem::path& dir);
 
 /// A fresh folder under the system temp dir, removed when the object dies.
 class TempDir {
