@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -12,6 +13,7 @@
 #include "core/MachineLimits.hpp"
 #include "train/DistributedContext.hpp"
 #include "train/ProcessLauncher.hpp"
+#include "train/SettingError.hpp"
 #include "train/TrainConfigFile.hpp"
 #include "train/Trainer.hpp"
 
@@ -54,10 +56,36 @@ std::vector<std::string> ownArguments() {
   return out;
 }
 
-TrainSettings settingsOf(const TrainArgs& a) {
-  TrainSettings s;
+/// The options that override a config key (SettingError's key names), for errors.
+const std::map<std::string, std::string>& optionOfKey() {
+  static const std::map<std::string, std::string> m = {
+      {"dataroot", "--dataroot"},       {"splits", "--splits"},
+      {"out", "--out"},                 {"epochs", "--epochs"},
+      {"lr", "--lr"},                   {"margin", "--margin"},
+      {"image_size", "--image-size"},   {"range_size", "--range-size"},
+      {"variant", "--variant"},         {"pretrained", "--pretrained"},
+      {"init", "--init"},               {"seed", "--seed"},
+      {"threads", "--threads"},         {"loader_threads", "--loader-threads"},
+      {"checkpoint_every_steps", "--checkpoint-every"},
+      {"checkpoint_every_minutes", "--checkpoint-minutes"},
+      {"max_steps", "--max-steps"},     {"keep_checkpoints", "--keep-checkpoints"},
+      {"accumulate", "--accumulate"},   {"master_addr", "--master-addr"},
+      {"master_port", "--master-port"}, {"backend", "--backend"}};
+  return m;
+}
+
+/// Settings and where the config file gave each (TrainConfigFile::Result::where).
+struct ResolvedSettings {
+  TrainSettings settings;
+  std::map<std::string, std::string> config_where;
+};
+
+ResolvedSettings settingsOf(const TrainArgs& a) {
+  ResolvedSettings resolved;
+  TrainSettings& s = resolved.settings;
   if (!a.config.empty()) {
     const TrainConfigFile::Result r = TrainConfigFile::apply(a.config, s);
+    resolved.config_where = r.where;
     if (!r.ignored.empty() && a.rank == 0) {
       std::cout << a.config << ": reference keys without effect here:";
       for (const auto& k : r.ignored) std::cout << " " << k;
@@ -98,12 +126,32 @@ TrainSettings settingsOf(const TrainArgs& a) {
   if (a.has("--no-validate")) s.validate = false;
   if (a.has("--strict")) s.strict = true;
   s.resume = a.resume;
+  s.schedule_given.lr = a.has("--lr") || resolved.config_where.count("lr");
+  s.schedule_given.step_size = resolved.config_where.count("step_size") > 0;
+  s.schedule_given.gamma = resolved.config_where.count("gamma") > 0;
   s.distributed.rank = a.rank;
   s.distributed.world_size = a.world_size;
   if (a.has("--master-addr")) s.distributed.master_addr = a.master_addr;
   if (a.has("--master-port")) s.distributed.master_port = a.master_port;
   if (a.has("--backend")) s.distributed.backend = a.backend;
-  return s;
+  return resolved;
+}
+
+/// TrainSettings::check(), its error saying where the value came from: the option given, or the
+/// config file's line and key ("train.yaml:4: key 'lr': the learning rate must be > 0").
+void checkSettings(const ResolvedSettings& r, const TrainArgs& a) {
+  try {
+    r.settings.check();
+  } catch (const SettingError& e) {
+    for (const std::string& key : e.keys()) {
+      const auto option = optionOfKey().find(key);
+      if (option != optionOfKey().end() && a.given.count(option->second) && a.has(option->second))
+        throw Error(option->second + ": " + e.problem());
+      const auto where = r.config_where.find(key);
+      if (where != r.config_where.end()) throw Error(where->second + ": " + e.problem());
+    }
+    throw;
+  }
 }
 
 void runTrain(const TrainArgs& a) {
@@ -111,9 +159,10 @@ void runTrain(const TrainArgs& a) {
     if (a.has("--rank") || a.has("--world-size"))
       throw Error("--nproc starts the ranks itself; it cannot be combined with --rank / --world-size");
     // Every rank is checked by its own settings; the launcher bounds how many start at all.
-    TrainSettings one = settingsOf(a);
-    one.threads = 0;  // each rank gets its share below
-    one.check();
+    ResolvedSettings resolved = settingsOf(a);
+    resolved.settings.threads = 0;  // each rank gets its share below
+    checkSettings(resolved, a);
+    const TrainSettings& one = resolved.settings;
     const MachineLimits& machine = MachineLimits::current();
     checkCountLimit("--nproc", a.nproc, machine.maxProcesses(one.memoryBytes()),
                     "one process per core (" + std::to_string(machine.cores) + ") and about " +
@@ -128,8 +177,9 @@ void runTrain(const TrainArgs& a) {
     if (code != 0) throw CLI::RuntimeError(code);
     return;
   }
-  const TrainSettings settings = settingsOf(a);
-  settings.check();
+  const ResolvedSettings resolved = settingsOf(a);
+  checkSettings(resolved, a);
+  const TrainSettings& settings = resolved.settings;
   const StopPoint stop_point;  // a signal stops after the current step, writing last.pth.tar
   DistributedContext dist(settings.distributed);
   Trainer trainer(settings, dist, std::cout);

@@ -2,12 +2,14 @@
 
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <system_error>
 
 #include "core/Error.hpp"
 
@@ -138,6 +140,7 @@ void writeFileAtomic(const std::filesystem::path& path, const void* data, std::s
     writeInPlace(path, mode, data, size);
     return;
   }
+  removeStaleTemporaries(target);
   const std::filesystem::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
   const PendingTempFile pending(tmp);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -165,6 +168,25 @@ void writeFileAtomic(const std::filesystem::path& path, const void* data, std::s
   if (dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);
+  }
+}
+
+void removeStaleTemporaries(const std::filesystem::path& target) noexcept {
+  namespace fs = std::filesystem;
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    const long pid = std::stol(pid_text);
+    // Alive (or alive but not ours to signal): its write may be in progress.
+    if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM) continue;
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
   }
 }
 

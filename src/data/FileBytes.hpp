@@ -23,6 +23,12 @@ inline void writeFileAtomic(const std::filesystem::path& path, const std::string
   writeFileAtomic(path, text.data(), text.size());
 }
 
+/// Removes "<target>.tmp.<pid>" files and folders beside `target` whose process no longer runs on
+/// this machine: what a run killed outright (SIGKILL, power loss) left of an atomic write or a
+/// staged folder. writeFileAtomic and StagedFolder call it before writing `target`. Names that do
+/// not end in a process number are left alone.
+void removeStaleTemporaries(const std::filesystem::path& target) noexcept;
+
 /// Removes the temporary files of atomic writes in progress in this process (writeFileAtomic and
 /// the PendingTempFile users). Async-signal-safe: called from the CLI's signal handler, so that an
 /// interrupted write leaves neither a torn file nor a "*.tmp.<pid>" behind.

@@ -1,7 +1,6 @@
 #include "data/StagedFolder.hpp"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -11,6 +10,7 @@
 #include <system_error>
 
 #include "core/Error.hpp"
+#include "data/FileBytes.hpp"
 
 namespace lcpr {
 namespace {
@@ -26,23 +26,6 @@ int exchange(const fs::path& a, const fs::path& b) {
       ::syscall(SYS_renameat2, AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), kRenameExchange));
 }
 
-/// Removes "<target>.tmp.<pid>" folders whose process is gone (a run killed outright).
-void removeStale(const fs::path& target) {
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string prefix = target.filename().string() + ".tmp.";
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string pid_text = name.substr(prefix.size());
-    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long pid = std::stol(pid_text);
-    if (pid == ::getpid() || (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) continue;
-    std::error_code rm;
-    fs::remove_all(it->path(), rm);
-  }
-}
-
 }  // namespace
 
 StagedFolder::StagedFolder(fs::path target) : target_(std::move(target)) {
@@ -55,7 +38,7 @@ StagedFolder::StagedFolder(fs::path target) : target_(std::move(target)) {
     fs::create_directories(target_.parent_path(), ec);
     if (ec) throw Error::at(target_.parent_path().string(), "cannot create the folder: " + ec.message());
   }
-  removeStale(target_);
+  removeStaleTemporaries(target_);
   staging_ = target_.string() + ".tmp." + std::to_string(::getpid());
   fs::remove_all(staging_, ec);
   if (!fs::create_directory(staging_, ec) || ec)

@@ -12,14 +12,14 @@ std::string sizeText(int64_t height, int64_t width) {
 
 namespace {
 
-void validateImage(int64_t height, int64_t width) {
+void checkImage(int64_t height, int64_t width) {
   if (height < 1 || width < 1) throw Error::at("image size " + sizeText(height, width), "must be positive");
   if (width % 32 != 0)
     throw Error::at("image size " + sizeText(height, width),
                     "the camera width must be a multiple of 32 (the image branch has stride 32)");
 }
 
-void validateRange(int64_t height, int64_t width) {
+void checkRange(int64_t height, int64_t width) {
   if (height < 1 || width < 1)
     throw Error::at("range image size " + sizeText(height, width), "must be positive");
   if (width % 8 != 0)
@@ -29,9 +29,17 @@ void validateRange(int64_t height, int64_t width) {
 
 }  // namespace
 
+void InputResolution::validateImage(Variant variant) const {
+  if (variant != Variant::LcprL) checkImage(image_height, image_width);
+}
+
+void InputResolution::validateRange(Variant variant) const {
+  if (variant != Variant::LcprI) checkRange(range_height, range_width);
+}
+
 void InputResolution::validate(Variant variant) const {
-  if (variant != Variant::LcprL) validateImage(image_height, image_width);
-  if (variant != Variant::LcprI) validateRange(range_height, range_width);
+  validateImage(variant);
+  validateRange(variant);
   if (variant == Variant::Lcpr && range_width * 4 != 6 * image_width)
     throw Error::at("image size " + sizeText(image_height, image_width) + " with range image size " +
                         sizeText(range_height, range_width),

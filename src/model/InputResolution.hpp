@@ -21,6 +21,10 @@ struct InputResolution {
   /// Throws lcpr::Error naming the sizes and the rule they break. lcpr-i checks only the image
   /// sizes, lcpr-l only the range image sizes (width a multiple of 8).
   void validate(Variant variant = Variant::Lcpr) const;
+  /// The parts of validate(): the camera sizes (nothing for lcpr-l), the range image sizes
+  /// (nothing for lcpr-i).
+  void validateImage(Variant variant = Variant::Lcpr) const;
+  void validateRange(Variant variant = Variant::Lcpr) const;
 
   /// Samples of each NetVLAD (the width of the layer4 features): range_width / 8 (= image_width * 6 / 32).
   int64_t netvladSamples(Variant variant = Variant::Lcpr) const;

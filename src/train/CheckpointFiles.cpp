@@ -1,8 +1,5 @@
 #include "train/CheckpointFiles.hpp"
 
-#include <unistd.h>
-
-#include <cstdio>
 #include <system_error>
 
 #include "core/Error.hpp"
@@ -23,14 +20,6 @@ std::filesystem::path CheckpointFiles::epochFile(std::int64_t epoch) const {
 void CheckpointFiles::writeEpoch(std::int64_t epoch, const std::vector<std::uint8_t>& bytes) {
   const std::filesystem::path file = epochFile(epoch);
   writeFileAtomic(file, bytes.data(), bytes.size());
-  // last.pth.tar -> the same inode, replaced atomically: link to a temporary name, rename over.
-  const std::filesystem::path tmp = last().string() + ".link." + std::to_string(::getpid());
-  ::unlink(tmp.c_str());
-  if (::link(file.c_str(), tmp.c_str()) == 0 && ::rename(tmp.c_str(), last().c_str()) == 0) {
-    prune(epoch);
-    return;
-  }
-  ::unlink(tmp.c_str());
   writeFileAtomic(last(), bytes.data(), bytes.size());
   prune(epoch);
 }

@@ -11,8 +11,8 @@ namespace lcpr {
 ///   checkpoints/LCPR_epoch_<e>.pth.tar   after every epoch (the reference's name and layout)
 ///   last.pth.tar                         the newest state, epoch end or mid-epoch: what --resume reads
 /// Every file is written atomically (temporary file, fsync, rename): a crash or a full disk leaves
-/// the previous file whole. At an epoch end last.pth.tar becomes a hard link to the epoch file
-/// (written once), or a second copy where the filesystem has no hard links.
+/// the previous file whole. At an epoch end the same bytes go to both files, each its own inode:
+/// damaging or editing one (an editor writing in place, a bad block) leaves the other intact.
 class CheckpointFiles {
  public:
   /// `keep`: epoch files kept, the oldest removed first (0: all).

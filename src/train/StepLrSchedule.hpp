@@ -16,6 +16,8 @@ class StepLrSchedule {
 
   /// The initial learning rate (PyTorch's base_lrs[0], the optimiser group's initial_lr).
   double baseLr() const { return base_lr_; }
+  int stepSize() const { return step_size_; }
+  double gamma() const { return gamma_; }
   /// The learning rate for the next epoch.
   double lr() const { return lr_; }
   /// Epochs stepped so far (PyTorch's last_epoch).

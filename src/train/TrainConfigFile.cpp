@@ -152,6 +152,18 @@ const std::set<std::string>& ignoredReferenceKeys() {
   return s;
 }
 
+/// The reference's names of our settings: the key SettingError and Result::where use for each.
+const std::string& canonicalKey(const std::string& name) {
+  static const std::map<std::string, std::string> aliases = {
+      {"data_root_dir", "dataroot"},         {"resize", "image_size"},
+      {"resume_path", "init"},               {"resume_scheduler", "init_scheduler"},
+      {"nonTrivPosDistThres", "positive_radius"}, {"posDistThr", "negative_radius"},
+      {"nNegSample", "negative_samples"},    {"nNeg", "max_negatives"},
+      {"num_epochs", "epochs"},              {"num_workers_train", "loader_threads"}};
+  const auto it = aliases.find(name);
+  return it == aliases.end() ? name : it->second;
+}
+
 const std::set<std::string>& sections() {
   static const std::set<std::string> s = {"data", "runner", "train", "model"};
   return s;
@@ -159,11 +171,15 @@ const std::set<std::string>& sections() {
 
 void applyMap(const YAML::Node& map, const std::string& source, const std::filesystem::path& base,
               bool top_level, TrainSettings& settings, TrainConfigFile::Result& result) {
+  // YAML forbids a key twice in one mapping, yaml-cpp keeps both: the later would silently win.
+  std::map<std::string, int> lines;
   for (const auto& item : map) {
     const std::string name = item.first.as<std::string>();
     const YAML::Node& value = item.second;
-    const std::string where =
-        source + ":" + std::to_string(item.first.Mark().line + 1) + ": key '" + name + "'";
+    const int line = item.first.Mark().line + 1;
+    const std::string where = source + ":" + std::to_string(line) + ": key '" + name + "'";
+    if (!lines.emplace(name, line).second)
+      throw Error(where + ": given twice in one mapping (first at line " + std::to_string(lines[name]) + ")");
     if (top_level && sections().count(name) && (value.IsMap() || value.IsNull())) {
       if (value.IsMap()) applyMap(value, source, base, false, settings, result);
       continue;
@@ -174,6 +190,9 @@ void applyMap(const YAML::Node& map, const std::string& source, const std::files
     }
     const auto it = setters().find(name);
     if (it == setters().end()) throw Error(where + ": unknown key (README \"Training\" lists the keys)");
+    // The same setting under two names, or in two sections.
+    const auto [first, inserted] = result.where.emplace(canonicalKey(name), where);
+    if (!inserted) throw Error(where + ": repeats " + first->second);
     if (value.IsNull()) continue;
     it->second(Key{value, name, where}, settings, base);
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Torch-free: the YAML config of `lcpr train` (yaml-cpp).
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,13 +24,16 @@ namespace lcpr {
 /// Reference keys with no meaning here are ignored and listed in Result::ignored: the .npy/.pkl
 /// paths (the splits file replaces them), num_workers_test, log (metrics.jsonl is always
 /// written), ckpt_dir/result_dir/cache_dir/log_dir (--out holds all outputs).
-/// Any other key, a wrong type or an unreadable file is an lcpr::Error naming the file, the key
-/// and the line. Relative paths are relative to the config file's folder. An empty value (~)
+/// Any other key, a wrong type, a key given twice (also under its other name or in another
+/// section) or an unreadable file is an lcpr::Error naming the file, the key and the line. Relative paths are relative to the config file's folder. An empty value (~)
 /// leaves the setting as it was.
 class TrainConfigFile {
  public:
   struct Result {
     std::vector<std::string> ignored;  ///< reference keys read but without effect, in file order
+    /// Where each setting was given: our key name (the reference's aliases mapped onto ours, as
+    /// SettingError::keys names them) -> "<file>:<line>: key '<name as written>'".
+    std::map<std::string, std::string> where;
   };
 
   /// Applies the file's keys on top of `settings`.

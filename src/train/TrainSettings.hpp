@@ -81,6 +81,11 @@ struct TrainSettings {
   int max_steps = 0;
   int keep_checkpoints = 0;  ///< epoch checkpoints kept (oldest removed first); 0: all
   bool resume = false;       ///< continue <out>/last.pth.tar exactly
+  /// Which of lr, step_size and gamma were given (option or config file) rather than left at
+  /// their defaults: a resumed run refuses given values that differ from the schedule it continues.
+  struct ScheduleGiven {
+    bool lr = false, step_size = false, gamma = false;
+  } schedule_given;
   DistributedSettings distributed;
 
   /// Throws lcpr::Error naming the first setting out of range, or above the bounds of this

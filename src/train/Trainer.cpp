@@ -224,6 +224,20 @@ void Trainer::restore() {
   StateDict::load(*net_, ck.net, src);
   AdamStateDict::load(*optimizer_, params_, *optimizer, src);
   *schedule_ = StepLrSchedule::fromValue(ck.scheduler, src);
+  const TrainSettings::ScheduleGiven& given = settings_.schedule_given;
+  if ((given.lr && schedule_->baseLr() != settings_.lr) ||
+      (given.step_size && schedule_->stepSize() != settings_.lr_step_size) ||
+      (given.gamma && schedule_->gamma() != settings_.lr_gamma)) {
+    std::ostringstream msg;
+    msg << "continues a run with lr " << schedule_->baseLr() << ", step_size " << schedule_->stepSize()
+        << ", gamma " << schedule_->gamma() << "; the";
+    if (given.lr) msg << " lr " << settings_.lr;
+    if (given.step_size) msg << " step_size " << settings_.lr_step_size;
+    if (given.gamma) msg << " gamma " << settings_.lr_gamma;
+    msg << " given would be ignored (--resume keeps the run's schedule; --init starts a new one from "
+           "its weights)";
+    throw Error::at(src, msg.str());
+  }
   rng_.setState(state.rng_state, src);
   if (state.torch_rng_state.defined()) {
     auto gen = at::detail::getDefaultCPUGenerator();

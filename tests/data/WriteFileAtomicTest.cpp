@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -132,6 +133,35 @@ TEST(WriteFileAtomic, PendingTemporaryFilesAreRemovedOnRequest) {
   test::writeText(tmp, "kept");  // no longer registered: left alone
   removePendingTempFiles();
   EXPECT_TRUE(fs::exists(tmp));
+}
+
+/// The number of a process that has ended (a child that exited and was reaped).
+pid_t endedProcess() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return pid;
+}
+
+TEST(WriteFileAtomic, TemporariesOfKilledRunsAreRemovedByTheNextWrite) {
+  test::TempDir dir;
+  const fs::path out = dir / "results.json";
+  const fs::path dead = dir / ("results.json.tmp." + std::to_string(endedProcess()));
+  const fs::path dead_folder = dir / ("results.json.tmp." + std::to_string(endedProcess()));
+  const fs::path alive = dir / ("results.json.tmp." + std::to_string(::getppid()));
+  const fs::path not_ours = dir / "results.json.tmp.draft";
+  const fs::path other_target = dir / ("other.json.tmp." + std::to_string(endedProcess()));
+  for (const fs::path& p : {dead, alive, not_ours, other_target}) test::writeText(p, "partial");
+  fs::create_directory(dead_folder);
+  test::writeText(dead_folder / "descriptors.npy", "partial");
+  writeFileAtomic(out, std::string("{}"));
+  EXPECT_EQ(test::readText(out), "{}");
+  EXPECT_FALSE(fs::exists(dead)) << "a killed run's temporary file is still there";
+  EXPECT_FALSE(fs::exists(dead_folder)) << "a killed run's staging folder is still there";
+  EXPECT_TRUE(fs::exists(alive)) << "the temporary of a running process was removed";
+  EXPECT_TRUE(fs::exists(not_ours));
+  EXPECT_TRUE(fs::exists(other_target));  // only the temporaries of the file being written
 }
 
 }  // namespace

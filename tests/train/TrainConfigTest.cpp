@@ -60,6 +60,12 @@ TEST(TrainConfigFile, ReadsTheReferenceConfig) {
   EXPECT_TRUE(s.init.empty());  // resume_path: ~ leaves it unset
   EXPECT_FALSE(s.init_scheduler);
   EXPECT_EQ(r.ignored.size(), 8u);  // the .npy/.pkl paths, num_workers_test, ckpt_dir, log
+  // Where each setting was given, under our names.
+  EXPECT_EQ(r.where.at("lr"), "config.yaml:16: key 'lr'");
+  EXPECT_EQ(r.where.at("image_size"), "config.yaml:10: key 'resize'");
+  EXPECT_EQ(r.where.at("epochs"), "config.yaml:19: key 'num_epochs'");
+  EXPECT_EQ(r.where.count("margin"), 1u);
+  EXPECT_EQ(r.where.count("seed"), 0u);
 }
 
 TEST(TrainConfigFile, DefaultsAreTheReferences) {
@@ -108,6 +114,12 @@ TEST(TrainConfigFile, BadKeysAndValuesAreOneClearError) {
   EXPECT_EQ(errorOf("nNeg: [1, 2]\n"), "bad.yaml:1: key 'nNeg': expected an integer");
   EXPECT_NE(errorOf("lr: [\n").find("bad.yaml"), std::string::npos);  // not YAML
   EXPECT_NE(errorOf("- a\n- b\n").find("mapping"), std::string::npos);
+  EXPECT_EQ(errorOf("runner:\n  lr: 1e-5\n  lr: 1e-3\n"),
+            "bad.yaml:3: key 'lr': given twice in one mapping (first at line 2)");
+  EXPECT_EQ(errorOf("runner:\n  lr: 1e-5\nrunner:\n  margin: 1\n"),
+            "bad.yaml:3: key 'runner': given twice in one mapping (first at line 1)");
+  EXPECT_EQ(errorOf("num_epochs: 10\ntrain:\n  epochs: 3\n"),
+            "bad.yaml:3: key 'epochs': repeats bad.yaml:1: key 'num_epochs'");
   // A value the file accepts but the protocol does not: check() names it.
   TrainSettings s;
   TrainConfigFile::applyText("dataroot: d\nsplits: s\nout: o\nmargin: -1\n", "c.yaml", "/b", s);

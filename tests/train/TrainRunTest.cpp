@@ -111,6 +111,14 @@ std::vector<std::string> temporaryFilesIn(const fs::path& dir) {
   return found;
 }
 
+/// One line "lcpr: error: ..." containing `what`, exit status 1.
+void expectOneLineError(const CommandResult& r, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
+  EXPECT_EQ(countOf(r.output, "\n"), 1u) << r.output;
+  EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+}
+
 TEST(TrainRun, SigkillOrSigtermMidEpochThenResumeEqualsAnUninterruptedRun) {
   const TrainWorld w = smallWorld();
   TempDir dir;
@@ -124,6 +132,12 @@ TEST(TrainRun, SigkillOrSigtermMidEpochThenResumeEqualsAnUninterruptedRun) {
   ASSERT_EQ(full.exit_code, 0) << full.output;
   const auto a = netOf(dir / "full" / "last.pth.tar");
   const auto first = netOf(dir / "full" / "checkpoints" / "LCPR_epoch_1.pth.tar");
+  // last.pth.tar holds the same bytes as the newest epoch file, in a file of its own: damaging
+  // one cannot damage the other.
+  const fs::path epoch2 = dir / "full" / "checkpoints" / "LCPR_epoch_2.pth.tar";
+  EXPECT_TRUE(readBytes(dir / "full" / "last.pth.tar") == readBytes(epoch2));
+  EXPECT_EQ(fs::hard_link_count(epoch2), 1u);
+  EXPECT_EQ(fs::hard_link_count(dir / "full" / "last.pth.tar"), 1u);
   const std::string full_log = readText(dir / "full" / "metrics.jsonl");
 
   // The same run, killed (SIGKILL) in epoch 2 after the step that follows a mid-epoch checkpoint:
@@ -290,6 +304,10 @@ TEST(TrainRun, AFailedCheckpointWriteLeavesThePreviousOneIntact) {
   EXPECT_NE(full.output.find("still holds epoch 0 + 1 steps, intact"), std::string::npos) << full.output;
   EXPECT_NE(full.output.find("lcpr: error: "), std::string::npos) << full.output;
   EXPECT_TRUE(readBytes(last) == before) << "last.pth.tar changed";
+  // --resume continues the run's own schedule: another learning rate given is refused, not ignored.
+  const CommandResult other_lr = runLcpr(trainArgs(w, dir / "run", common + " --max-steps 2 --resume --lr 1e-3"));
+  expectOneLineError(other_lr, "continues a run with lr 1e-05, step_size 6, gamma 0.5; the lr 0.001 given");
+  EXPECT_TRUE(readBytes(last) == before) << "last.pth.tar changed";
   for (const auto& e : fs::directory_iterator(dir / "run"))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
   std::printf("%s", full.output.substr(full.output.find("lcpr: warning")).c_str());
@@ -347,14 +365,6 @@ TEST(TrainRun, AnUnreadableFrameIsReportedCountedAndSkippedUnlessStrict) {
   EXPECT_FALSE(fs::exists(dir / "strict" / "last.pth.tar"));
 }
 
-/// One line "lcpr: error: ..." containing `what`, exit status 1.
-void expectOneLineError(const CommandResult& r, const std::string& what) {
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
-  EXPECT_EQ(countOf(r.output, "\n"), 1u) << r.output;
-  EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
-}
-
 TEST(TrainCli, BadInputsAreOneClearLine) {
   const TrainWorld w = smallWorld();
   TempDir dir;
@@ -382,6 +392,37 @@ TEST(TrainCli, BadInputsAreOneClearLine) {
                              shellQuote(w.splits.string()) + " --out " + shellQuote((dir / "o7").string()) +
                              " --config " + shellQuote((dir / "bad_size.yaml").string())),
                      "32");
+}
+
+TEST(TrainCli, ASettingOutOfRangeNamesTheConfigLineOrTheOptionThatSetIt) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  const auto withConfig = [&](const std::string& name, const std::string& text, const std::string& extra = "") {
+    writeText(dir / name, text);
+    return runLcpr(trainArgs(w, dir / "out", "--config " + shellQuote((dir / name).string()) + extra));
+  };
+  const std::string lr = (dir / "lr.yaml").string();
+  expectOneLineError(withConfig("lr.yaml", "runner:\n  margin: 0.5\n  lr: -0.001\n"),
+                     lr + ":3: key 'lr': the learning rate must be > 0");
+  expectOneLineError(withConfig("epochs.yaml", "num_epochs: -5\n"),
+                     (dir / "epochs.yaml").string() + ":1: key 'num_epochs': epochs must be >= 1");
+  // (trainArgs gives --image-size, which would override the file's.)
+  writeText(dir / "resize.yaml", "seed: 1\nresize: [32, 65]\n");
+  expectOneLineError(runLcpr("train --dataroot " + shellQuote(w.dataroot.string()) + " --splits " +
+                             shellQuote(w.splits.string()) + " --out " + shellQuote((dir / "out").string()) +
+                             " --config " + shellQuote((dir / "resize.yaml").string())),
+                     (dir / "resize.yaml").string() + ":2: key 'resize': image size 32x65");
+  expectOneLineError(withConfig("radius.yaml", "nonTrivPosDistThres: 30\n"),
+                     (dir / "radius.yaml").string() + ":1: key 'nonTrivPosDistThres': the negative radius");
+  // The option given overrides the file, and is what the error names.
+  expectOneLineError(withConfig("ok.yaml", "lr: 0.001\n", " --lr -1"), "--lr: the learning rate must be > 0");
+  expectOneLineError(withConfig("ok.yaml", "lr: 0.001\n", " --max-steps -3"), "--max-steps: max_steps must be >= 0");
+  // A key twice, under two names, or in two sections: the later would silently win.
+  expectOneLineError(withConfig("twice.yaml", "lr: 0.001\nmargin: 1\nlr: 0.01\n"),
+                     (dir / "twice.yaml").string() + ":3: key 'lr': given twice in one mapping (first at line 1)");
+  expectOneLineError(withConfig("alias.yaml", "image_size: [32, 64]\nrunner:\n  resize: [64, 64]\n"),
+                     (dir / "alias.yaml").string() + ":3: key 'resize': repeats ");
+  EXPECT_FALSE(fs::exists(dir / "out" / "last.pth.tar"));
 }
 
 }  // namespace
