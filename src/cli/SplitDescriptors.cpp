@@ -27,6 +27,7 @@ SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& opt
   opts.versions = splits.versions;
   opts.locations = {splits.location};
   const NuScenesDataset dataset = NuScenesDataset::load(opts);
+  splits.checkAgainst(dataset, splits_path);
   const auto by_token = dataset.indexByToken();
   std::vector<SampleRecord> samples;
   std::vector<PlaceXY> xy;

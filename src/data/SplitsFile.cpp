@@ -1,11 +1,14 @@
 #include "data/SplitsFile.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "core/Error.hpp"
 #include "core/SplitProtocol.hpp"
+#include "core/TokenHash.hpp"
 #include "data/FileBytes.hpp"
 #include "data/JsonTableReader.hpp"
 
@@ -151,6 +154,10 @@ SplitsFile::Entry readEntry(const Reader& r, const Json& e, std::size_t i) {
   out.x = r.number(e, "x", w);
   out.y = r.number(e, "y", w);
   out.timestamp = r.integer(e, "timestamp", w);
+  // Beyond 10 000 km from the map origin, or before 1970: not a nuScenes position or time.
+  if (std::abs(out.x) > 1e7 || std::abs(out.y) > 1e7)
+    r.fail(w, "position is more than 10 000 km from the origin");
+  if (out.timestamp < 0) r.fail(w, "field 'timestamp' is negative");
   out.role = r.role(e, "role", w);
   if (out.role == SplitRole::Dropped) {
     out.dropped_from = r.role(e, "dropped_from", w);
@@ -188,6 +195,45 @@ SplitCounts countEntries(const std::vector<SplitsFile::Entry>& entries) {
   return c;
 }
 
+/// The file's text: one field per line and one sample per line (readable, and diffable between
+/// runs), with the "checksum" line if `checksum` is not empty. The same content always gives the
+/// same text (numbers as nlohmann writes them, which read back to the same double), so the
+/// checksum of a file read back can be recomputed from what was read.
+std::string canonicalText(const SplitsFile& f, const std::string& checksum) {
+  using Ordered = nlohmann::ordered_json;
+  std::vector<std::pair<const char*, Ordered>> head = {{"format", kFormat},
+                                                       {"format_version", SplitsFile::kFormatVersion},
+                                                       {"location", f.location},
+                                                       {"dataroot", f.dataroot},
+                                                       {"versions", f.versions},
+                                                       {"settings", settingsJson(f.settings)},
+                                                       {"counts", countsJson(f.counts)}};
+  if (!checksum.empty()) head.emplace_back("checksum", checksum);
+  std::string text = "{\n";
+  for (const auto& [key, value] : head) text += "  \"" + std::string(key) + "\": " + value.dump() + ",\n";
+  text += "  \"samples\": [\n";
+  for (std::size_t i = 0; i < f.samples.size(); ++i) {
+    const SplitsFile::Entry& e = f.samples[i];
+    Ordered j = {{"token", e.token},
+                 {"x", e.x},
+                 {"y", e.y},
+                 {"timestamp", e.timestamp},
+                 {"role", splitRoleName(e.role)}};
+    if (e.role == SplitRole::Dropped) j["dropped_from"] = splitRoleName(e.dropped_from);
+    text += "    " + j.dump() + (i + 1 < f.samples.size() ? ",\n" : "\n");
+  }
+  text += "  ]\n}\n";
+  return text;
+}
+
+/// "fnv1a64:<16 hex digits>" of the text without the checksum line. It detects an edited or
+/// damaged file (a moved sample, a changed role), not a deliberate forgery.
+std::string checksumOf(const SplitsFile& f) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a64(canonicalText(f, ""))));
+  return std::string("fnv1a64:") + hex;
+}
+
 }  // namespace
 
 SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& location,
@@ -216,6 +262,43 @@ SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& l
   return out;
 }
 
+void SplitsFile::checkAgainst(const NuScenesDataset& dataset, const std::string& file) const {
+  std::unordered_map<std::string, std::size_t> entry_of;
+  for (std::size_t i = 0; i < samples.size(); ++i) entry_of.emplace(samples[i].token, i);
+  std::size_t here = 0;
+  const std::string hint =
+      " (prepared from another dataroot, or the dataroot changed since: write the splits again "
+      "with lcpr prepare)";
+  for (const SampleRecord& s : dataset.samples) {
+    if (s.location != location) continue;
+    ++here;
+    const auto it = entry_of.find(s.token);
+    if (it == entry_of.end())
+      throw Error::at(file, "keyframe " + s.token + " of " + location + " under " +
+                                dataset.dataroot.string() + " is not in the file" + hint);
+    const Entry& e = samples[it->second];
+    if (e.x != s.x || e.y != s.y || e.timestamp != s.timestamp) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "is at (%.3f, %.3f) m, time %lld in the file but at (%.3f, %.3f) m, time %lld", e.x, e.y,
+                    static_cast<long long>(e.timestamp), s.x, s.y, static_cast<long long>(s.timestamp));
+      throw Error::at(file, "samples[" + std::to_string(it->second) + "] (" + e.token + ") " + text +
+                                " under " + dataset.dataroot.string() + hint);
+    }
+  }
+  if (here != samples.size()) {
+    // Some entry is not a keyframe of this location there.
+    const auto index = dataset.indexByToken();
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const auto it = index.find(samples[i].token);
+      if (it == index.end() || dataset.samples[it->second].location != location)
+        throw Error::at(file, "samples[" + std::to_string(i) + "] (" + samples[i].token +
+                                  ") is not a keyframe of " + location + " under " +
+                                  dataset.dataroot.string() + hint);
+    }
+  }
+}
+
 std::vector<std::size_t> SplitsFile::indicesOf(SplitRole role) const {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < samples.size(); ++i)
@@ -224,28 +307,7 @@ std::vector<std::size_t> SplitsFile::indicesOf(SplitRole role) const {
 }
 
 void SplitsFile::write(const std::filesystem::path& path) const {
-  // One field per line and one sample per line: readable, and diffable between runs.
-  using Ordered = nlohmann::ordered_json;
-  const std::vector<std::pair<const char*, Ordered>> head = {
-      {"format", kFormat},           {"format_version", kFormatVersion},
-      {"location", location},        {"dataroot", dataroot},
-      {"versions", versions},        {"settings", settingsJson(settings)},
-      {"counts", countsJson(counts)}};
-  std::string text = "{\n";
-  for (const auto& [key, value] : head) text += "  \"" + std::string(key) + "\": " + value.dump() + ",\n";
-  text += "  \"samples\": [\n";
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const Entry& e = samples[i];
-    Ordered j = {{"token", e.token},
-                 {"x", e.x},
-                 {"y", e.y},
-                 {"timestamp", e.timestamp},
-                 {"role", splitRoleName(e.role)}};
-    if (e.role == SplitRole::Dropped) j["dropped_from"] = splitRoleName(e.dropped_from);
-    text += "    " + j.dump() + (i + 1 < samples.size() ? ",\n" : "\n");
-  }
-  text += "  ]\n}\n";
-  writeFileAtomic(path, text);
+  writeFileAtomic(path, canonicalText(*this, checksumOf(*this)));
 }
 
 SplitsFile SplitsFile::read(const std::filesystem::path& path) {
@@ -269,6 +331,10 @@ SplitsFile SplitsFile::parse(const std::uint8_t* data, std::size_t size, const s
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != kFormat)
     r.fail("", "not an lcpr splits file (no \"format\": \"lcpr-splits\"); write one with `lcpr prepare`");
   const std::int64_t version = r.integer(doc, "format_version");
+  if (version == 1)
+    r.fail("",
+           "format_version 1 has no checksum, so edits cannot be detected; write the file again with "
+           "lcpr prepare (format_version 2)");
   if (version != kFormatVersion)
     r.fail("", "format_version " + std::to_string(version) + " is not supported (this lcpr reads " +
                    std::to_string(kFormatVersion) + ")");
@@ -293,6 +359,10 @@ SplitsFile SplitsFile::parse(const std::uint8_t* data, std::size_t size, const s
   }
   if (countEntries(out.samples) != out.counts)
     r.fail("counts", "disagree with the roles of the samples (the file was edited or is truncated)");
+  if (r.string(doc, "checksum") != checksumOf(out))
+    r.fail("checksum",
+           "does not match the content: the file was edited or damaged after lcpr prepare wrote it "
+           "(write it again with lcpr prepare)");
   return out;
 }
 

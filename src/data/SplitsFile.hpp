@@ -14,9 +14,11 @@ namespace lcpr {
 
 /// The splits of one location as `lcpr prepare` writes them and training / evaluation read them.
 /// A JSON file:
-///   {"format": "lcpr-splits", "format_version": 1, "location": ..., "dataroot": ..., "versions": [...],
-///    "settings": {...SplitSettings...}, "counts": {...SplitCounts...},
+///   {"format": "lcpr-splits", "format_version": 2, "location": ..., "dataroot": ..., "versions": [...],
+///    "settings": {...SplitSettings...}, "counts": {...SplitCounts...}, "checksum": "fnv1a64:...",
 ///    "samples": [{"token", "x", "y", "timestamp", "role", ["dropped_from"]}, ...]}
+/// The checksum is FNV-1a 64 of the file's canonical text without its checksum line: an edited or
+/// damaged file is refused on read (README "Preparing splits").
 /// `samples` holds every keyframe of the location in walk order; role is "database", "train",
 /// "val", "test" or "dropped" (then "dropped_from" says which query set it left).
 struct SplitsFile {
@@ -29,7 +31,7 @@ struct SplitsFile {
     SplitRole dropped_from = SplitRole::Test;  ///< only meaningful when role == Dropped
   };
 
-  static constexpr int kFormatVersion = 1;
+  static constexpr int kFormatVersion = 2;
 
   std::string location;               ///< e.g. "boston-seaport"
   std::string dataroot;               ///< the dataroot the samples came from (informative)
@@ -44,6 +46,12 @@ struct SplitsFile {
   static SplitsFile make(const NuScenesDataset& dataset, const std::string& location,
                          const SplitSettings& settings, PythonRandom* draws = nullptr);
 
+  /// Checks the file against the dataset it is used with: every keyframe of `location` in
+  /// `dataset` is in the file and every entry is a keyframe there, with the same position and
+  /// time. Throws lcpr::Error naming `file` and the first sample that differs (a file prepared
+  /// from another dataroot, or a dataroot changed since).
+  void checkAgainst(const NuScenesDataset& dataset, const std::string& file) const;
+
   /// Indices into `samples` of the entries with `role`, in order.
   std::vector<std::size_t> indicesOf(SplitRole role) const;
 
@@ -51,7 +59,8 @@ struct SplitsFile {
   void write(const std::filesystem::path& path) const;
   /// Reads and validates a file: a missing file, malformed JSON (byte offset), another format or
   /// format version, a missing or mistyped field, an unknown role, a duplicate token, a non-finite
-  /// position or counts that disagree with the entries are errors naming the file.
+  /// or impossible position or time, counts that disagree with the entries, or a checksum that
+  /// does not match the content are errors naming the file.
   static SplitsFile read(const std::filesystem::path& path);
   /// The same over the bytes of a file in memory; `name` names it in errors.
   static SplitsFile parse(const std::uint8_t* data, std::size_t size, const std::string& name);

@@ -34,6 +34,7 @@ EvalSamples EvalSamples::load(const std::filesystem::path& dataroot, const std::
     throw Error::at(splits_path.string(),
                     "location '" + splits.location + "' has no samples under " + dataroot.string());
   }
+  splits.checkAgainst(dataset, splits_path.string());
   std::unordered_map<std::string, bool> night_scene;
   for (const SceneRecord& s : dataset.scenes) night_scene[s.token] = mentionsNight(s.description);
   const auto by_token = dataset.indexByToken();

@@ -23,6 +23,7 @@ TrainingData TrainingData::load(const std::filesystem::path& dataroot,
   options.versions = d.splits.versions;
   options.locations = {d.splits.location};
   d.dataset = NuScenesDataset::load(options);
+  d.splits.checkAgainst(d.dataset, splits_path.string());
   const auto index = d.dataset.indexByToken();
   const bool f32 = d.splits.settings.reference_float32;
   std::string roles;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "data/NuScenesDataset.hpp"
 #include "data/SplitsFile.hpp"
 #include "support/ErrorMatchers.hpp"
@@ -132,8 +134,68 @@ TEST_F(SplitsFileErrors, MalformedJsonWithByteOffset) {
 TEST_F(SplitsFileErrors, NotASplitsFile) {
   expectReadError("[1, 2, 3]", {"not an lcpr splits file"});
   expectReadError(replaced("\"lcpr-splits\"", "\"something-else\""), {"not an lcpr splits file"});
-  expectReadError(replaced("\"format_version\": 1", "\"format_version\": 9"),
+  expectReadError(replaced("\"format_version\": 2", "\"format_version\": 9"),
                   {"format_version 9 is not supported"});
+  // Files of format version 1 have no checksum: refused, with what to do.
+  expectReadError(replaced("\"format_version\": 2", "\"format_version\": 1"),
+                  {"format_version 1 has no checksum", "lcpr prepare"});
+}
+
+TEST_F(SplitsFileErrors, AnEditedFileFailsItsChecksum) {
+  // Each edit leaves a well-formed file with consistent counts: only the checksum can tell.
+  const std::string first_token = NuScenesFixture::sampleToken("scene-1", 0);
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {"\"x\":0.0,", "\"x\":1000.0,"},  // a database sample moved by 1 km
+      {"\"y\":0.0,", "\"y\":0.25,"},    // ... or by 25 cm
+      {"\"timestamp\":" + std::to_string(kT0) + ",", "\"timestamp\":" + std::to_string(kT0 + 1) + ","},
+      {"\"validation_seed\":1", "\"validation_seed\":2"},  // a protocol setting
+      {"\"location\": \"boston-seaport\"", "\"location\": \"boston-seaport \""}};
+  for (const auto& [from, to] : edits) {
+    SCOPED_TRACE(to);
+    expectReadError(replaced(from, to), {"checksum", "does not match the content", "lcpr prepare"});
+  }
+  // Two roles swapped (counts unchanged).
+  std::string swapped = text;
+  const std::size_t db = swapped.find("\"role\":\"database\"");
+  const std::size_t train = swapped.find("\"role\":\"train\"");
+  ASSERT_NE(db, std::string::npos);
+  ASSERT_NE(train, std::string::npos);
+  swapped.replace(train, std::strlen("\"role\":\"train\""), "\"role\":\"database\"");
+  swapped.replace(db, std::strlen("\"role\":\"database\""), "\"role\":\"train\"");
+  expectReadError(swapped, {"checksum", "does not match"});
+  expectReadError(replaced("\"checksum\"", "\"check_sum\""), {"field 'checksum' is missing"});
+  // Whitespace is not content: a re-indented file still reads.
+  std::string spaced = text;
+  for (std::size_t at = spaced.find("\",\""); at != std::string::npos; at = spaced.find("\",\"", at + 3))
+    spaced.replace(at, 3, "\", \"");
+  test::writeText(path(), spaced);
+  EXPECT_EQ(SplitsFile::read(path()).samples.size(), 20u);
+}
+
+TEST_F(SplitsFileErrors, ImpossibleValuesAreRefusedBeforeTheChecksum) {
+  expectReadError(replaced("\"x\":0.0,", "\"x\":1e300,"), {"samples[0]", "more than 10 000 km"});
+  expectReadError(replaced("\"timestamp\":" + std::to_string(kT0) + ",", "\"timestamp\":-5,"),
+                  {"samples[0]", "field 'timestamp' is negative"});
+}
+
+TEST_F(SplitsFileErrors, AFileFromAnotherDatarootIsRefusedAgainstThisOne) {
+  const SplitsFile good = SplitsFile::read(path());
+  EXPECT_NO_THROW(good.checkAgainst(dataset, "splits.json"));
+  // The same tokens, one keyframe 1 km elsewhere in this dataroot.
+  SplitsFile moved = good;
+  moved.samples[3].x += 1000.0;
+  test::expectError([&] { moved.checkAgainst(dataset, "splits.json"); },
+                    {"splits.json", "samples[3]", "in the file but at", "another dataroot"});
+  // A keyframe of the dataroot missing from the file, and an entry that is none of its keyframes.
+  SplitsFile fewer = good;
+  fewer.samples.pop_back();
+  test::expectError([&] { fewer.checkAgainst(dataset, "splits.json"); },
+                    {"splits.json", "is not in the file"});
+  SplitsFile foreign = good;
+  foreign.samples.push_back(good.samples.back());
+  foreign.samples.back().token = "0123456789abcdef0123456789abcdef";
+  test::expectError([&] { foreign.checkAgainst(dataset, "splits.json"); },
+                    {"splits.json", "samples[20]", "is not a keyframe of boston-seaport"});
 }
 
 TEST_F(SplitsFileErrors, MissingOrMistypedFields) {

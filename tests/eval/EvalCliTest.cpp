@@ -262,8 +262,8 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
                   "{\"kind\":\"step\",\"epoch\":1,\"step\":1,\"loss\":0.4}\n"
                   "{\"kind\":\"epoch\",\"epoch\":1,\"loss\":0.3,\"recall@1\":60.0,\"recall@5\":85.0}\n"
                   "{\"kind\":\"epoch\",\"epoch\":2,\"loss\":0.2,\"recall@1\":80.0,\"recall@5\":95.0}\n");
-  const auto curves = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
-                                    " --experiments none --quiet --training-log " +
+  const auto curves = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) +
+                                    f.common() + " --experiments none --quiet --training-log " +
                                     test::shellQuote((f.dir / "metrics.jsonl").string()) + " --out " +
                                     test::shellQuote((f.dir / "curves").string()));
   ASSERT_EQ(curves.exit_code, 0) << curves.output;
@@ -275,8 +275,8 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
                 .exit_code,
             0);
   test::writeText(f.dir / "metrics.jsonl", "{\"kind\":\"run\"}\n{broken\n");
-  const auto broken = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
-                                    " --experiments none --quiet --training-log " +
+  const auto broken = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) +
+                                    f.common() + " --experiments none --quiet --training-log " +
                                     test::shellQuote((f.dir / "metrics.jsonl").string()) + " --out " +
                                     test::shellQuote((f.dir / "curves").string()));
   EXPECT_EQ(broken.exit_code, 1) << broken.output;
@@ -313,6 +313,59 @@ TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {
   EXPECT_EQ(errors.size(), 1u) << strict.output;
   for (const std::string& line : errors) EXPECT_NE(line.find(sweep.string()), std::string::npos) << line;
   EXPECT_FALSE(std::filesystem::exists(f.dir / "strict/results.json"));
+}
+
+TEST(EvalCli, AnEditedSplitsFileOrOneOfAnotherDatarootIsRefused) {
+  EvalFixture f;
+  const std::string text = test::readText(f.data.splits);
+  const auto evalWith = [&](const std::filesystem::path& splits, const std::filesystem::path& dataroot) {
+    return test::runLcpr(
+        "eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + " --dataroot " +
+        test::shellQuote(dataroot.string()) + " --splits " + test::shellQuote(splits.string()) +
+        " --image-size " + test::kTestImageSize + " --range-size " + test::kTestRangeSize +
+        " --threads 1 --experiments none --quiet --out " + test::shellQuote((f.dir / "o").string()));
+  };
+  const auto expectRefused = [&](const test::CommandResult& r, const std::vector<std::string>& pieces) {
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    for (const std::string& p : pieces)
+      EXPECT_NE(r.output.find(p), std::string::npos) << p << "\n" << r.output;
+    EXPECT_FALSE(std::filesystem::exists(f.dir / "o" / "results.json"));
+  };
+  // A test query moved by 1000 m (it would silently drop out of the evaluation).
+  const nlohmann::json doc = nlohmann::json::parse(text);
+  std::string token;
+  double x = 0.0;
+  for (const auto& e : doc["samples"])
+    if (e["role"] == "test") {
+      token = e["token"].get<std::string>();
+      x = e["x"].get<double>();
+      break;
+    }
+  ASSERT_FALSE(token.empty());
+  const std::string from = "\"token\":\"" + token + "\",\"x\":" + nlohmann::json(x).dump();
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  std::string moved = text;
+  moved.replace(at, from.size(), "\"token\":\"" + token + "\",\"x\":" + nlohmann::json(x + 1000.0).dump());
+  test::writeText(f.dir / "moved.json", moved);
+  expectRefused(evalWith(f.dir / "moved.json", f.data.dataroot),
+                {"moved.json", "checksum", "does not match"});
+  // A well-formed file of another dataroot: the same synthetic recipe with another seed.
+  const std::filesystem::path other = f.dir / "other";
+  ASSERT_EQ(
+      test::runLcpr("synth --quiet --out " + test::shellQuote(other.string()) +
+                    " --seed 99 --locations synth-city-a --logs 2 --scenes 1 --frames 6 --image-size 36x64 "
+                    "--city-size 500 --threads 1")
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      test::runLcpr("prepare --dataroot " + test::shellQuote(other.string()) +
+                    " --location synth-city-a --out " + test::shellQuote((f.dir / "other.json").string()))
+          .exit_code,
+      0);
+  expectRefused(evalWith(f.dir / "other.json", f.data.dataroot), {"other.json", "lcpr prepare"});
 }
 
 TEST(EvalCli, BadOptionsAreOneLineErrors) {

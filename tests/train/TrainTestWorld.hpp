@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "data/SplitsFile.hpp"
 #include "support/TestEnv.hpp"
 
 namespace lcpr::test {
@@ -19,14 +20,17 @@ struct TrainWorld {
   std::filesystem::path splits;
 };
 
-/// The world `name` made by `synth_args` and `prepare_args` (regenerated when they change).
+/// The world `name` made by `synth_args` and `prepare_args` (regenerated when they or the splits
+/// format change).
 inline TrainWorld trainWorld(const std::string& name, const std::string& synth_args,
                              const std::string& prepare_args) {
   namespace fs = std::filesystem;
   const fs::path root = binaryDir() / "test_train_worlds";
   fs::create_directories(root);
   const fs::path dir = root / name;
-  const std::string recipe = synth_args + "\n" + prepare_args + "\n";
+  // The splits format is part of the recipe: a world prepared by an older lcpr is made again.
+  const std::string recipe = synth_args + "\n" + prepare_args + "\nsplits format_version " +
+                             std::to_string(SplitsFile::kFormatVersion) + "\n";
   const int fd = ::open((root / (name + ".lock")).c_str(), O_CREAT | O_RDWR, 0644);
   if (fd < 0 || ::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock the test world " + name);
   const fs::path marker = dir / "recipe.txt";
