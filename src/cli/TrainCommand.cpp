@@ -58,19 +58,28 @@ std::vector<std::string> ownArguments() {
 
 /// The options that override a config key (SettingError's key names), for errors.
 const std::map<std::string, std::string>& optionOfKey() {
-  static const std::map<std::string, std::string> m = {
-      {"dataroot", "--dataroot"},       {"splits", "--splits"},
-      {"out", "--out"},                 {"epochs", "--epochs"},
-      {"lr", "--lr"},                   {"margin", "--margin"},
-      {"image_size", "--image-size"},   {"range_size", "--range-size"},
-      {"variant", "--variant"},         {"pretrained", "--pretrained"},
-      {"init", "--init"},               {"seed", "--seed"},
-      {"threads", "--threads"},         {"loader_threads", "--loader-threads"},
-      {"checkpoint_every_steps", "--checkpoint-every"},
-      {"checkpoint_every_minutes", "--checkpoint-minutes"},
-      {"max_steps", "--max-steps"},     {"keep_checkpoints", "--keep-checkpoints"},
-      {"accumulate", "--accumulate"},   {"master_addr", "--master-addr"},
-      {"master_port", "--master-port"}, {"backend", "--backend"}};
+  static const std::map<std::string, std::string> m = {{"dataroot", "--dataroot"},
+                                                       {"splits", "--splits"},
+                                                       {"out", "--out"},
+                                                       {"epochs", "--epochs"},
+                                                       {"lr", "--lr"},
+                                                       {"margin", "--margin"},
+                                                       {"image_size", "--image-size"},
+                                                       {"range_size", "--range-size"},
+                                                       {"variant", "--variant"},
+                                                       {"pretrained", "--pretrained"},
+                                                       {"init", "--init"},
+                                                       {"seed", "--seed"},
+                                                       {"threads", "--threads"},
+                                                       {"loader_threads", "--loader-threads"},
+                                                       {"checkpoint_every_steps", "--checkpoint-every"},
+                                                       {"checkpoint_every_minutes", "--checkpoint-minutes"},
+                                                       {"max_steps", "--max-steps"},
+                                                       {"keep_checkpoints", "--keep-checkpoints"},
+                                                       {"accumulate", "--accumulate"},
+                                                       {"master_addr", "--master-addr"},
+                                                       {"master_port", "--master-port"},
+                                                       {"backend", "--backend"}};
   return m;
 }
 

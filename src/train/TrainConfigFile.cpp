@@ -154,12 +154,16 @@ const std::set<std::string>& ignoredReferenceKeys() {
 
 /// The reference's names of our settings: the key SettingError and Result::where use for each.
 const std::string& canonicalKey(const std::string& name) {
-  static const std::map<std::string, std::string> aliases = {
-      {"data_root_dir", "dataroot"},         {"resize", "image_size"},
-      {"resume_path", "init"},               {"resume_scheduler", "init_scheduler"},
-      {"nonTrivPosDistThres", "positive_radius"}, {"posDistThr", "negative_radius"},
-      {"nNegSample", "negative_samples"},    {"nNeg", "max_negatives"},
-      {"num_epochs", "epochs"},              {"num_workers_train", "loader_threads"}};
+  static const std::map<std::string, std::string> aliases = {{"data_root_dir", "dataroot"},
+                                                             {"resize", "image_size"},
+                                                             {"resume_path", "init"},
+                                                             {"resume_scheduler", "init_scheduler"},
+                                                             {"nonTrivPosDistThres", "positive_radius"},
+                                                             {"posDistThr", "negative_radius"},
+                                                             {"nNegSample", "negative_samples"},
+                                                             {"nNeg", "max_negatives"},
+                                                             {"num_epochs", "epochs"},
+                                                             {"num_workers_train", "loader_threads"}};
   const auto it = aliases.find(name);
   return it == aliases.end() ? name : it->second;
 }

@@ -55,12 +55,15 @@ void TrainSettings::check() const {
   as({"range_size", "variant"}, [&] { resolution.validateRange(model.variant); });
   as({"range_size", "image_size"}, [&] { resolution.validate(model.variant); });
   need({"positive_radius"}, positive(positive_radius_m), "the positive radius must be > 0 m");
-  need({"negative_radius", "positive_radius"}, positive(negative_radius_m) && negative_radius_m >= positive_radius_m,
+  need({"negative_radius", "positive_radius"},
+       positive(negative_radius_m) && negative_radius_m >= positive_radius_m,
        "the negative radius must be >= the positive radius");
   need({"negative_samples"}, mining.negative_samples >= 0, "negative samples must be >= 0");
-  need({"closest_negatives", "max_negatives"}, mining.closest_negatives >= 1, "closest negatives must be >= 1");
+  need({"closest_negatives", "max_negatives"}, mining.closest_negatives >= 1,
+       "closest negatives must be >= 1");
   need({"max_negatives"}, mining.max_negatives >= 1, "max negatives must be >= 1");
-  need({"margin"}, mining.margin >= 0.0 && std::isfinite(mining.margin), "the margin must be a finite number >= 0");
+  need({"margin"}, mining.margin >= 0.0 && std::isfinite(mining.margin),
+       "the margin must be a finite number >= 0");
   need({"lr"}, positive(lr), "the learning rate must be > 0");
   need({"adam_beta1"}, adam_beta1 >= 0.0 && adam_beta1 < 1.0, "Adam's beta1 must lie in [0, 1)");
   need({"adam_beta2"}, adam_beta2 >= 0.0 && adam_beta2 < 1.0, "Adam's beta2 must lie in [0, 1)");
@@ -82,9 +85,11 @@ void TrainSettings::check() const {
     checkCountLimit("training: loader threads", loader_threads, machine.maxLoaderThreads(),
                     machine.maxLoaderThreadsReason());
   });
-  as({"prefetch_steps"},
-     [&] { checkCountLimit("training: prefetch steps", prefetch_steps, 64, "steps prepared ahead, 8 frames each"); });
-  as({"cache_batch"}, [&] { checkCountLimit("training: cache batch", cache_batch, 4096, "frames per forward pass"); });
+  as({"prefetch_steps"}, [&] {
+    checkCountLimit("training: prefetch steps", prefetch_steps, 64, "steps prepared ahead, 8 frames each");
+  });
+  as({"cache_batch"},
+     [&] { checkCountLimit("training: cache batch", cache_batch, 4096, "frames per forward pass"); });
   as({"accumulate"},
      [&] { checkCountLimit("training: accumulate", accumulate, 1 << 20, "queries per optimiser step"); });
   as({"image_size", "range_size", "max_negatives", "cache_batch"}, [&] {
@@ -93,7 +98,8 @@ void TrainSettings::check() const {
                     memoryBytes(), "one training step");
   });
   need({"checkpoint_every_steps"}, checkpoint_every_steps >= 0, "checkpoint_every_steps must be >= 0");
-  need({"checkpoint_every_minutes"}, checkpoint_every_minutes >= 0.0 && std::isfinite(checkpoint_every_minutes),
+  need({"checkpoint_every_minutes"},
+       checkpoint_every_minutes >= 0.0 && std::isfinite(checkpoint_every_minutes),
        "checkpoint_every_minutes must be >= 0");
   need({"max_steps"}, max_steps >= 0, "max_steps must be >= 0");
   need({"keep_checkpoints"}, keep_checkpoints >= 0, "keep_checkpoints must be >= 0");

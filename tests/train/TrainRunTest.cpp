@@ -305,7 +305,8 @@ TEST(TrainRun, AFailedCheckpointWriteLeavesThePreviousOneIntact) {
   EXPECT_NE(full.output.find("lcpr: error: "), std::string::npos) << full.output;
   EXPECT_TRUE(readBytes(last) == before) << "last.pth.tar changed";
   // --resume continues the run's own schedule: another learning rate given is refused, not ignored.
-  const CommandResult other_lr = runLcpr(trainArgs(w, dir / "run", common + " --max-steps 2 --resume --lr 1e-3"));
+  const CommandResult other_lr =
+      runLcpr(trainArgs(w, dir / "run", common + " --max-steps 2 --resume --lr 1e-3"));
   expectOneLineError(other_lr, "continues a run with lr 1e-05, step_size 6, gamma 0.5; the lr 0.001 given");
   EXPECT_TRUE(readBytes(last) == before) << "last.pth.tar changed";
   for (const auto& e : fs::directory_iterator(dir / "run"))
@@ -397,7 +398,8 @@ TEST(TrainCli, BadInputsAreOneClearLine) {
 TEST(TrainCli, ASettingOutOfRangeNamesTheConfigLineOrTheOptionThatSetIt) {
   const TrainWorld w = smallWorld();
   TempDir dir;
-  const auto withConfig = [&](const std::string& name, const std::string& text, const std::string& extra = "") {
+  const auto withConfig = [&](const std::string& name, const std::string& text,
+                              const std::string& extra = "") {
     writeText(dir / name, text);
     return runLcpr(trainArgs(w, dir / "out", "--config " + shellQuote((dir / name).string()) + extra));
   };
@@ -416,10 +418,12 @@ TEST(TrainCli, ASettingOutOfRangeNamesTheConfigLineOrTheOptionThatSetIt) {
                      (dir / "radius.yaml").string() + ":1: key 'nonTrivPosDistThres': the negative radius");
   // The option given overrides the file, and is what the error names.
   expectOneLineError(withConfig("ok.yaml", "lr: 0.001\n", " --lr -1"), "--lr: the learning rate must be > 0");
-  expectOneLineError(withConfig("ok.yaml", "lr: 0.001\n", " --max-steps -3"), "--max-steps: max_steps must be >= 0");
+  expectOneLineError(withConfig("ok.yaml", "lr: 0.001\n", " --max-steps -3"),
+                     "--max-steps: max_steps must be >= 0");
   // A key twice, under two names, or in two sections: the later would silently win.
-  expectOneLineError(withConfig("twice.yaml", "lr: 0.001\nmargin: 1\nlr: 0.01\n"),
-                     (dir / "twice.yaml").string() + ":3: key 'lr': given twice in one mapping (first at line 1)");
+  expectOneLineError(
+      withConfig("twice.yaml", "lr: 0.001\nmargin: 1\nlr: 0.01\n"),
+      (dir / "twice.yaml").string() + ":3: key 'lr': given twice in one mapping (first at line 1)");
   expectOneLineError(withConfig("alias.yaml", "image_size: [32, 64]\nrunner:\n  resize: [64, 64]\n"),
                      (dir / "alias.yaml").string() + ":3: key 'resize': repeats ");
   EXPECT_FALSE(fs::exists(dir / "out" / "last.pth.tar"));
