@@ -42,6 +42,8 @@ lcpr_add_fuzzer(train_config lcpr_model lcpr_core lcpr_data yaml-cpp)
 target_sources(fuzz_train_config PRIVATE ${PROJECT_SOURCE_DIR}/src/train/TrainConfigFile.cpp
                                          ${PROJECT_SOURCE_DIR}/src/train/TrainSettings.cpp
                                          ${PROJECT_SOURCE_DIR}/src/train/TripletMiner.cpp)
+# The whole `lcpr` command line (the CLI's objects, built once for the lcpr executable).
+lcpr_add_fuzzer(cli_options lcpr_cli)
 
 get_property(_fuzzers GLOBAL PROPERTY LCPR_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${_fuzzers})

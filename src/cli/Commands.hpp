@@ -7,6 +7,10 @@ class App;
 
 namespace lcpr::cli {
 
+/// The whole command line of `lcpr` on `app`: one subcommand required, --version, and every
+/// command below (what main() parses, and what the option-parser fuzz target parses).
+void addCommands(CLI::App& app);
+
 void addVersionCommand(CLI::App& app);
 void addPrepareCommand(CLI::App& app);
 void addProjectCommand(CLI::App& app);
@@ -20,5 +24,6 @@ void addEvalCommand(CLI::App& app);
 void addDescribeCommand(CLI::App& app);
 void addLoopsCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
+void addReportCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

@@ -39,7 +39,8 @@ struct EvalOptions {
 SplitRole queryRole(const std::string& name) {
   if (name == "test") return SplitRole::Test;
   if (name == "validation" || name == "val") return SplitRole::Validation;
-  throw Error("--queries: expected test or validation, got '" + name + "'");
+  if (name == "train") return SplitRole::Train;
+  throw Error("--queries: expected test, validation or train, got '" + name + "'");
 }
 
 std::string nowUtc() {
@@ -230,7 +231,10 @@ void addEvalCommand(CLI::App& app) {
          "--experiments", o->experiments,
          "all, none, or a list of occlusion, camera-blackout, lidar-occlusion, brightness, yaw, day-night")
       ->capture_default_str();
-  cmd->add_option("--queries", o->queries, "query set: test or validation")->capture_default_str();
+  cmd->add_option("--queries", o->queries,
+                  "query set: test, validation, or train (how well the network recognises the places it was "
+                  "trained on)")
+      ->capture_default_str();
   cmd->add_option("--brightness", o->brightness, "brightness factors (default 1,0.8,0.6,0.4,0.2)")
       ->delimiter(',');
   cmd->add_option("--yaw", o->yaw, "yaw angles in degrees (default 55,110,180,250,305,360)")->delimiter(',');

@@ -6,10 +6,12 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <string>
 
 #include "cli/Commands.hpp"
 #include "cli/OneLine.hpp"
+#include "cli/ParseErrorLine.hpp"
 #include "cli/SignalHandling.hpp"
 #include "core/Error.hpp"
 #include "core/StopRequest.hpp"
@@ -23,40 +25,16 @@ int main(int argc, char** argv) {
   lcpr::cli::installSignalHandlers();
 
   CLI::App app{"lcpr: multimodal (LiDAR + six cameras) place recognition, a C++ LCPR"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("lcpr ") + LCPR_VERSION);
-  lcpr::cli::addVersionCommand(app);
-  lcpr::cli::addPrepareCommand(app);
-  lcpr::cli::addProjectCommand(app);
-  lcpr::cli::addImagesCommand(app);
-  lcpr::cli::addSynthCommand(app);
-  lcpr::cli::addCheckpointInfoCommand(app);
-  lcpr::cli::addIndexCommand(app);
-  lcpr::cli::addQueryCommand(app);
-  lcpr::cli::addTrainCommand(app);
-  lcpr::cli::addEvalCommand(app);
-  lcpr::cli::addDescribeCommand(app);
-  lcpr::cli::addLoopsCommand(app);
-  lcpr::cli::addBenchCommand(app);
+  lcpr::cli::addCommands(app);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help / --version (exit code 0) print what was asked for; a failing rank of
     // `train --nproc` passes its exit status on. Every other parse error is one line and 1.
-    if (e.get_exit_code() == 0 || dynamic_cast<const CLI::RuntimeError*>(&e) != nullptr) return app.exit(e);
-    const auto subcommands = app.get_subcommands();
-    if (subcommands.empty() && argc > 1 && argv[1][0] != '-') {
-      std::string known;
-      for (const CLI::App* c : app.get_subcommands({})) known += (known.empty() ? "" : ", ") + c->get_name();
-      std::cerr << "lcpr: error: unknown command '" << lcpr::cli::oneLine(argv[1], 80)
-                << "' (the commands: " << known << ")\n";
-      return 1;
-    }
-    const std::string where = subcommands.empty() ? "" : subcommands.back()->get_name() + ": ";
-    std::cerr << "lcpr: error: " << lcpr::cli::oneLine(where + e.what()) << " (lcpr "
-              << (subcommands.empty() ? "" : subcommands.back()->get_name() + " ")
-              << "--help lists the options)\n";
+    const std::optional<std::string> line = lcpr::cli::parseErrorLine(app, e, argc, argv);
+    if (!line) return app.exit(e);
+    std::cerr << *line;
     return 1;
   } catch (const lcpr::Interrupted& e) {
     std::cerr << "lcpr: " << lcpr::signalName(e.signal()) << ": " << lcpr::cli::oneLine(e.what()) << "\n";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/Error.hpp"
+#include "eval/ReportStyle.hpp"
 #include "eval/SvgBarChart.hpp"
 #include "eval/SvgLineChart.hpp"
 #include "eval/XmlText.hpp"
@@ -22,53 +23,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::string colorOf(std::size_t i) {
   return kPalette[i % (sizeof kPalette / sizeof kPalette[0])];
 }
-
-const char* kStyle = R"CSS(
-:root { --ink: #1f2937; --muted: #6b7280; --line: #e5e7eb; --card: #ffffff; --bg: #f5f7fb; --accent: #2563eb; }
-* { box-sizing: border-box; }
-body { margin: 0; font-family: -apple-system, "Segoe UI", Roboto, "Helvetica Neue", Arial, sans-serif;
-       color: var(--ink); background: var(--bg); line-height: 1.5; }
-header { background: linear-gradient(120deg, #1e3a8a, #2563eb 60%, #0891b2); color: white; padding: 28px 0 22px; }
-header h1 { margin: 0 0 4px; font-size: 26px; font-weight: 650; letter-spacing: 0.2px; }
-header p { margin: 0; opacity: 0.88; font-size: 14px; }
-nav { margin-top: 14px; display: flex; flex-wrap: wrap; gap: 8px; }
-nav a { color: white; text-decoration: none; font-size: 13px; padding: 3px 10px; border-radius: 999px;
-        background: rgba(255, 255, 255, 0.16); }
-nav a:hover { background: rgba(255, 255, 255, 0.3); }
-.wrap { max-width: 1120px; margin: 0 auto; padding: 0 24px; }
-main { padding: 20px 0 40px; }
-section { background: var(--card); border-radius: 14px; padding: 20px 24px; margin: 18px 0;
-          box-shadow: 0 1px 2px rgba(16, 24, 40, 0.06), 0 1px 8px rgba(16, 24, 40, 0.04); }
-h2 { margin: 0 0 6px; font-size: 19px; }
-h3 { margin: 18px 0 6px; font-size: 15px; }
-p.note { margin: 2px 0 12px; color: var(--muted); font-size: 13.5px; max-width: 900px; }
-.cards { display: grid; grid-template-columns: repeat(auto-fit, minmax(150px, 1fr)); gap: 12px; margin-top: 12px; }
-.card { border: 1px solid var(--line); border-radius: 12px; padding: 12px 14px; }
-.card .k { color: var(--muted); font-size: 12.5px; text-transform: uppercase; letter-spacing: 0.5px; }
-.card .v { font-size: 28px; font-weight: 650; font-variant-numeric: tabular-nums; }
-.card .s { color: var(--muted); font-size: 12px; }
-table { border-collapse: collapse; width: 100%; font-size: 13.5px; font-variant-numeric: tabular-nums; margin: 6px 0 4px; }
-th, td { padding: 7px 10px; border-bottom: 1px solid var(--line); text-align: right; white-space: nowrap; }
-th:first-child, td:first-child { text-align: left; }
-th { color: var(--muted); font-weight: 600; font-size: 12.5px; background: #fafbfc; }
-tr:hover td { background: #f8fafc; }
-td.na { color: #9ca3af; }
-.delta-neg { color: #e11d48; font-size: 12px; margin-left: 6px; }
-.delta-pos { color: #059669; font-size: 12px; margin-left: 6px; }
-.grid2 { display: grid; grid-template-columns: repeat(auto-fit, minmax(460px, 1fr)); gap: 18px; align-items: start; }
-svg.chart { width: 100%; max-width: 860px; display: block; margin: 0 auto; height: auto; background: white; }
-svg.chart .grid line { stroke: #eef0f4; stroke-width: 1; }
-svg.chart .axis rect, svg.chart .axis line { stroke: #9ca3af; stroke-width: 1; }
-svg.chart text { font-family: inherit; fill: #374151; font-size: 12px; }
-svg.chart text.label { font-size: 12.5px; fill: #4b5563; font-weight: 600; }
-svg.chart text.value { font-size: 10.5px; fill: #4b5563; }
-svg.chart text.na { fill: #9ca3af; font-size: 14px; }
-svg.chart .legend text { font-size: 12.5px; }
-.empty { color: var(--muted); font-style: italic; }
-code { background: #f3f4f6; padding: 1px 5px; border-radius: 4px; font-size: 12.5px; }
-footer { color: var(--muted); font-size: 12.5px; padding: 0 0 30px; }
-ul.failures li { font-size: 13px; margin: 3px 0; }
-)CSS";
 
 double numberOr(const json& j, double fallback = kNaN) {
   return j.is_number() ? j.get<double>() : fallback;
@@ -102,20 +56,6 @@ std::vector<int> recallNs(const json& metrics) {
   for (const auto& [k, v] : metrics["recall_at_n_percent"].items()) ns.push_back(std::stoi(k));
   std::sort(ns.begin(), ns.end());
   return ns;
-}
-
-/// A Recall@1 axis from the lowest value shown (rounded down to 10) to 100.
-SvgAxis recallAxis(const std::vector<double>& values, const std::string& label) {
-  double lo = 100.0;
-  for (double v : values)
-    if (!std::isnan(v)) lo = std::min(lo, v);
-  lo = std::max(0.0, std::floor((lo - 5.0) / 10.0) * 10.0);
-  if (lo > 90.0) lo = 90.0;
-  SvgAxis a = SvgAxis::nice(label, lo, 100.0, 5);
-  a.max = 100.0;
-  a.ticks.erase(std::remove_if(a.ticks.begin(), a.ticks.end(), [](double t) { return t > 100.0 + 1e-9; }),
-                a.ticks.end());
-  return a;
 }
 
 std::string cell(double v, int decimals = 2) {
@@ -297,7 +237,7 @@ std::string occlusionSection(const json& r) {
   std::vector<std::string> categories;
   for (const auto& row : rows) categories.push_back(row.first);
   SvgBarChart chart("chart-occlusion", "Recall@1 with one sensor occluded", categories,
-                    recallAxis(all, "Recall@1 (%)"));
+                    SvgAxis::percent(all, "Recall@1 (%)"));
   for (auto& v : series) chart.add(std::move(v));
   return s.str() + "</tbody></table>" + chart.render() + "</section>";
 }
@@ -322,7 +262,7 @@ std::string brightnessChart(const json& r) {
   for (const SvgSeries& v : series) hi = std::max(hi, v.points.back().first);
   SvgAxis x = SvgAxis::nice("Brightness factor of the query images", 0.0, hi, 5);
   SvgLineChart chart("chart-brightness", "Recall@1 against image brightness", x,
-                     recallAxis(all, "Recall@1 (%)"));
+                     SvgAxis::percent(all, "Recall@1 (%)"));
   for (auto& v : series) chart.add(std::move(v));
   if (series.empty()) return "<p class=\"empty\">No model reads the cameras.</p>";
   return chart.render();
@@ -374,7 +314,7 @@ std::string dayNight(const json& r) {
     s << "<td>" << count << "</td></tr>";
   }
   SvgBarChart chart("chart-day-night", "Recall@1 of day and night queries", {"all", "day", "night"},
-                    recallAxis(all, "Recall@1 (%)"));
+                    SvgAxis::percent(all, "Recall@1 (%)"));
   chart.width = 520;
   for (auto& v : series) chart.add(std::move(v));
   return s.str() + "</tbody></table>" + chart.render();
@@ -419,7 +359,7 @@ std::string yawSection(const json& r) {
   x.min = std::min(0.0, series.front().points.front().first);
   x.max = hi;
   for (double t = 0.0; t <= hi + 1e-9; t += 60.0) x.ticks.push_back(t);
-  SvgLineChart chart("chart-yaw", "Recall@1 against yaw rotation", x, recallAxis(all, "Recall@1 (%)"));
+  SvgLineChart chart("chart-yaw", "Recall@1 against yaw rotation", x, SvgAxis::percent(all, "Recall@1 (%)"));
   for (auto& v : series) chart.add(std::move(v));
   return s + chart.render() + "</section>";
 }
@@ -490,7 +430,7 @@ std::string trainingSection(const json& r) {
   const SvgAxis x = SvgAxis::nice("Epoch", 0.0, last_epoch, static_cast<int>(std::min(10.0, last_epoch)));
   if (!recall.empty()) {
     SvgLineChart chart("chart-training-recall", "Validation Recall@N per epoch", x,
-                       recallAxis(all, "Recall (%)"));
+                       SvgAxis::percent(all, "Recall (%)"));
     for (auto& v : recall) chart.add(std::move(v));
     s << chart.render();
   }
@@ -555,7 +495,7 @@ std::string renderHtmlReport(const json& r) {
        "charset=\"utf-8\"/>"
        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/><title>LCPR evaluation "
        "&#8212; "
-    << xmlEscape(text(r["settings"]["location"], "")) << "</title><style>" << kStyle
+    << xmlEscape(text(r["settings"]["location"], "")) << "</title><style>" << reportStyleCss()
     << "</style></head><body>";
   h << header(r) << "<main class=\"wrap\">" << summary(r) << trainingSection(r) << prSection(r)
     << ablationSection(r) << occlusionSection(r) << lightingSection(r) << yawSection(r)

@@ -14,6 +14,9 @@ struct SvgAxis {
 
   /// min/max/ticks with about `count` round-numbered steps covering [lo, hi].
   static SvgAxis nice(std::string label, double lo, double hi, int count = 5);
+  /// A percent axis (Recall@N) from the lowest of `values` shown, rounded down to 10 (at most
+  /// 90), up to 100; NaN values are ignored.
+  static SvgAxis percent(const std::vector<double>& values, std::string label);
   std::string text(double v) const;
 };
 

@@ -9,9 +9,9 @@
 namespace lcpr {
 namespace {
 
-constexpr double kLeft = 64, kRight = 16, kTop = 48, kBottom = 74;
+constexpr double kBarLeft = 64, kBarRight = 16, kBarTop = 48, kBarBottom = 74;
 
-std::string num(double v) {
+std::string barNumber(double v) {
   return fixed(v, 1);
 }
 
@@ -21,7 +21,7 @@ SvgBarChart::SvgBarChart(std::string id, std::string title, std::vector<std::str
     : id_(std::move(id)), title_(std::move(title)), categories_(std::move(categories)), y_(std::move(y)) {}
 
 std::string SvgBarChart::render() const {
-  const double x0 = kLeft, x1 = width - kRight, y0 = kTop, y1 = height - kBottom;
+  const double x0 = kBarLeft, x1 = width - kBarRight, y0 = kBarTop, y1 = height - kBarBottom;
   auto py = [&](double v) {
     return y1 - (std::clamp(v, y_.min, y_.max) - y_.min) / (y_.max - y_.min) * (y1 - y0);
   };
@@ -31,24 +31,24 @@ std::string SvgBarChart::render() const {
     << xmlEscape(title_) << "\">";
   s << "<title>" << xmlEscape(title_) << "</title><g class=\"grid\">";
   for (double t : y_.ticks) {
-    s << "<line x1=\"" << num(x0) << "\" y1=\"" << num(py(t)) << "\" x2=\"" << num(x1) << "\" y2=\""
-      << num(py(t)) << "\"/>";
+    s << "<line x1=\"" << barNumber(x0) << "\" y1=\"" << barNumber(py(t)) << "\" x2=\"" << barNumber(x1)
+      << "\" y2=\"" << barNumber(py(t)) << "\"/>";
   }
-  s << "</g><g class=\"axis\"><line x1=\"" << num(x0) << "\" y1=\"" << num(y1) << "\" x2=\"" << num(x1)
-    << "\" y2=\"" << num(y1) << "\"/>";
+  s << "</g><g class=\"axis\"><line x1=\"" << barNumber(x0) << "\" y1=\"" << barNumber(y1) << "\" x2=\""
+    << barNumber(x1) << "\" y2=\"" << barNumber(y1) << "\"/>";
   for (double t : y_.ticks) {
-    s << "<text class=\"tick\" x=\"" << num(x0 - 8) << "\" y=\"" << num(py(t) + 4)
+    s << "<text class=\"tick\" x=\"" << barNumber(x0 - 8) << "\" y=\"" << barNumber(py(t) + 4)
       << "\" text-anchor=\"end\">" << xmlEscape(y_.text(t)) << "</text>";
   }
-  s << "<text class=\"label\" transform=\"translate(16," << num((y0 + y1) / 2)
+  s << "<text class=\"label\" transform=\"translate(16," << barNumber((y0 + y1) / 2)
     << ") rotate(-90)\" text-anchor=\"middle\">" << xmlEscape(y_.label) << "</text></g>";
 
   // Legend.
   double lx = x0;
   s << "<g class=\"legend\">";
   for (const Series& v : series_) {
-    s << "<rect x=\"" << num(lx) << "\" y=\"22\" width=\"14\" height=\"14\" rx=\"3\" fill=\""
-      << xmlEscape(v.color) << "\"/><text x=\"" << num(lx + 20) << "\" y=\"34\">" << xmlEscape(v.name)
+    s << "<rect x=\"" << barNumber(lx) << "\" y=\"22\" width=\"14\" height=\"14\" rx=\"3\" fill=\""
+      << xmlEscape(v.color) << "\"/><text x=\"" << barNumber(lx + 20) << "\" y=\"34\">" << xmlEscape(v.name)
       << "</text>";
     lx += 36 + 7.0 * static_cast<double>(v.name.size());
   }
@@ -65,21 +65,23 @@ std::string SvgBarChart::render() const {
       const double value = c < v.values.size() ? v.values[c] : std::nan("");
       const double bx = gx + bar * static_cast<double>(k);
       if (std::isnan(value)) {
-        s << "<text class=\"na\" x=\"" << num(bx + bar / 2) << "\" y=\"" << num(y1 - 6)
+        s << "<text class=\"na\" x=\"" << barNumber(bx + bar / 2) << "\" y=\"" << barNumber(y1 - 6)
           << "\" text-anchor=\"middle\">&#8211;</text>";
         continue;
       }
       const double top = py(value);
-      s << "<rect x=\"" << num(bx + 1) << "\" y=\"" << num(top) << "\" width=\"" << num(bar - 2)
-        << "\" height=\"" << num(y1 - top) << "\" rx=\"2\" fill=\"" << xmlEscape(v.color) << "\"><title>"
+      s << "<rect x=\"" << barNumber(bx + 1) << "\" y=\"" << barNumber(top) << "\" width=\""
+        << barNumber(bar - 2) << "\" height=\"" << barNumber(y1 - top) << "\" rx=\"2\" fill=\""
+        << xmlEscape(v.color) << "\"><title>"
         << xmlEscape(v.name + ", " + categories_[c] + ": " + fixed(value, 2)) << "</title></rect>";
       if (bar >= 26) {
-        s << "<text class=\"value\" x=\"" << num(bx + bar / 2) << "\" y=\"" << num(top - 4)
+        s << "<text class=\"value\" x=\"" << barNumber(bx + bar / 2) << "\" y=\"" << barNumber(top - 4)
           << "\" text-anchor=\"middle\">" << fixed(value, 1) << "</text>";
       }
     }
-    s << "<text class=\"tick\" text-anchor=\"end\" transform=\"translate(" << num(x0 + group * (c + 0.5) + 4)
-      << "," << num(y1 + 14) << ") rotate(-28)\">" << xmlEscape(categories_[c]) << "</text>";
+    s << "<text class=\"tick\" text-anchor=\"end\" transform=\"translate("
+      << barNumber(x0 + group * (c + 0.5) + 4) << "," << barNumber(y1 + 14) << ") rotate(-28)\">"
+      << xmlEscape(categories_[c]) << "</text>";
   }
   s << "</svg>";
   return s.str();

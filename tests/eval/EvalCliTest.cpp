@@ -274,6 +274,61 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
                                            "training,chart-training-recall,chart-training-loss"})
                 .exit_code,
             0);
+  // lcpr report puts the runs side by side: the ablation's two models, the run without
+  // experiments and the one with training curves, as a table on stdout, JSON rows and a page.
+  const auto q = [](const std::filesystem::path& p) { return " " + test::shellQuote(p.string()); };
+  const auto cmp = test::runLcpr("report" + q(out) + q(f.dir / "none") + q(f.dir / "curves") + " --out" +
+                                 q(f.dir / "cmp.html") + " --json" + q(f.dir / "cmp.json"));
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
+  const json rows = test::readJson(f.dir / "cmp.json")["rows"];
+  ASSERT_EQ(rows.size(), 4u) << rows.dump();
+  EXPECT_EQ(rows[0]["run"], "ablation");
+  EXPECT_EQ(rows[1]["model"], "lidar-only");
+  EXPECT_EQ(rows[1]["variant"], "lcpr-l");
+  for (std::size_t m = 0; m < 2; ++m) {
+    for (const json& e : res["models"][m]["experiments"]) {
+      const json& metrics = e["metrics"];
+      const json want = metrics.is_object() ? metrics["recall_at_n_percent"]["1"] : json(nullptr);
+      if (e["id"] == "baseline")
+        EXPECT_EQ(rows[m]["recall@1"], want);
+      else
+        EXPECT_EQ(rows[m]["experiments"][e["id"].get<std::string>()], want) << e["id"];
+    }
+  }
+  EXPECT_TRUE(rows[2]["training"].is_null());
+  EXPECT_EQ(rows[3]["run"], "curves");
+  EXPECT_EQ(rows[3]["training"]["initial_recall@1"], 70.0);
+  EXPECT_EQ(rows[3]["training"]["best_recall@1"], 80.0);
+  EXPECT_EQ(rows[3]["training"]["best_epoch"], 2.0);
+  EXPECT_EQ(rows[3]["training"]["last_loss"], 0.2);
+  EXPECT_NE(cmp.output.find("| ablation / lidar-only | lcpr-l |"), std::string::npos) << cmp.output;
+  EXPECT_NE(cmp.output.find("70.00 -> 80.00 (best 80.00 @ 2)"), std::string::npos) << cmp.output;
+  const auto page_check =
+      test::runPython(kCheckReport, {(f.dir / "cmp.html").string(),
+                                     "runs,table-runs,experiments,table-runs-experiments,"
+                                     "curves,chart-runs-validation,chart-runs-loss,table-sources"});
+  EXPECT_EQ(page_check.exit_code, 0) << page_check.output;
+  // Runs named by the same folder name get their parents' names; what is not a run is one line.
+  std::filesystem::create_directories(f.dir / "a/eval");
+  std::filesystem::create_directories(f.dir / "b/eval");
+  std::filesystem::copy_file(f.dir / "curves/results.json", f.dir / "a/eval/results.json");
+  std::filesystem::copy_file(f.dir / "metrics.jsonl", f.dir / "b/eval/metrics.jsonl");
+  const auto same = test::runLcpr("report" + q(f.dir / "a/eval") + q(f.dir / "b/eval/metrics.jsonl"));
+  ASSERT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_NE(same.output.find("| a/eval |"), std::string::npos) << same.output;
+  EXPECT_NE(same.output.find("| b/eval | - |"), std::string::npos) << same.output;
+  std::filesystem::create_directories(f.dir / "empty");
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {q(f.dir / "empty"), "neither results.json"},
+           {q(f.dir / "nothing-here"), "nothing-here: no such file or folder"},
+           {q(f.dir / "a/eval") + q(f.dir / "none") + " --label x", "--label: 1 labels for 2 runs"},
+           {q(f.dir / "cmp.json"), "cmp.json: not an lcpr-eval results document"},
+       }) {
+    const auto bad = test::runLcpr("report" + args);
+    EXPECT_EQ(bad.exit_code, 1) << args << "\n" << bad.output;
+    EXPECT_NE(bad.output.find("lcpr: error: "), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find(says), std::string::npos) << bad.output;
+  }
   test::writeText(f.dir / "metrics.jsonl", "{\"kind\":\"run\"}\n{broken\n");
   const auto broken = test::runLcpr("eval --checkpoint " + test::shellQuote(f.checkpoint.string()) +
                                     f.common() + " --experiments none --quiet --training-log " +
@@ -382,7 +437,7 @@ TEST(EvalCli, BadOptionsAreOneLineErrors) {
       {" --checkpoint " + test::shellQuote((dir / "missing.pth").string()), "missing.pth"},
       {" --checkpoint " + test::shellQuote((dir / "ck.pth").string()) + " --image-size 64x100", "64x100"},
       {" --checkpoint " + test::shellQuote((dir / "ck.pth").string()) + " --experiments yaw,rain", "rain"},
-      {" --checkpoint " + test::shellQuote((dir / "ck.pth").string()) + " --queries train", "--queries"},
+      {" --checkpoint " + test::shellQuote((dir / "ck.pth").string()) + " --queries dropped", "--queries"},
       {" --checkpoint " + test::shellQuote((dir / "ck.pth").string()) + " --brightness=-1", "-1"},
       {" --checkpoint " + test::shellQuote((dir / "ck.pth").string()), "splits.json"},
   };
