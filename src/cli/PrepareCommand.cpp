@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/Commands.hpp"
+#include "cli/ReferenceSplits.hpp"
 #include "core/Error.hpp"
 #include "core/LocationPolicy.hpp"
 #include "core/PythonRandom.hpp"
@@ -17,7 +18,7 @@ namespace lcpr::cli {
 namespace {
 
 struct PrepareArgs {
-  std::string dataroot, location, out, draw = "reference";
+  std::string dataroot, location, out, draw = "reference", from_reference;
   std::vector<std::string> versions;
   bool test_only = false, trains = false, float64 = false, all_locations = false;
   double sampled_fraction = -1.0;  ///< --sampled-train-fraction; < 0: the location's default
@@ -51,6 +52,47 @@ void printSplits(const std::string& location, const SplitsFile& splits, const st
   std::cout << "wrote " << out << "\n";
 }
 
+/// --from-reference: the members of the reference's prepared files, one location or every
+/// location that has them.
+void importPrepared(const PrepareArgs& a, const SplitSettings& base, NuScenesOptions options) {
+  if (a.draw != "reference" || a.sampled_fraction >= 0.0)
+    throw Error(
+        "prepare: --from-reference takes the reference's members as they are (no --val-draw, "
+        "--sampled-train-fraction)");
+  if (!a.all_locations) options.locations = {a.location};
+  const NuScenesDataset dataset = NuScenesDataset::load(options);
+  if (!a.all_locations) {
+    const SplitsFile splits = importReferenceSplits(dataset, a.location, a.from_reference, base);
+    splits.write(a.out);
+    std::cout << "imported the reference's splits of " << a.location << " from " << a.from_reference << "\n";
+    printSplits(a.location, splits, a.out);
+    return;
+  }
+  std::vector<std::pair<std::string, std::filesystem::path>> found;
+  for (const std::string& l : dataset.locations()) {
+    const std::string code = referenceLocationCode(l);
+    const std::filesystem::path pkl =
+        std::filesystem::path(a.from_reference) / ("nuscenes_infos-" + (code.empty() ? l : code) + ".pkl");
+    std::error_code ec;
+    if (!code.empty() && std::filesystem::exists(pkl, ec))
+      found.emplace_back(l, pkl);
+    else
+      std::cout << "skipped " << l << ": no " << pkl.string() << "\n";
+  }
+  if (found.empty())
+    throw Error::at(a.from_reference,
+                    "no nuscenes_infos-<bs|son|shv|sq>.pkl for a location of " + a.dataroot);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) throw Error::at(a.out, "cannot create the folder: " + ec.message());
+  for (const auto& [l, pkl] : found) {
+    const SplitsFile splits = importReferenceSplits(dataset, l, a.from_reference, base);
+    const std::string file = (std::filesystem::path(a.out) / (l + ".json")).string();
+    splits.write(file);
+    printSplits(l, splits, file);
+  }
+}
+
 void runPrepare(const PrepareArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   if (a.all_locations == !a.location.empty())
@@ -62,6 +104,7 @@ void runPrepare(const PrepareArgs& a) {
   NuScenesOptions options;
   options.dataroot = a.dataroot;
   options.versions = a.versions;
+  if (!a.from_reference.empty()) return importPrepared(a, base, options);
   // The reference draw continues one generator across locations: every location is read, so
   // that the draws before this location's can be replayed.
   const bool replay = base.validation_draw == ValidationDraw::Reference || a.all_locations;
@@ -160,6 +203,11 @@ void addPrepareCommand(CLI::App& app) {
                   "of a test-only location, this fraction of the queries drawn as training queries (default: "
                   "0.10 for singapore-queenstown, as the reference, else 0)")
       ->check(CLI::Range(0.0, 1.0));
+  auto* from_reference = cmd->add_option(
+      "--from-reference", args->from_reference,
+      "a folder with the reference's prepared files (nuscenes_infos-<bs|son|shv|sq>.pkl of gen_info.py, "
+      "bs_db.npy, bs_train_query.npy, ... of gen_index.py): write exactly their members");
+  from_reference->excludes(test_only)->excludes(trains);
   cmd->add_flag(
       "--float64", args->float64,
       "exact int64 time and float64 positions (default: float32 like the reference's numpy arrays)");

@@ -71,6 +71,8 @@ std::vector<std::size_t> drawQueries(const std::vector<SplitSample>& samples,
                                      const std::vector<std::size_t>& candidates,
                                      const std::vector<std::size_t>& database, double fraction,
                                      const SplitSettings& settings, PythonRandom* draws) {
+  if (settings.validation_draw == ValidationDraw::Imported)
+    throw Error("split protocol: imported splits are read from the reference's files, not drawn");
   if (settings.validation_draw == ValidationDraw::TokenHash) {
     std::vector<std::size_t> queries;
     std::vector<std::string> tokens;

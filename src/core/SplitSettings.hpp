@@ -11,6 +11,9 @@ enum class ValidationDraw {
   /// The floor(n * fraction) smallest splitMix64(fnv1a64(token) ^ splitMix64(seed)): independent
   /// of the input order and of other locations.
   TokenHash,
+  /// Not drawn here: the members come from the reference's own prepared files (bs_db.npy, ...,
+  /// nuscenes_infos-*.pkl; lcpr prepare --from-reference). SplitProtocol refuses it.
+  Imported,
 };
 
 /// The split protocol's settings (LCPR_SPEC.md "Data organisation"); the defaults are the reference's.

@@ -18,21 +18,43 @@ namespace {
 using Json = nlohmann::json;
 constexpr const char* kFormat = "lcpr-splits";
 
+const char* drawName(ValidationDraw d) {
+  switch (d) {
+    case ValidationDraw::Reference:
+      return "reference";
+    case ValidationDraw::TokenHash:
+      return "token-hash";
+    case ValidationDraw::Imported:
+      return "imported";
+  }
+  return "reference";
+}
+
+const char* drawRule(ValidationDraw d) {
+  switch (d) {
+    case ValidationDraw::Reference:
+      return "random.seed(validation_seed); random.sample(list(set(candidates) - set(database)), int(n * "
+             "fraction)), CPython's order";
+    case ValidationDraw::TokenHash:
+      return "floor(n * validation_fraction) smallest splitMix64(fnv1a64(token) ^ splitMix64(seed))";
+    case ValidationDraw::Imported:
+      return "the members of the reference's own prepared files (gen_index.py's .npy split files and "
+             "gen_info.py's nuscenes_infos .pkl), imported by lcpr prepare --from-reference";
+  }
+  return "";
+}
+
 nlohmann::ordered_json settingsJson(const SplitSettings& s) {
   return {{"database_spacing_m", s.database_spacing_m},
           {"positive_radius_m", s.positive_radius_m},
           {"train_days", s.train_days},
           {"validation_fraction", s.validation_fraction},
           {"validation_seed", s.validation_seed},
-          {"validation_draw", s.validation_draw == ValidationDraw::Reference ? "reference" : "token-hash"},
+          {"validation_draw", drawName(s.validation_draw)},
           {"location_trains", s.location_trains},
           {"sampled_train_fraction", s.sampled_train_fraction},
           {"reference_float32", s.reference_float32},
-          {"validation_rule", s.validation_draw == ValidationDraw::Reference
-                                  ? "random.seed(validation_seed); random.sample(list(set(candidates) - "
-                                    "set(database)), int(n * fraction)), CPython's order"
-                                  : "floor(n * validation_fraction) smallest "
-                                    "splitMix64(fnv1a64(token) ^ splitMix64(seed))"}};
+          {"validation_rule", drawRule(s.validation_draw)}};
 }
 
 nlohmann::ordered_json countsJson(const SplitCounts& c) {
@@ -122,8 +144,11 @@ SplitSettings readSettings(const Reader& r, const Json& s) {
     const std::string draw = r.string(s, "validation_draw", w);
     if (draw == "reference")
       out.validation_draw = ValidationDraw::Reference;
+    else if (draw == "imported")
+      out.validation_draw = ValidationDraw::Imported;
     else if (draw != "token-hash")
-      r.fail(w, "field 'validation_draw' is '" + draw.substr(0, 40) + "', not reference or token-hash");
+      r.fail(w, "field 'validation_draw' is '" + draw.substr(0, 40) +
+                    "', not reference, token-hash or imported");
   }
   out.sampled_train_fraction =
       s.contains("sampled_train_fraction") ? r.number(s, "sampled_train_fraction", w) : 0.0;
@@ -262,6 +287,10 @@ SplitsFile SplitsFile::make(const NuScenesDataset& dataset, const std::string& l
   return out;
 }
 
+SplitCounts SplitsFile::countRoles() const {
+  return countEntries(samples);
+}
+
 void SplitsFile::checkAgainst(const NuScenesDataset& dataset, const std::string& file) const {
   std::unordered_map<std::string, std::size_t> entry_of;
   for (std::size_t i = 0; i < samples.size(); ++i) entry_of.emplace(samples[i].token, i);
@@ -357,7 +386,7 @@ SplitsFile SplitsFile::parse(const std::uint8_t* data, std::size_t size, const s
     if (!seen.insert(out.samples.back().token).second)
       r.fail("samples[" + std::to_string(i) + "]", "token " + out.samples.back().token + " appears twice");
   }
-  if (countEntries(out.samples) != out.counts)
+  if (out.countRoles() != out.counts)
     r.fail("counts", "disagree with the roles of the samples (the file was edited or is truncated)");
   if (r.string(doc, "checksum") != checksumOf(out))
     r.fail("checksum",

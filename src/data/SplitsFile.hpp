@@ -52,6 +52,8 @@ struct SplitsFile {
   /// from another dataroot, or a dataroot changed since).
   void checkAgainst(const NuScenesDataset& dataset, const std::string& file) const;
 
+  /// The counts of the roles of `samples` (what `counts` must equal).
+  SplitCounts countRoles() const;
   /// Indices into `samples` of the entries with `role`, in order.
   std::vector<std::size_t> indicesOf(SplitRole role) const;
 

@@ -166,6 +166,141 @@ TEST_F(PrepareCommand, AllLocationsInTheReferenceDrawOrderEqualSingleLocationRun
                      {"either --location"});
 }
 
+/// Writes the reference's prepared files for the splits files in argv[1] (<location>.json each)
+/// into argv[2], as gen_info.py and gen_index.py do: nuscenes_infos-<code>.pkl, a pickled list of
+/// dicts (here in a shuffled order, which the indices refer to), and float32 arrays of rows
+/// (index, x, y) in set order (here shuffled), singapore-queenstown's without the index column.
+const char* kWriteReferenceFiles = R"PY(
+import json, os, pickle, random, sys
+import numpy as np
+splits, out = sys.argv[1], sys.argv[2]
+os.makedirs(out, exist_ok=True)
+rng = random.Random(7)
+codes = {'boston-seaport': 'bs', 'singapore-onenorth': 'son', 'singapore-queenstown': 'sq'}
+files = {'bs': [('db', 'database'), ('train_query', 'train'), ('val_query', 'val'), ('test_query', 'test')],
+         'son': [('db', 'database'), ('query', 'test')],
+         'sq': [('db', 'database'), ('train_query', 'train'), ('test_query', 'test')]}
+for location, code in codes.items():
+    doc = json.load(open(os.path.join(splits, location + '.json')))
+    samples = list(doc['samples'])
+    rng.shuffle(samples)
+    infos = []
+    for s in samples:
+        pose = {'token': 'ep-' + s['token'], 'timestamp': s['timestamp'], 'rotation': [1.0, 0.0, 0.0, 0.0],
+                'translation': [s['x'], s['y'], 0.0]}
+        lidar = {'sample_token': s['token'], 'ego_pose': pose, 'timestamp': s['timestamp'],
+                 'filename': 'samples/LIDAR_TOP/x.pcd.bin', 'calibrated_sensor': {'translation': [0.9, 0.0, 1.8]}}
+        infos.append({'sample_token': s['token'], 'timestamp': s['timestamp'], 'scene_token': 'scene',
+                      'cam_infos': {}, 'lidar_infos': {'LIDAR_TOP': lidar}})
+    with open(os.path.join(out, 'nuscenes_infos-%s.pkl' % code), 'wb') as f:
+        pickle.dump(infos, f)
+    for name, role in files[code]:
+        rows = [[i, s['x'], s['y']] for i, s in enumerate(samples) if s['role'] == role]
+        rng.shuffle(rows)
+        a = np.array(rows, dtype=np.float32)
+        if code == 'sq' and len(rows):
+            a = a[:, 1:3]
+        np.save(os.path.join(out, '%s_%s.npy' % (code, name)), a)
+)PY";
+
+TEST_F(PrepareCommand, TheReferencesPreparedFilesAreImportedWithTheirMembers) {
+  std::vector<FixturePose> q, a, b;
+  for (int i = 0; i < 40; ++i) q.push_back({100.0 + 0.4 * i, 5.0, 0.0, kT0 + 10 * kDayUs + 500000LL * i});
+  for (int i = 0; i < 10; ++i) {
+    a.push_back({0.5 * i, 0.0, 0.0, kT0 + 500000LL * i});
+    b.push_back({0.5 * i, 0.3, 0.0, kT0 + 200 * kDayUs + 500000LL * i});
+  }
+  trainval = fixture.tables({{"scene-1", "boston-seaport", a},
+                             {"scene-2", "boston-seaport", b},
+                             {"scene-q", "singapore-queenstown", q}},
+                            true);
+  write();
+  const std::string root = shellQuote(fixture.dataroot().string());
+  const fs::path own = dir / "own", ref = dir / "reference", imported = dir / "imported";
+  ASSERT_EQ(
+      runLcpr("prepare --dataroot " + root + " --all-locations --out " + shellQuote(own.string())).exit_code,
+      0);
+  const CommandResult w = runPython(kWriteReferenceFiles, {own.string(), ref.string()});
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+
+  const CommandResult r = runLcpr("prepare --dataroot " + root + " --all-locations --from-reference " +
+                                  shellQuote(ref.string()) + " --out " + shellQuote(imported.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* l : {"boston-seaport", "singapore-onenorth", "singapore-queenstown"}) {
+    const auto mine = nlohmann::json::parse(readText(own / (std::string(l) + ".json")));
+    const auto theirs = nlohmann::json::parse(readText(imported / (std::string(l) + ".json")));
+    ASSERT_EQ(theirs["samples"].size(), mine["samples"].size()) << l;
+    for (std::size_t i = 0; i < mine["samples"].size(); ++i) {
+      EXPECT_EQ(theirs["samples"][i]["token"], mine["samples"][i]["token"]) << l << " " << i;
+      EXPECT_EQ(theirs["samples"][i]["role"], mine["samples"][i]["role"]) << l << " " << i;
+    }
+    EXPECT_EQ(theirs["settings"]["validation_draw"], "imported") << l;
+  }
+  EXPECT_GT(nlohmann::json::parse(readText(imported / "boston-seaport.json"))["counts"]["val"], 0u);
+  EXPECT_GT(nlohmann::json::parse(readText(imported / "singapore-queenstown.json"))["counts"]["train"], 0u);
+  // One location alone gives the same file, and lcpr reads it back (its checksum holds).
+  const CommandResult one = prepare("singapore-queenstown", "--from-reference " + shellQuote(ref.string()));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_EQ(readText(out()), readText(imported / "singapore-queenstown.json"));
+  fs::remove(out());
+
+  // Damaged files: one line naming the file and what is wrong, nothing written.
+  const auto tamper = [&](const std::string& python) {
+    const CommandResult t =
+        runPython("import numpy as np, pickle, sys, os\nd = sys.argv[1]\n" + python, {ref.string()});
+    ASSERT_EQ(t.exit_code, 0) << t.output;
+  };
+  const auto importBs = [&] {
+    return prepare("boston-seaport", "--from-reference " + shellQuote(ref.string()));
+  };
+  const fs::path test_rows = ref / "bs_test_query.npy", keep = dir / "keep.npy";
+  fs::copy_file(test_rows, keep);
+  const auto restore = [&] { fs::copy_file(keep, test_rows, fs::copy_options::overwrite_existing); };
+  tamper(
+      "a = np.load(os.path.join(d, 'bs_test_query.npy')); a[0, 0] = 9999; np.save(os.path.join(d, "
+      "'bs_test_query.npy'), a)");
+  expectOneLineError(importBs(), {"bs_test_query.npy: row 0: index 9999", "infos"});
+  restore();
+  tamper(
+      "a = np.load(os.path.join(d, 'bs_test_query.npy')); a[1, 1] += 5; np.save(os.path.join(d, "
+      "'bs_test_query.npy'), a)");
+  expectOneLineError(importBs(), {"bs_test_query.npy: row 1: position"});
+  restore();
+  tamper(
+      "a = np.load(os.path.join(d, 'bs_test_query.npy')); db = np.load(os.path.join(d, 'bs_db.npy'))\n"
+      "np.save(os.path.join(d, 'bs_test_query.npy'), np.concatenate([a, db[:1]]))");
+  expectOneLineError(importBs(), {"bs_test_query.npy: row", "is in another split already"});
+  restore();
+  tamper(
+      "a = np.load(os.path.join(d, 'bs_test_query.npy')); np.save(os.path.join(d, 'bs_test_query.npy'), a[:, "
+      ":1])");
+  expectOneLineError(importBs(), {"bs_test_query.npy: expected N x 3 rows"});
+  restore();
+  fs::rename(ref / "bs_val_query.npy", dir / "val.npy");
+  expectOneLineError(importBs(), {"bs_val_query.npy"});
+  fs::rename(dir / "val.npy", ref / "bs_val_query.npy");
+  const fs::path infos = ref / "nuscenes_infos-bs.pkl", infos_keep = dir / "infos.pkl";
+  fs::copy_file(infos, infos_keep);
+  tamper("pickle.dump({'not': 'a list'}, open(os.path.join(d, 'nuscenes_infos-bs.pkl'), 'wb'))");
+  expectOneLineError(importBs(), {"nuscenes_infos-bs.pkl: not the reference's list of keyframe infos"});
+  tamper("pickle.dump([{'sample_token': 'x'}], open(os.path.join(d, 'nuscenes_infos-bs.pkl'), 'wb'))");
+  expectOneLineError(importBs(), {"nuscenes_infos-bs.pkl: entry 0:", "timestamp"});
+  tamper("pickle.dump(np.zeros(3), open(os.path.join(d, 'nuscenes_infos-bs.pkl'), 'wb'))");
+  expectOneLineError(importBs(), {"nuscenes_infos-bs.pkl", "numpy"});
+  fs::copy_file(infos_keep, infos, fs::copy_options::overwrite_existing);
+  tamper(
+      "i = pickle.load(open(os.path.join(d, 'nuscenes_infos-bs.pkl'), 'rb')); i[0]['sample_token'] = "
+      "'elsewhere'\n"
+      "pickle.dump(i, open(os.path.join(d, 'nuscenes_infos-bs.pkl'), 'wb'))");
+  expectOneLineError(
+      importBs(), {"nuscenes_infos-bs.pkl: entry 0: keyframe elsewhere is not a keyframe of boston-seaport"});
+  fs::copy_file(infos_keep, infos, fs::copy_options::overwrite_existing);
+  expectOneLineError(
+      prepare("boston-seaport", "--from-reference " + shellQuote(ref.string()) + " --val-draw token-hash"),
+      {"--from-reference takes the reference's members as they are"});
+  ASSERT_EQ(importBs().exit_code, 0);
+}
+
 TEST_F(PrepareCommand, UnknownLocationListsTheKnownOnes) {
   expectOneLineError(prepare("boston"), {fixture.dataroot().string(), "no samples at location 'boston'",
                                          "singapore-onenorth, boston-seaport"});
