@@ -36,5 +36,46 @@ TEST(TrainLearns, ValidationRecallRisesWellAboveTheUntrainedNetwork) {
   EXPECT_GE(after, before + 15.0) << r.output;
 }
 
+// The negative control, so that the learning tests can fail: Recall@1 on the training queries
+// themselves (are the places trained on recognised?) after three epochs of the reference recipe,
+// against the same training with the positions permuted before mining (shuffled_places: triplets
+// of random places, no place signal). Measured on the Zen 3 development machine: untrained 70.27,
+// real 83.78, shuffled places 43.24 (37 training queries; docs/LEARNING.md).
+TEST(TrainLearns, TrainedPlacesAreRecognisedButAShuffledPlacesControlLearnsNothing) {
+  const TrainWorld w = learningWorld();
+  TempDir dir;
+  writeText(dir / "shuffled.yaml", "shuffled_places: true\n");
+  const std::string common = "--epochs 3 --lr 3e-4 --seed 1 --no-validate";
+  const CommandResult real =
+      runLcpr(trainArgs(w, dir / "real", common + " --validate-initial"));  // + the epoch-0 checkpoint
+  ASSERT_EQ(real.exit_code, 0) << real.output;
+  const CommandResult control = runLcpr(
+      trainArgs(w, dir / "control", common + " --config " + shellQuote((dir / "shuffled.yaml").string())));
+  ASSERT_EQ(control.exit_code, 0) << control.output;
+  const auto trainingRecall = [&](const std::filesystem::path& checkpoint) {
+    const CommandResult r =
+        runLcpr("eval --checkpoint " + shellQuote(checkpoint.string()) + " --dataroot " +
+                shellQuote(w.dataroot.string()) + " --splits " + shellQuote(w.splits.string()) +
+                " --image-size 32x64 --range-size 8x96 --threads 1 --experiments none "
+                "--queries train --quiet --out " +
+                shellQuote((checkpoint.parent_path() / "eval").string()));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::smatch m;
+    if (!std::regex_search(r.output, m, std::regex("Recall@1 ([0-9.]+) %"))) {
+      ADD_FAILURE() << "no Recall@1 in:\n" << r.output;
+      return -1.0;
+    }
+    return std::stod(m[1]);
+  };
+  const double untrained = trainingRecall(dir / "real/checkpoints/LCPR_epoch_0.pth.tar");
+  const double trained = trainingRecall(dir / "real/last.pth.tar");
+  const double shuffled = trainingRecall(dir / "control/last.pth.tar");
+  std::printf(
+      "Recall@1 on the 37 training queries: untrained %.2f %%, trained %.2f %%, shuffled places %.2f %%\n",
+      untrained, trained, shuffled);
+  EXPECT_GT(trained, untrained);
+  EXPECT_GE(trained, shuffled + 20.0);
+}
+
 }  // namespace
 }  // namespace lcpr::test
