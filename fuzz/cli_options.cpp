@@ -1,15 +1,16 @@
 // libFuzzer target: lcpr's whole command line (every command's options, validators and bounds)
 // on arbitrary argument vectors: the input, split at NUL bytes, is the arguments after "lcpr".
-// The commands themselves do not run (each subcommand's callback is replaced by nothing): parsing
-// must either succeed or throw a CLI11 parse error, and the line lcpr prints for that error must
-// be one line of bounded length starting "lcpr: error: ". Any other exception, a crash or a
-// sanitizer report is a finding.
+// The commands themselves do not run: each subcommand gets a parse-complete callback, which CLI11
+// calls once the subcommand's options are parsed, validated and checked against their
+// requirements, and which stops the parse there (the command's own callback, which owns its
+// options, stays in place). Parsing must either reach that point or throw a CLI11 parse error,
+// and the line lcpr prints for that error must be one line of bounded length starting
+// "lcpr: error: ". Any other exception, a crash or a sanitizer report is a finding.
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,11 @@
 #include "cli/ParseErrorLine.hpp"
 
 namespace {
+
+/// Thrown by each subcommand's parse-complete callback: the command line parsed and validated.
+struct Parsed {
+  int unused = 0;
+};
 
 [[noreturn]] void finding(const std::string& what) {
   std::fprintf(stderr, "cli_options: %s\n", what.c_str());
@@ -45,9 +51,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   CLI::App app{"lcpr"};
   lcpr::cli::addCommands(app);
-  for (CLI::App* sub : app.get_subcommands({})) sub->callback(std::function<void()>{});
+  for (CLI::App* sub : app.get_subcommands({})) sub->parse_complete_callback([] { throw Parsed{}; });
   try {
     app.parse(argc, argv.data());
+  } catch (const Parsed&) {
+    return 0;
   } catch (const CLI::ParseError& e) {
     const std::optional<std::string> line = lcpr::cli::parseErrorLine(app, e, argc, argv.data());
     if (!line) return 0;  // --help, --version
