@@ -39,7 +39,7 @@ TEST(TrainLearns, ValidationRecallRisesWellAboveTheUntrainedNetwork) {
 // The negative control, so that the learning tests can fail: Recall@1 on the training queries
 // themselves (are the places trained on recognised?) after three epochs of the reference recipe,
 // against the same training with the positions permuted before mining (shuffled_places: triplets
-// of random places, no place signal). Measured on the Zen 3 development machine: untrained 70.27,
+// of random places, no place signal). Measured on an AMD EPYC Zen 5 (AVX-512): untrained 70.27,
 // real 83.78, shuffled places 43.24 (37 training queries; docs/LEARNING.md).
 TEST(TrainLearns, TrainedPlacesAreRecognisedButAShuffledPlacesControlLearnsNothing) {
   const TrainWorld w = learningWorld();
