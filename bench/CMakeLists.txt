@@ -1,7 +1,7 @@
 # Benchmark programs (Google Benchmark for kernels, runners for end-to-end stages); results and
 # commands in BENCHMARKS.md. Each bench/<name>.cpp becomes the executable bench_<name>.
 
-# The LCPR forward pass at paper size (issue 3 / issue 7).
+# The LCPR forward pass at paper size.
 add_executable(bench_forward forward.cpp)
 target_compile_options(bench_forward PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_forward PRIVATE lcpr_model CLI11::CLI11)
@@ -18,7 +18,7 @@ target_link_libraries(bench_nuscenes_load PRIVATE lcpr_data)
 add_executable(bench_split_protocol split_protocol.cpp)
 target_compile_options(bench_split_protocol PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_split_protocol PRIVATE lcpr_core benchmark::benchmark)
-# Sensor preprocessing (issue 2): range projection and the six-camera pipeline on the real keyframe.
+# Sensor preprocessing: range projection and the six-camera pipeline on the real keyframe.
 add_executable(bench_range_projection range_projection.cpp)
 target_link_libraries(bench_range_projection PRIVATE lcpr_core benchmark::benchmark)
 target_compile_definitions(bench_range_projection PRIVATE LCPR_SHARED_DIR="${LCPR_SHARED_DIR}")
@@ -42,12 +42,12 @@ add_executable(bench_retrieval retrieval.cpp)
 target_compile_options(bench_retrieval PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_retrieval PRIVATE lcpr_retrieval CLI11::CLI11)
 
-# Raw files -> descriptors through DescriptorPipeline against the network alone (issue 7).
+# Raw files -> descriptors through DescriptorPipeline against the network alone.
 add_executable(bench_streaming streaming.cpp)
 target_compile_options(bench_streaming PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_streaming PRIVATE lcpr_pipeline lcpr_data lcpr_model CLI11::CLI11)
 lcpr_torch_sources(bench_streaming)
-# bf16 vs fp32 and fast vs exact images, measured on the descriptor (issue 7).
+# bf16 vs fp32 and fast vs exact images, measured on the descriptor.
 add_executable(bench_descriptor_quality descriptor_quality.cpp)
 target_compile_options(bench_descriptor_quality PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_descriptor_quality PRIVATE lcpr_pipeline lcpr_data lcpr_model lcpr_core CLI11::CLI11)

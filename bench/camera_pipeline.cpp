@@ -127,7 +127,7 @@ BENCHMARK(BM_CameraPipeline)
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As the lcpr binary does (TOOLCHAIN.md): no mmap/munmap churn for large buffers.
+  // As the lcpr binary does (docs/PLATFORM.md "Allocator"): no mmap/munmap churn for large buffers.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   return lcpr::bench::googleBenchmarkMain("bench_camera_pipeline", argc, argv);

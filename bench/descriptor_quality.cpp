@@ -1,4 +1,4 @@
-// bench_descriptor_quality: what the inference shortcuts of issue 7 do to the descriptor.
+// bench_descriptor_quality: what the inference shortcuts (bf16, the fast image path) do to the descriptor.
 //
 //   --precision-dataroot DIR   every keyframe of a nuScenes-format dataroot (e.g. `lcpr synth`)
 //                              described in fp32 and in bf16 by the same network: per-frame cosine,

@@ -1,5 +1,5 @@
 // bench_forward: the LCPR forward pass at paper size, batch 1 (or --batch), on --threads threads,
-// with the allocator settings every network binary uses (TOOLCHAIN.md). Reports the time per
+// with the allocator settings every network binary uses (docs/PLATFORM.md "Allocator"). Reports the time per
 // forward and the achieved GFLOP/s (117 GFLOP a frame at paper size) beside a large 3x3
 // convolution's GFLOP/s measured in the same run, so the figure carries across machines.
 // --compare runs the plain network and the chosen inference options alternately, so a shared,
@@ -177,7 +177,7 @@ lcpr::LcprNet makeNet(const Options& o, bool optimised, lcpr::Precision precisio
 }
 
 void report(const char* label, const Samples& s, const Options& o) {
-  const double frame_gflop = 117.0;  // issue 7: 58.6 GMAC a frame at paper size (full model)
+  const double frame_gflop = 117.0;  // 58.6 GMAC a frame at paper size (full model)
   std::printf("  %-44s min %7.1f ms  median %7.1f ms  (CPU min %7.1f ms)", label, s.min(), s.median(),
               s.minCpu());
   if (o.variant == "lcpr")

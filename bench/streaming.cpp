@@ -1,6 +1,6 @@
 // bench_streaming: raw files -> descriptors through DescriptorPipeline (loader threads reading,
 // decoding, resizing and projecting ahead of the network) against the network alone on the same
-// frames, prepared beforehand (issue 7: streamed end to end <= 1.05x the forward). Runs the two
+// frames, prepared beforehand (the goal: streamed end to end <= 1.05x the forward). Runs the two
 // alternately for --rounds rounds, so other load on the machine slows both alike, and prints the
 // ratio of each round and of the medians, with the load average.
 //

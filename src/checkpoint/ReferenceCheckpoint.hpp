@@ -1,5 +1,5 @@
 #pragma once
-// The checkpoint layout of the reference training code (LCPR_SPEC.md, Training):
+// The checkpoint layout of the reference training code (docs/PROTOCOL.md "Training"):
 // torch.save({'epoch': epoch, 'net': net.state_dict(), 'scheduler': scheduler.state_dict()}),
 // plus any further entries our training stores for an exact resume (optimiser, RNG, negative
 // cache). Python loads ours with torch.load and net.load_state_dict(ck['net'], strict=True).

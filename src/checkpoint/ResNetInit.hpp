@@ -1,6 +1,6 @@
 #pragma once
 // ImageNet initialisation of LCPR from torchvision's ResNet-18 state dict, as the reference does
-// (LCPR_SPEC.md, Training): the stem and all four stages go into the image branch (conv1 ->
+// (docs/PROTOCOL.md "Training"): the stem and all four stages go into the image branch (conv1 ->
 // conv1_i, bn1 -> bn1_i, layerK -> layerK_i) and stages 2-4 are copied also into the LiDAR branch
 // (layerK -> layerK_l, K = 2..4); the ImageNet classifier fc is ignored. Parameters and buffers
 // (BatchNorm running statistics and counters) are copied, since the reference deep-copies the

@@ -3,7 +3,7 @@
 //
 // Why not torch::pickle_load: in LibTorch 1.13 it turns collections.OrderedDict into None (so it
 // cannot read a state_dict(), which is what every published checkpoint holds), fails on a dict
-// with exactly one entry (SETITEM) and cannot read the legacy format (TOOLCHAIN.md). Why not
+// with exactly one entry (SETITEM) and cannot read the legacy format (docs/PLATFORM.md "Interoperability"). Why not
 // Python's pickle: a pickle is a program that may call any importable function; a checkpoint from
 // a stranger must not be able to do anything but fail to load.
 //

@@ -1,5 +1,5 @@
 // lcpr query: the k nearest places of query descriptors in a place database, as JSON; with the
-// queries' positions also Recall@N and max F1 (LCPR_SPEC.md "Evaluation"). The queries come from a
+// queries' positions also Recall@N and max F1 (docs/PROTOCOL.md "Evaluation"). The queries come from a
 // .npy file, or from a splits role described with a checkpoint (--checkpoint --dataroot --splits).
 #include <CLI/CLI.hpp>
 #include <iostream>

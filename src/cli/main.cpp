@@ -18,7 +18,7 @@
 #include "model/AsanTensorCache.hpp"
 
 int main(int argc, char** argv) {
-  // glibc returns every large tensor to the OS and maps it again: 2-3.5x slower (TOOLCHAIN.md).
+  // glibc returns every large tensor to the OS and maps it again: 2-3.5x slower (docs/PLATFORM.md "Allocator").
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   lcpr::useAsanTensorCache();  // the same for a sanitizer build, whose allocator ignores mallopt

@@ -5,7 +5,7 @@
 
 namespace lcpr {
 
-/// The six cameras in the reference order (LCPR_SPEC.md "Inputs"): the order of the panoramic
+/// The six cameras in the reference order (docs/PROTOCOL.md "Inputs"): the order of the panoramic
 /// concatenation, clockwise seen from above, starting at the front.
 inline constexpr std::size_t kNumCameras = 6;
 inline constexpr std::array<std::string_view, kNumCameras> kCameraChannels = {

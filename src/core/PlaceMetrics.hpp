@@ -9,7 +9,7 @@
 
 namespace lcpr {
 
-/// How place recognition is scored (defaults: the reference protocol, LCPR_SPEC.md "Evaluation").
+/// How place recognition is scored (defaults: the reference protocol, docs/PROTOCOL.md "Evaluation").
 struct PlaceMetricsSettings {
   std::vector<int> recall_ns{1, 5, 10, 20};  ///< the N of Recall@N; the search must return >= max of them
   double positive_radius_m = 9.0;  ///< a database entry within this distance of the query is a match, metres

@@ -6,7 +6,7 @@
 
 namespace lcpr {
 
-/// Recall@N (LCPR_SPEC.md "Evaluation"): a query is correct at N if any of its N nearest database
+/// Recall@N (docs/PROTOCOL.md "Evaluation"): a query is correct at N if any of its N nearest database
 /// entries lies within the positive radius of it; Recall@N = correct / evaluated queries.
 struct RecallAtN {
   std::vector<int> ns;               ///< the N values, ascending, e.g. 1, 5, 10, 20

@@ -1,5 +1,5 @@
 #pragma once
-// The reference's database / query protocol (LCPR_SPEC.md "Data organisation"; the reference's
+// The reference's database / query protocol (docs/PROTOCOL.md "Data organisation"; the reference's
 // tools/gen_index.py), torch-free and file-free. Order of operations, as in the reference:
 //   1. database: walk the samples in order; keep one if it is farther than database_spacing_m
 //      from every sample kept so far (the first sample is always kept);

@@ -4,7 +4,7 @@
 
 namespace lcpr {
 
-/// One keyframe as the split protocol sees it (LCPR_SPEC.md "Data organisation").
+/// One keyframe as the split protocol sees it (docs/PROTOCOL.md "Data organisation").
 struct SplitSample {
   std::string token;           ///< nuScenes sample token (unique)
   double x = 0.0;              ///< LIDAR_TOP ego position, global frame, metres

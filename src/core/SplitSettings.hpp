@@ -16,7 +16,7 @@ enum class ValidationDraw {
   Imported,
 };
 
-/// The split protocol's settings (LCPR_SPEC.md "Data organisation"); the defaults are the reference's.
+/// The split protocol's settings (docs/PROTOCOL.md "Data organisation"); the defaults are the reference's.
 struct SplitSettings {
   double database_spacing_m = 1.0;  ///< a sample joins the database if farther than this from every kept one
   double positive_radius_m = 9.0;   ///< a query is dropped unless a database sample is closer than this

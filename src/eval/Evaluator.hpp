@@ -20,7 +20,7 @@ struct EvalProgress {
   double seconds = 0.0;  ///< since the stage started
 };
 
-/// The evaluation protocol (LCPR_SPEC.md "Evaluation"): for each model, the database's
+/// The evaluation protocol (docs/PROTOCOL.md "Evaluation"): for each model, the database's
 /// descriptors once, then every experiment's query descriptors in one pass over the queries (each
 /// query frame loaded once and degraded per experiment on the loader threads), exact top-k search
 /// against the undegraded database, Recall@N and max F1 (sweep and exact) per experiment, and the

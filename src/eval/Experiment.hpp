@@ -8,7 +8,7 @@
 namespace lcpr {
 
 /// The kinds of query degradation of the paper's robustness and invariance studies
-/// (LCPR_SPEC.md "Evaluation"; paper Sections IV-D and IV-E).
+/// (docs/PROTOCOL.md "Evaluation"; paper Sections IV-D and IV-E).
 enum class ExperimentKind {
   Baseline,        ///< the queries as recorded
   CameraBlackout,  ///< one camera's image black (RGB 0)

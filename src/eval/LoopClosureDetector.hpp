@@ -44,7 +44,7 @@ struct LoopClosureSummary {
   double precision = 0.0, recall = 0.0, f1 = 0.0;
 };
 
-/// Loop-closure detection over a drive (issue 6 item 2): frames in time order; each is described,
+/// Loop-closure detection over a drive: frames in time order; each is described,
 /// searched among the places older than `exclude_recent_s`, then inserted into the recognizer's
 /// database for later frames.
 class LoopClosureDetector {

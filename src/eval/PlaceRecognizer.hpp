@@ -20,7 +20,7 @@ struct RecognizedPlace {
   double search_ms = 0.0;          ///< the top-k search
 };
 
-/// Online place recognition (issue 6 item 2): a network and a place database; a frame in (from a
+/// Online place recognition: a network and a place database; a frame in (from a
 /// robot's drivers, FrameLoader::loadFiles, or a dataset), its descriptor and nearest places out,
 /// and places added as the robot goes. Single-threaded use: one frame at a time on the calling
 /// thread (the network runs on LibTorch's intra-op threads).

@@ -1,5 +1,5 @@
 #pragma once
-// BatchNorm folded into the preceding convolution or matrix product, for inference (issue 7):
+// BatchNorm folded into the preceding convolution or matrix product, for inference:
 // in eval mode BN(conv(x)) = conv'(x) with w' = w * s and b' = (b - mean) * s + beta, where
 // s = gamma / sqrt(running_var + eps). One pass over the activations fewer per BatchNorm.
 #include <torch/torch.h>

@@ -8,7 +8,7 @@
 
 namespace lcpr {
 
-/// One vertical-compression transformer fusion block (VCTF, LCPR_SPEC.md "Fusion"):
+/// One vertical-compression transformer fusion block (VCTF, docs/PROTOCOL.md "Fusion"):
 /// the image maps are concatenated into a panorama, both modalities are compressed by their own
 /// VertConv (mid = C / 2, out = C), the 1-D sequences are joined as tokens (image first) and go
 /// through x + MHSA(x); the result is split again, broadcast along the height and added to each

@@ -1,5 +1,5 @@
 #pragma once
-// In-place arithmetic for the forward pass (TOOLCHAIN.md: out-of-place costs about 10 %).
+// In-place arithmetic for the forward pass (docs/PLATFORM.md "Speed": out-of-place costs about 10 %).
 #include <torch/torch.h>
 
 namespace lcpr {

@@ -7,7 +7,7 @@
 
 namespace lcpr {
 
-/// The network's input sizes and their alignment rule (LCPR_SPEC.md "Inputs"). After the image
+/// The network's input sizes and their alignment rule (docs/PROTOCOL.md "Inputs"). After the image
 /// stem (stride 4) the six cameras side by side must be exactly as wide as the range image, so:
 /// the camera width is a multiple of 32 (whole columns down to layer4, stride 32) and
 /// range_width = 6 * image_width / 4. The NetVLAD sample count is then range_width / 8.

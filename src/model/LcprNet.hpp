@@ -11,7 +11,7 @@
 
 namespace lcpr {
 
-/// The LCPR network (LCPR_SPEC.md "Network"): six cameras and a LiDAR range image -> one 256-D,
+/// The LCPR network (docs/PROTOCOL.md "Network"): six cameras and a LiDAR range image -> one 256-D,
 /// L2-normalised descriptor. Module names equal the reference's state-dict keys
 /// (../shared/parity/state_dict_keys.tsv: 573 entries, 31,139,651 parameters for Variant::Lcpr).
 ///
@@ -35,7 +35,7 @@ struct LcprNetImpl : torch::nn::Module {
 
   const ModelConfig& config() const { return config_; }
 
-  /// Inference speed-up (issue 7): folds every BatchNorm into the convolution or matrix product
+  /// Inference speed-up: folds every BatchNorm into the convolution or matrix product
   /// before it, from the current weights and running statistics. Used only in eval mode without
   /// gradients; within 1e-4 of the unfolded network (the parity tests check it). Call it again
   /// after changing weights; train() drops the folded copies, and `false` does too. The state
@@ -55,7 +55,7 @@ struct LcprNetImpl : torch::nn::Module {
   void setFastAttention(bool on);
   bool fastAttention() const { return fast_attention_; }
 
-  /// Inference precision (issue 7). Bf16 runs the stems, the ResNet stages and the four fusion
+  /// Inference precision. Bf16 runs the stems, the ResNet stages and the four fusion
   /// blocks in bfloat16 (oneDNN bf16 convolutions, float32 accumulation) and the heads
   /// (v_conv_i/l, NetVLADs, ECA, normalisation) in float32; it takes effect on the folded path
   /// (foldBatchNorm, in eval mode without gradients) and leaves every other path float32. Auto is

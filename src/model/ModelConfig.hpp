@@ -5,7 +5,7 @@
 
 namespace lcpr {
 
-/// Which network (LCPR_SPEC.md "Network" and the paper's ablation, Section IV-C).
+/// Which network (docs/PROTOCOL.md "Network" and the paper's ablation, Section IV-C).
 enum class Variant {
   Lcpr,   ///< both branches, four fusion blocks, two 128-D NetVLADs concatenated (the reference)
   LcprI,  ///< image branch only, no fusion, one NetVLAD with a 256-D output

@@ -5,7 +5,7 @@
 
 namespace lcpr {
 
-/// NetVLAD with context gating as the reference's NetVLADLoupe (LCPR_SPEC.md "Head"), with batch
+/// NetVLAD with context gating as the reference's NetVLADLoupe (docs/PROTOCOL.md "Head"), with batch
 /// norm on the cluster activations and gating on. The sample count is taken from the input (the
 /// sequence length) rather than fixed at construction.
 /// State-dict names: cluster_weights (F x K), cluster_weights2 (1 x F x K), hidden1_weights

@@ -1,5 +1,5 @@
 #pragma once
-// The panoramic concatenation of the six cameras (LCPR_SPEC.md "Fusion" step 1 and 5), done on
+// The panoramic concatenation of the six cameras (docs/PROTOCOL.md "Fusion" step 1 and 5), done on
 // the compressed 1-D features so the 2-D maps are never copied.
 #include <torch/torch.h>
 

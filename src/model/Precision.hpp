@@ -1,5 +1,5 @@
 #pragma once
-// The arithmetic the network runs in for inference (issue 7). Torch-free, so that the CLI can
+// The arithmetic the network runs in for inference. Torch-free, so that the CLI can
 // parse and pass it (`--precision fp32|bf16|auto`) without compiling LibTorch.
 #include <string>
 

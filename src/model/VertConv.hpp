@@ -5,7 +5,7 @@
 
 namespace lcpr {
 
-/// The vertical compression of LCPR (VertConv, LCPR_SPEC.md "Network"): a 2-D feature map becomes
+/// The vertical compression of LCPR (VertConv, docs/PROTOCOL.md "Network"): a 2-D feature map becomes
 /// a 1-D sequence along the width.
 ///   input_conv  = Conv2d 1x1 (in -> in, bias) -> Sigmoid -> Conv2d 1x1 (in -> in, bias)
 ///   max over the height axis

@@ -8,7 +8,7 @@
 namespace lcpr {
 
 /// Optional changes applied to every frame a pipeline describes (the paper's robustness
-/// experiments; LCPR_SPEC.md "Evaluation"). Both run on the loader threads, so they must be
+/// experiments; docs/PROTOCOL.md "Evaluation"). Both run on the loader threads, so they must be
 /// thread-safe (pure functions of their argument and captured constants).
 struct FrameTransforms {
   /// After loading, before the range projection: e.g. black out a camera, scale brightness,

@@ -9,7 +9,7 @@ namespace lcpr {
 /// generic x86-64), then a bounded max-heap keeps the k best. Ties are broken by the smaller id.
 ///
 /// Why our own: FAISS's IndexFlatL2 answers fewer than 20 queries with a scalar-ish loop and no
-/// BLAS (1350 us for one query over 10k x 256 here, TOOLCHAIN.md); this scan is memory-bound
+/// BLAS (1350 us for one query over 10k x 256, docs/PLATFORM.md "Speed"); this scan is memory-bound
 /// instead (about 0.15 ms for the same query, BENCHMARKS.md). Large databases are split over the
 /// OpenMP threads.
 ///

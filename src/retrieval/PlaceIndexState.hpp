@@ -11,7 +11,7 @@ namespace lcpr {
 /// The state of a PlaceIndex beyond its descriptors, in lcpr's own validated format, for the
 /// place database file.
 ///
-/// Why not faiss::write_index / read_index: a database file may come from anyone (issue 5), and
+/// Why not faiss::write_index / read_index: a database file may come from anyone, and
 /// FAISS's reader trusts its input: every vector is resized to the size the bytes declare (up to
 /// 2^40 elements) before anything is read, and an HNSW graph or inverted list with an id out of
 /// range is accepted as it is and read out of bounds at search time. So lcpr stores only what it

@@ -33,7 +33,7 @@ struct EpochPlan {
   std::size_t skipped() const { return skipped_no_violation + skipped_no_positive + skipped_invalid_query; }
 };
 
-/// Mines an epoch (LCPR_SPEC.md "Training"; the reference draws the same things lazily, query by
+/// Mines an epoch (docs/PROTOCOL.md "Training"; the reference draws the same things lazily, query by
 /// query, from the same cache, which is fixed during the epoch). Draws from `rng`, in this order:
 /// the query order (TrainRng::permutation), then per query in that order `negative_samples`
 /// uniform draws (with replacement) from its potential negatives, always, even when the query is

@@ -1,5 +1,5 @@
 #pragma once
-// Torch-free. Our own because Debian packages no C++ progress-bar library (TOOLCHAIN.md).
+// Torch-free. Our own because Debian packages no C++ progress-bar library (docs/PLATFORM.md).
 #include <chrono>
 #include <cstddef>
 #include <ostream>

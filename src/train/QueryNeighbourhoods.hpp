@@ -8,7 +8,7 @@
 
 namespace lcpr {
 
-/// Where each training query may find its positive and its negatives (LCPR_SPEC.md "Training",
+/// Where each training query may find its positive and its negatives (docs/PROTOCOL.md "Training",
 /// the reference's TripletDataset): the database samples within the positive radius (9 m) are
 /// the positive's candidates; the samples beyond the negative radius (18 m) are the potential
 /// negatives. Both radii include their boundary, as sklearn's radius_neighbors does.

@@ -12,7 +12,7 @@
 namespace lcpr {
 
 /// Everything `lcpr train` does. Defaults are the reference's config/config.yaml and
-/// tools/runner.py (LCPR_SPEC.md "Training"); README "Training" lists the config-file keys.
+/// tools/runner.py (docs/PROTOCOL.md "Training"); README "Training" lists the config-file keys.
 struct TrainSettings {
   // Data.
   std::filesystem::path dataroot;  ///< nuScenes dataroot (holding v1.0-*/)

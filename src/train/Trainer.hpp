@@ -40,7 +40,7 @@ struct TrainResult {
   std::filesystem::path last_checkpoint;    ///< the newest checkpoint on disk
 };
 
-/// The reference training protocol (LCPR_SPEC.md "Training"; tools/runner.py and
+/// The reference training protocol (docs/PROTOCOL.md "Training"; tools/runner.py and
 /// dataset/NuScenesDataset.py of the reference) on one process or as one rank of a
 /// data-parallel run:
 ///   for each epoch: the descriptor cache of the database and the training queries (eval mode,

@@ -8,7 +8,7 @@
 
 namespace lcpr {
 
-/// The reference's mining constants (config.yaml runner.*; LCPR_SPEC.md "Training").
+/// The reference's mining constants (config.yaml runner.*; docs/PROTOCOL.md "Training").
 struct TripletMiningSettings {
   int negative_samples = 1000;  ///< nNegSample: database samples drawn beyond the negative radius per query
   int closest_negatives = 60;   ///< nNeg * 10: candidates kept by descriptor distance

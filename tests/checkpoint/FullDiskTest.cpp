@@ -1,4 +1,4 @@
-// A full disk while a checkpoint is written (issue 5): the previous checkpoint stays intact and
+// A full disk while a checkpoint is written: the previous checkpoint stays intact and
 // loadable, no temporary file is left, and the error names the file and says so.
 #include <gtest/gtest.h>
 #include <torch/torch.h>

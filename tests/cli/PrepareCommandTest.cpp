@@ -352,7 +352,7 @@ TEST_F(PrepareCommand, BrokenChainAndMissingCamera) {
 namespace lcpr::test {
 namespace {
 
-// Tables from strangers (issue 5): empty, binary, a sensor file name that points outside the
+// Tables from strangers: empty, binary, a sensor file name that points outside the
 // dataroot, an overflowing number; each a one-line error naming the table, nothing written.
 TEST_F(PrepareCommand, HostileTablesAreOneLineErrorsNamingTheTable) {
   writeText(table("v1.0-trainval", "sample"), "");

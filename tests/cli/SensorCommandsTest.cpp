@@ -91,7 +91,7 @@ TEST(ProjectCommand, BadInputsAreOneLineErrorsNamingTheFile) {
   EXPECT_FALSE(fs::exists(dir / "r.f32"));
 }
 
-// Hostile sweeps (issue 5): empty, a folder, random bytes of a sweep's size class, and one whose
+// Hostile sweeps: empty, a folder, random bytes of a sweep's size class, and one whose
 // points are all NaN / inf (which is not an error: they are dropped and counted).
 TEST(ProjectCommand, HostileSweepsAreOneLineErrorsOrCountedDrops) {
   TempDir dir;

@@ -1,4 +1,4 @@
-// Sensor files and tables from strangers (issue 5): every reader of the data layer turns empty,
+// Sensor files and tables from strangers: every reader of the data layer turns empty,
 // truncated, random, mislabelled, forged-size and non-finite input into an lcpr::Error naming
 // the file (or into a documented, counted result), never a crash, a hang or a huge allocation.
 // The per-reader tests next to this file cover the ordinary malformed cases; these are the ones

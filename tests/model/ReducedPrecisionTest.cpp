@@ -1,4 +1,4 @@
-// bfloat16 inference (issue 7): the descriptor within cosine 0.999 of the float32 reference on
+// bfloat16 inference: the descriptor within cosine 0.999 of the float32 reference on
 // every parity case and on the real keyframe; float32 paths untouched by the precision setting.
 #include <gtest/gtest.h>
 

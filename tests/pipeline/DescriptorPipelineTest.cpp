@@ -1,4 +1,4 @@
-// Raw files -> descriptor, through the data layer and the pipeline (issue 3's end-to-end parity
+// Raw files -> descriptor, through the data layer and the pipeline (the end-to-end parity
 // line), and the pipeline's own guarantees: order, thread/batch independence, failures.
 #include <gtest/gtest.h>
 

@@ -185,7 +185,7 @@ TEST(IndexQueryCli, BadInputsExitOneWithTheFile) {
   expectError(test::runLcpr("query --db " + f.p("ok.lcprdb") + " --descriptors " + f.p("xy.npy")), "dim 2");
 }
 
-// Hostile inputs (issue 5): NaN / inf values, wrong dtypes and shapes, forged databases; each a
+// Hostile inputs: NaN / inf values, wrong dtypes and shapes, forged databases; each a
 // one-line error naming the file that holds the problem.
 TEST(IndexQueryCli, HostileFilesExitOneNamingTheFile) {
   CliFixture f;
@@ -243,7 +243,7 @@ TEST(IndexQueryCli, HostileFilesExitOneNamingTheFile) {
               (f.tmp / "noise.lcprdb").string() + ": header checksum mismatch");
 }
 
-// A full disk while `lcpr index` writes (issue 5), in a child process: RLIMIT_FSIZE (`ulimit -f`,
+// A full disk while `lcpr index` writes, in a child process: RLIMIT_FSIZE (`ulimit -f`,
 // in the shell's blocks of 512 or 1024 bytes) makes every write past 16 blocks fail with EFBIG as
 // ENOSPC would; SIGXFSZ, whose default action would kill the process, is ignored by lcpr itself
 // (no `trap` here: that is what is tested). No privileges needed. The previous database stays byte-identical

@@ -1,5 +1,5 @@
 // main() of every test executable: the allocator settings every binary that runs the network
-// needs (TOOLCHAIN.md pitfall 1), then GoogleTest.
+// needs (docs/PLATFORM.md "Allocator"), then GoogleTest.
 #include <gtest/gtest.h>
 #include <malloc.h>
 

@@ -1,4 +1,4 @@
-// The data layer reads a generated dataset unchanged (issue 4, first acceptance line): tables,
+// The data layer reads a generated dataset unchanged: tables,
 // frames and the split protocol, through the same code paths nuScenes takes.
 #include <gtest/gtest.h>
 

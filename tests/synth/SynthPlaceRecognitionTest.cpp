@@ -1,5 +1,5 @@
 // The generated world has real place-recognition structure, read back from the written files
-// only (tables and .pcd.bin sweeps): the reference split protocol (LCPR_SPEC.md "Data
+// only (tables and .pcd.bin sweeps): the reference split protocol (docs/PROTOCOL.md "Data
 // organisation") yields database, training, validation and test sets; later drives revisit
 // earlier ones within 9 m; and a simple hand-made LiDAR descriptor (a scan-context-like polar
 // grid of maximum heights, compared over all column shifts so that it is yaw-invariant) finds

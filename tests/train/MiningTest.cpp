@@ -1,4 +1,4 @@
-// The triplet mining of LCPR_SPEC.md "Training" on hand-built descriptor sets: the positive
+// The triplet mining of docs/PROTOCOL.md "Training" on hand-built descriptor sets: the positive
 // choice, the negative filtering (closest candidates, the margin, at most max_negatives), the
 // previous epoch's negatives, the skip rule, and the epoch plan built on them.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // A few minutes of training on a small synthetic world at reduced resolution raise validation
-// Recall@1 well above the untrained network's (issue 8 acceptance; BENCHMARKS.md "Training").
+// Recall@1 well above the untrained network's (BENCHMARKS.md "Training").
 #include <gtest/gtest.h>
 
 #include <cstdio>
