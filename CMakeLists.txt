@@ -17,10 +17,19 @@ option(LCPR_WITH_NCCL "Data-parallel training on NCCL (needs a LibTorch with CUD
 option(LCPR_TESTS_BUILD_CLI "Test executables depend on the lcpr executable (tests that run it need it)" ON)
 option(LCPR_USE_PCH "Precompile <torch/torch.h> once for every torch translation unit" ON)
 option(LCPR_CTEST_PER_SUITE "One CTest entry per GoogleTest suite (OFF: one per test)" ON)
+option(LCPR_BUILD_PYTHON "Build the Python module (pybind11) in <build>/python" ON)
 option(LCPR_UNITY_BUILD "Compile the torch targets' sources in batches (cmake/LcprLayer.cmake)" ON)
 set(LCPR_UNITY_BATCH 8 CACHE STRING "Torch sources per unity translation unit")
 set(LCPR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder with parity fixtures and real sensor data (tests only)")
+
+# The Python module is a shared object built from the same static libraries as the executables,
+# so with it every translation unit is position-independent: -fPIC for executables too (not
+# CMake's POSITION_INDEPENDENT_CODE, which gives executables -fPIE), so that libraries and
+# executables keep sharing one precompiled torch header (cmake/LcprLayer.cmake).
+if(LCPR_BUILD_PYTHON)
+  add_compile_options(-fPIC)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -58,7 +67,7 @@ if(LCPR_SANITIZE)
 endif()
 
 find_package(Threads REQUIRED)
-find_package(OpenMP REQUIRED)          # must precede faiss (TOOLCHAIN.md)
+find_package(OpenMP REQUIRED)          # must precede faiss (docs/PLATFORM.md)
 find_package(faiss REQUIRED)
 find_package(ZLIB REQUIRED)            # CRC-32: checkpoint zip records, the place database file
 find_package(Torch REQUIRED)
@@ -95,6 +104,9 @@ if(LCPR_USE_PCH)
 endif()
 
 add_subdirectory(src)
+if(LCPR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(LCPR_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,7 @@
 # lcpr: two commands for a fresh Debian 12 machine.
 #   make demo            installs what is missing, builds, runs the main job on the synthetic default
 #   make test            installs what is missing, builds, runs every test
-# Reliability (issue 5), in a second build folder with clang, ASan + UBSan and the fuzz targets:
+# Reliability, in a second build folder with clang, ASan + UBSan and the fuzz targets:
 #   make test-sanitize   every test under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz            every libFuzzer target for FUZZ_SECONDS (default 60) each
 BUILD ?= build
@@ -26,9 +26,11 @@ else
 SANITIZE_CLI = ON
 endif
 # -O1: faster to compile than -O3 and reports stay readable; -g1: line numbers in reports.
-# Asserts stay on (no NDEBUG). No benchmarks (they measure nothing under sanitizers).
+# Asserts stay on (no NDEBUG). No benchmarks (they measure nothing under sanitizers), no Python
+# module (python3 is not instrumented: ASan's runtime would have to be preloaded into it).
 SANITIZE_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DLCPR_BUILD_FUZZERS=ON -DLCPR_BUILD_BENCHMARKS=OFF
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DLCPR_BUILD_FUZZERS=ON -DLCPR_BUILD_BENCHMARKS=OFF \
+  -DLCPR_BUILD_PYTHON=OFF
 
 .PHONY: all setup build test demo clean format bench sanitize-build test-sanitize fuzz
 

@@ -11,7 +11,8 @@
 # Measured (BENCHMARKS.md "Build time"): the Release build from nothing 1192 s -> 408 s on 2 cores.
 # Sharing a precompiled header needs the same code-generation flags in every target (GCC ignores,
 # clang refuses, a header built with -fPIC in a -fPIE unit), hence no CMAKE_POSITION_INDEPENDENT_CODE
-# in CMakeLists.txt: libraries and executables are both the compilers' default PIE. The same holds
+# in CMakeLists.txt: libraries and executables are both the compilers' default PIE, or, when the
+# Python module is built, both -fPIC (add_compile_options in CMakeLists.txt). The same holds
 # for the predefined macros: every torch target compiles with OpenMP (_OPENMP), as LibTorch runs.
 function(lcpr_torch_sources target)
   target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)

@@ -20,6 +20,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
   # tests that need files written by PyTorch itself (run with /usr/bin/python3)
   python3 python3-torch python3-torchvision python3-numpy
+  # the Python module
+  pybind11-dev python3-dev
 )
 
 missing=()
@@ -47,7 +49,7 @@ else
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# The system BLAS must be OpenBLAS's OpenMP build (TOOLCHAIN.md: 14x faster products than the
+# The system BLAS must be OpenBLAS's OpenMP build (docs/PLATFORM.md: 14x faster products than the
 # reference BLAS; FAISS and LibTorch link libblas.so.3). If another package installed the pthread
 # build, it wins the alternatives by priority: point them at the OpenMP build explicitly.
 arch_dir=/usr/lib/x86_64-linux-gnu

@@ -8,7 +8,8 @@
 #   synth       the synthetic nuScenes-format world
 #   eval        evaluation protocol, robustness experiments, reports
 #   train       the triplet training protocol, distributed training
-#   cli         the lcpr executable
+#   runtime     the front door for users of the library: a checkpoint in, a network ready for inference
+#   cli         the lcpr executable (python/: the Python module)
 lcpr_add_layer(NAME core DEPS Threads::Threads)
 lcpr_add_layer(NAME data DEPS lcpr_core nlohmann_json::nlohmann_json PkgConfig::TURBOJPEG)
 lcpr_add_layer(NAME model DEPS lcpr_core TORCH)
@@ -19,6 +20,7 @@ lcpr_add_layer(NAME pipeline DEPS lcpr_core lcpr_data lcpr_model TORCH)
 lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval TORCH)
 lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval lcpr_eval
                yaml-cpp nlohmann_json::nlohmann_json TORCH)
+lcpr_add_layer(NAME runtime DEPS lcpr_core lcpr_model lcpr_checkpoint nlohmann_json::nlohmann_json TORCH)
 # c10d: ProcessGroupGloo's header is guarded by USE_C10D_GLOO (libtorch itself has Gloo; the headers
 # need libgloo-dev). NCCL only with a LibTorch built with CUDA (Debian's is CPU-only): -DLCPR_WITH_NCCL=ON.
 target_compile_definitions(lcpr_train PRIVATE USE_C10D_GLOO)

@@ -45,3 +45,8 @@ lcpr_layer_tests(pipeline DEPS lcpr_pipeline lcpr_testsupport_model TORCH)
 lcpr_layer_tests(eval DEPS lcpr_eval lcpr_checkpoint lcpr_synth lcpr_testsupport_model TORCH)
 lcpr_layer_tests(train DEPS lcpr_train TORCH)
 lcpr_layer_tests(cli DEPS lcpr_core)
+# The Python module against the CLI (not in builds without the module, e.g. the sanitizer build).
+if(LCPR_BUILD_PYTHON)
+  lcpr_layer_tests(python DEPS lcpr_checkpoint lcpr_synth lcpr_data TORCH)
+  add_dependencies(test_python lcpr_python)
+endif()

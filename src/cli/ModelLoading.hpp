@@ -1,5 +1,6 @@
 #pragma once
-// Building networks and pipelines from ModelOptions (LibTorch).
+// Building networks and pipelines from ModelOptions (LibTorch); the loading itself is
+// runtime/ModelLoader.hpp.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -7,27 +8,9 @@
 #include "cli/ModelOptions.hpp"
 #include "model/LcprNet.hpp"
 #include "pipeline/DescriptorPipeline.hpp"
+#include "runtime/ModelLoader.hpp"
 
 namespace lcpr::cli {
-
-/// A network with its weights, and what loading them said.
-struct LoadedModel {
-  LcprNet net{nullptr};
-  std::string checkpoint;                          ///< the file ("" for random initialisation)
-  nlohmann::json info = nlohmann::json::object();  ///< layout, epoch, prefix stripped, file size
-};
-
-/// The variant whose state-dict keys a checkpoint holds (fusion blocks: lcpr; only the image
-/// branch: lcpr-i; only the LiDAR branch: lcpr-l). Throws lcpr::Error naming the file otherwise.
-Variant detectVariant(const std::string& checkpoint);
-
-/// Reads a checkpoint into a new network of `variant` ("" = detectVariant) and the padding
-/// option, strictly (StateDict::loadFile), set to run inference in `precision` ("fp32", "bf16",
-/// "auto": model/Precision.hpp). Throws lcpr::Error naming the file or the precision.
-LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
-                      const std::string& precision);
-/// A network with the reference's random initialisation (for timing only).
-LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision);
 
 /// The checkpoint(s) of the options: one model per --checkpoint, --variant once for all or once
 /// per checkpoint. Throws lcpr::Error for a count mismatch.

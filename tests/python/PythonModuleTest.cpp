@@ -1,0 +1,191 @@
+// The Python module (python/lcpr_module.cpp) against the command line: on the real keyframe, its
+// descriptors (from files, and from NumPy images at camera size and at full size), its range
+// image, and its place database's answers equal what lcpr describe / project / index / query
+// write; a synthetic world's splits file reads back; bad inputs raise lcpr.Error with the CLI's
+// message. Runs /usr/bin/python3 with the module built into <build>/python.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "eval/EvalTestData.hpp"
+#include "support/TestEnv.hpp"
+
+namespace lcpr::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) {
+  return " " + shellQuote(p.string());
+}
+
+/// The one file in a folder of the real keyframe.
+fs::path onlyFile(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) return e.path();
+  ADD_FAILURE() << "no file in " << dir;
+  return {};
+}
+
+const char* kInputs = R"PY(
+import sys
+import numpy as np
+out = sys.argv[1]
+rng = np.random.default_rng(5)
+db = rng.standard_normal((50, 256)).astype(np.float32)
+db /= np.linalg.norm(db, axis=1, keepdims=True)
+queries = (db[:7] + 0.05 * rng.standard_normal((7, 256))).astype(np.float32)
+np.save(out + '/db.npy', db)
+np.save(out + '/queries.npy', queries)
+np.save(out + '/positions.npy', rng.uniform(-100, 100, (50, 2)))
+open(out + '/tokens.txt', 'w').write(''.join('place-%02d\n' % i for i in range(50)))
+)PY";
+
+const char* kCompare = R"PY(
+import json, sys
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+import lcpr
+d, ck, lidar = sys.argv[2], sys.argv[3], sys.argv[4]
+cams = sys.argv[5:11]
+problems = []
+def check(ok, what):
+    if not ok:
+        problems.append(what)
+
+m = lcpr.Model(ck, image_size=(64, 192), range_size=(8, 288))
+check(m.variant == 'lcpr', 'variant ' + m.variant)
+cli = np.array(json.load(open(d + '/describe.json'))['descriptor'], dtype=np.float32)
+files = m.describe_files(lidar, cams)
+check(files.dtype == np.float32 and files.shape == (256,), 'shape %s' % (files.shape,))
+check(np.array_equal(files, cli), 'describe_files differs from lcpr describe by %g' % np.abs(files - cli).max())
+points = np.fromfile(lidar, dtype=np.float32).reshape(-1, 5)
+small = lcpr.camera_images(cams, 64, 192)
+check(small.shape == (6, 64, 192, 3) and small.dtype == np.uint8, 'camera_images shape %s' % (small.shape,))
+check(np.array_equal(m.describe(list(small), points), cli), 'describe(arrays at camera size) differs')
+full = lcpr.camera_images(cams, 900, 1600)
+check(np.array_equal(m.describe([full[i] for i in range(6)], points), cli), 'describe(full-size arrays) differs')
+
+r = lcpr.range_image(points, 8, 288)
+cli_r = np.fromfile(d + '/range.f32', dtype=np.float32).reshape(8, 288)
+check(np.array_equal(r, cli_r), 'range_image differs from lcpr project')
+
+db = lcpr.PlaceDatabase(256)
+tokens = [t for t in open(d + '/tokens.txt').read().split('\n') if t]
+db.add(np.load(d + '/db.npy'), tokens, np.load(d + '/positions.npy'))
+check(len(db) == 50 and db.dim == 256, 'database size')
+queries = np.load(d + '/queries.npy')
+answer = json.load(open(d + '/query.json'))['queries']
+for name, base in (('built', db), ('loaded', lcpr.PlaceDatabase.load(d + '/places.lcprdb'))):
+    ids, dist = base.search(queries, 5)
+    check(ids.shape == (7, 5), name + ' ids shape')
+    for i, a in enumerate(answer):
+        want = [x['token'] for x in a['matches']]
+        got = [base.tokens()[j] for j in ids[i]]
+        check(got == want, '%s query %d: %s, lcpr query %s' % (name, i, got, want))
+        check(np.allclose(dist[i], [x['distance'] for x in a['matches']], rtol=1e-6, atol=1e-7), '%s distances %d' % (name, i))
+db.save(d + '/py.lcprdb')
+check(lcpr.PlaceDatabase.load(d + '/py.lcprdb').tokens() == tokens, 'saved database tokens')
+
+splits = lcpr.read_splits(d + '/splits.json')
+doc = json.load(open(d + '/splits.json'))
+check([s['token'] for s in splits['samples']] == [s['token'] for s in doc['samples']], 'splits tokens')
+check([s['role'] for s in splits['samples']] == [s['role'] for s in doc['samples']], 'splits roles')
+check(splits['counts']['database'] == doc['counts']['database'], 'splits counts')
+
+def raises(call, message, what):
+    try:
+        call()
+    except lcpr.Error as e:
+        check(str(e) == message, '%s: %r, expected %r' % (what, str(e), message))
+        return
+    except Exception as e:
+        problems.append('%s raised %s: %s' % (what, type(e).__name__, e))
+        return
+    problems.append(what + ' did not raise')
+cli_errors = json.load(open(d + '/cli_errors.json'))
+raises(lambda: lcpr.Model(d + '/missing.pth', (64, 192), (8, 288)), cli_errors['missing'], 'a missing checkpoint')
+raises(lambda: lcpr.PlaceDatabase.load(d + '/damaged.lcprdb'), cli_errors['damaged'], 'a damaged database')
+raises(lambda: lcpr.read_splits(d + '/edited.json'), cli_errors['edited'], 'an edited splits file')
+raises(lambda: m.describe(list(small)[:5], points), 'images: expected 6 H x W x 3 uint8 arrays in camera order, got 5', 'five images')
+raises(lambda: lcpr.range_image(points[:, :4]), 'points: expected an N x 5 float32 array (x, y, z, intensity, ring), got 2 dimensions', 'four columns')
+raises(lambda: lcpr.Model(ck, (64, 100), (8, 288)), 'image size 64x100: the camera width must be a multiple of 32 (the image branch has stride 32)', 'a width not a multiple of 32')
+print('checked %d descriptor values, %d range pixels, %d queries' % (cli.size, r.size, len(answer)))
+if problems:
+    print('\n'.join(problems))
+    sys.exit(1)
+)PY";
+
+/// The message of the CLI's one error line, without "lcpr: error: " and the newline.
+std::string cliMessage(const CommandResult& r) {
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const std::string prefix = "lcpr: error: ";
+  EXPECT_EQ(r.output.rfind(prefix, 0), 0u) << r.output;
+  std::string m = r.output.substr(std::min(prefix.size(), r.output.size()));
+  while (!m.empty() && m.back() == '\n') m.pop_back();
+  return m;
+}
+
+TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
+  TempDir dir;
+  const fs::path samples = sharedDir() / "data/nuscenes-keyframe/samples";
+  const fs::path lidar = onlyFile(samples / "LIDAR_TOP");
+  const fs::path ck = dir / "lcpr.pth";
+  writeRandomCheckpoint(ck, Variant::Lcpr, 31);
+  std::string cameras, camera_args;
+  for (const std::string_view c : kCameraChannels) {
+    const fs::path f = onlyFile(samples / std::string(c));
+    cameras += q(f);
+    camera_args += " --camera " + std::string(c) + "=" + shellQuote(f.string());
+  }
+  const std::string sizes = " --image-size 64x192 --range-size 8x288 --threads 1";
+  const CommandResult d = runLcpr("describe --checkpoint" + q(ck) + " --lidar" + q(lidar) + camera_args +
+                                  sizes + " --out" + q(dir / "describe.json"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const CommandResult p =
+      runLcpr("project --lidar" + q(lidar) + " --range-size 8x288 --out" + q(dir / "range.f32"));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const CommandResult in = runPython(kInputs, {dir.path().string()});
+  ASSERT_EQ(in.exit_code, 0) << in.output;
+  const CommandResult index =
+      runLcpr("index --descriptors" + q(dir / "db.npy") + " --tokens" + q(dir / "tokens.txt") +
+              " --positions" + q(dir / "positions.npy") + " --out" + q(dir / "places.lcprdb"));
+  ASSERT_EQ(index.exit_code, 0) << index.output;
+  const CommandResult query = runLcpr("query --db" + q(dir / "places.lcprdb") + " --descriptors" +
+                                      q(dir / "queries.npy") + " -k 5 --out" + q(dir / "query.json"));
+  ASSERT_EQ(query.exit_code, 0) << query.output;
+
+  // A synthetic world's splits file, an edited copy, a damaged database: the CLI's messages.
+  const SynthEvalData world = SynthEvalData::make(dir.path());
+  std::string text = readText(world.splits);
+  const std::string role = "\"role\":\"database\"";
+  ASSERT_NE(text.find(role), std::string::npos);
+  text.replace(text.find(role), role.size(), "\"role\":\"test\"");
+  writeText(dir / "edited.json", text);
+  std::string db = readText(dir / "places.lcprdb");
+  db[db.size() / 2] ^= 0x5a;
+  writeText(dir / "damaged.lcprdb", db);
+  const nlohmann::json errors = {
+      {"missing", cliMessage(runLcpr("describe --checkpoint" + q(dir / "missing.pth") + " --lidar" +
+                                     q(lidar) + camera_args + sizes + " --out" + q(dir / "x.json")))},
+      {"damaged", cliMessage(runLcpr("query --db" + q(dir / "damaged.lcprdb") + " --descriptors" +
+                                     q(dir / "queries.npy") + " --out" + q(dir / "x.json")))},
+      {"edited", cliMessage(runLcpr("describe --checkpoint" + q(ck) + " --dataroot" + q(world.dataroot) +
+                                    " --splits" + q(dir / "edited.json") + " --role database" + sizes +
+                                    " --out" + q(dir / "x.npy")))},
+  };
+  writeText(dir / "cli_errors.json", errors.dump());
+
+  std::vector<std::string> args = {(binaryDir() / "python").string(), dir.path().string(), ck.string(),
+                                   lidar.string()};
+  for (const std::string_view c : kCameraChannels)
+    args.push_back(onlyFile(samples / std::string(c)).string());
+  const CommandResult r = runPython(kCompare, args);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  std::printf("%s", r.output.c_str());
+}
+
+}  // namespace
+}  // namespace lcpr::test
