@@ -33,6 +33,22 @@ class PrepareCommand : public ::testing::Test {
     fixture.write("v1.0-trainval", trainval);
     fixture.write("v1.0-test", test);
   }
+  /// v1.0-trainval with a singapore-queenstown scene beside the two boston-seaport ones: 40
+  /// samples 0.4 m apart, so about half are queries, 10 % of which the reference draws as training
+  /// queries after the boston-seaport validation draw.
+  void writeWithQueenstown() {
+    std::vector<FixturePose> q, a, b;
+    for (int i = 0; i < 40; ++i) q.push_back({100.0 + 0.4 * i, 5.0, 0.0, kT0 + 10 * kDayUs + 500000LL * i});
+    for (int i = 0; i < 10; ++i) {
+      a.push_back({0.5 * i, 0.0, 0.0, kT0 + 500000LL * i});
+      b.push_back({0.5 * i, 0.3, 0.0, kT0 + 200 * kDayUs + 500000LL * i});
+    }
+    trainval = fixture.tables({{"scene-1", "boston-seaport", a},
+                               {"scene-2", "boston-seaport", b},
+                               {"scene-q", "singapore-queenstown", q}},
+                              true);
+    write();
+  }
   std::string out() const { return (dir / "splits.json").string(); }
   CommandResult prepare(const std::string& location, const std::string& extra = "") {
     return runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) + " --location " +
@@ -125,20 +141,7 @@ TEST_F(PrepareCommand, ADeviceAsOutIsWrittenThroughNotReplaced) {
 }
 
 TEST_F(PrepareCommand, AllLocationsInTheReferenceDrawOrderEqualSingleLocationRuns) {
-  // A singapore-queenstown scene: 40 samples 0.4 m apart, so about half are queries, 10 % of which
-  // the reference draws as training queries after the boston-seaport validation draw.
-  std::vector<FixturePose> q;
-  for (int i = 0; i < 40; ++i) q.push_back({100.0 + 0.4 * i, 5.0, 0.0, kT0 + 10 * kDayUs + 500000LL * i});
-  std::vector<FixturePose> a, b;
-  for (int i = 0; i < 10; ++i) {
-    a.push_back({0.5 * i, 0.0, 0.0, kT0 + 500000LL * i});
-    b.push_back({0.5 * i, 0.3, 0.0, kT0 + 200 * kDayUs + 500000LL * i});
-  }
-  trainval = fixture.tables({{"scene-1", "boston-seaport", a},
-                             {"scene-2", "boston-seaport", b},
-                             {"scene-q", "singapore-queenstown", q}},
-                            true);
-  write();
+  writeWithQueenstown();
   const fs::path all = dir / "all";
   const CommandResult r = runLcpr("prepare --dataroot " + shellQuote(fixture.dataroot().string()) +
                                   " --all-locations --out " + shellQuote(all.string()));
@@ -204,17 +207,7 @@ for location, code in codes.items():
 )PY";
 
 TEST_F(PrepareCommand, TheReferencesPreparedFilesAreImportedWithTheirMembers) {
-  std::vector<FixturePose> q, a, b;
-  for (int i = 0; i < 40; ++i) q.push_back({100.0 + 0.4 * i, 5.0, 0.0, kT0 + 10 * kDayUs + 500000LL * i});
-  for (int i = 0; i < 10; ++i) {
-    a.push_back({0.5 * i, 0.0, 0.0, kT0 + 500000LL * i});
-    b.push_back({0.5 * i, 0.3, 0.0, kT0 + 200 * kDayUs + 500000LL * i});
-  }
-  trainval = fixture.tables({{"scene-1", "boston-seaport", a},
-                             {"scene-2", "boston-seaport", b},
-                             {"scene-q", "singapore-queenstown", q}},
-                            true);
-  write();
+  writeWithQueenstown();
   const std::string root = shellQuote(fixture.dataroot().string());
   const fs::path own = dir / "own", ref = dir / "reference", imported = dir / "imported";
   ASSERT_EQ(
