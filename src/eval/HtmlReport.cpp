@@ -17,12 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-const char* kPalette[] = {"#2563eb", "#e11d48", "#059669", "#d97706", "#7c3aed", "#0891b2", "#4b5563"};
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string colorOf(std::size_t i) {
-  return kPalette[i % (sizeof kPalette / sizeof kPalette[0])];
-}
 
 double numberOr(const json& j, double fallback = kNaN) {
   return j.is_number() ? j.get<double>() : fallback;
@@ -56,23 +51,6 @@ std::vector<int> recallNs(const json& metrics) {
   for (const auto& [k, v] : metrics["recall_at_n_percent"].items()) ns.push_back(std::stoi(k));
   std::sort(ns.begin(), ns.end());
   return ns;
-}
-
-std::string cell(double v, int decimals = 2) {
-  if (std::isnan(v)) return "<td class=\"na\">&#8211;</td>";
-  return "<td>" + fixed(v, decimals) + "</td>";
-}
-
-/// A Recall@1 cell with the change from the baseline.
-std::string deltaCell(double v, double base) {
-  if (std::isnan(v)) return "<td class=\"na\">&#8211;</td>";
-  std::string s = "<td>" + fixed(v, 2);
-  if (!std::isnan(base)) {
-    const double d = v - base;
-    s += std::string("<span class=\"") + (d < -0.005 ? "delta-neg" : "delta-pos") + "\">" +
-         (d >= 0 ? "+" : "") + fixed(d, 2) + "</span>";
-  }
-  return s + "</td>";
 }
 
 bool hasKind(const json& results, const std::string& kind) {
@@ -162,7 +140,7 @@ std::string prSection(const json& r) {
   std::size_t i = 0;
   for (const json& m : r["models"]) {
     const json* base = experimentOf(m, "baseline");
-    addPrSeries(chart, (*base)["metrics"], text(m["label"]), colorOf(i), false);
+    addPrSeries(chart, (*base)["metrics"], text(m["label"]), reportColor(i), false);
     ++i;
   }
   const json& first = r["models"][0];
@@ -170,7 +148,7 @@ std::string prSection(const json& r) {
   for (const char* subset : {"day", "night"}) {
     if (first["subsets"].contains(subset)) {
       addPrSeries(chart, first["subsets"][subset]["metrics"], text(first["label"]) + " " + subset,
-                  colorOf(k++), true);
+                  reportColor(k++), true);
     }
   }
   return "<section id=\"pr\"><h2>Precision and recall</h2><p class=\"note\">A query is accepted when its "
@@ -196,8 +174,9 @@ std::string ablationSection(const json& r) {
     const json& mt = (*experimentOf(m, "baseline"))["metrics"];
     s << "<tr><td>" << xmlEscape(text(m["label"])) << "</td><td>" << xmlEscape(text(m["variant"]))
       << "</td><td>" << (m["circular_padding"].get<bool>() ? "circular" : "zero") << "</td>";
-    for (int n : ns) s << cell(numberOr(mt["recall_at_n_percent"][std::to_string(n)]));
-    s << cell(numberOr(mt["max_f1_sweep"]), 4) << cell(numberOr(mt["max_f1_exact"]), 4) << "</tr>";
+    for (int n : ns) s << reportCell(numberOr(mt["recall_at_n_percent"][std::to_string(n)]));
+    s << reportCell(numberOr(mt["max_f1_sweep"]), 4) << reportCell(numberOr(mt["max_f1_exact"]), 4)
+      << "</tr>";
   }
   return s.str() + "</tbody></table></section>";
 }
@@ -222,13 +201,13 @@ std::string occlusionSection(const json& r) {
   std::vector<SvgBarChart::Series> series;
   std::vector<double> all;
   for (std::size_t k = 0; k < r["models"].size(); ++k)
-    series.push_back({text(r["models"][k]["label"]), colorOf(k), {}});
+    series.push_back({text(r["models"][k]["label"]), reportColor(k), {}});
   for (const auto& [name, id] : rows) {
     s << "<tr><td>" << xmlEscape(name) << "</td>";
     for (std::size_t k = 0; k < r["models"].size(); ++k) {
       const json& m = r["models"][k];
       const double v = recallOf(m, id), base = recallOf(m, "baseline");
-      s << (id == "baseline" ? cell(v) : deltaCell(v, base));
+      s << (id == "baseline" ? reportCell(v) : reportDeltaCell(v, base));
       series[k].values.push_back(v);
       all.push_back(v);
     }
@@ -248,7 +227,7 @@ std::string brightnessChart(const json& r) {
   std::vector<SvgSeries> series;
   std::size_t k = 0;
   for (const json& m : r["models"]) {
-    SvgSeries v{text(m["label"]), colorOf(k++), {}, true, false, {}, ""};
+    SvgSeries v{text(m["label"]), reportColor(k++), {}, true, false, {}, ""};
     for (const json& e : m["experiments"]) {
       if (e["kind"] != "brightness" || !e["metrics"].is_object()) continue;
       const double y = numberOr(e["metrics"]["recall_at_n_percent"]["1"]);
@@ -296,7 +275,7 @@ std::string dayNight(const json& r) {
   std::vector<SvgBarChart::Series> series;
   std::vector<double> all;
   for (std::size_t k = 0; k < r["models"].size(); ++k)
-    series.push_back({text(r["models"][k]["label"]), colorOf(k), {}});
+    series.push_back({text(r["models"][k]["label"]), reportColor(k), {}});
   for (const char* subset : {"all", "day", "night"}) {
     s << "<tr><td>" << subset << "</td>";
     std::size_t count = 0;
@@ -305,8 +284,8 @@ std::string dayNight(const json& r) {
       const json& mt = std::string(subset) == "all" ? (*experimentOf(m, "baseline"))["metrics"]
                                                     : m["subsets"][subset]["metrics"];
       const double r1 = numberOr(mt["recall_at_n_percent"]["1"]);
-      s << cell(r1) << cell(numberOr(mt["recall_at_n_percent"]["5"]))
-        << cell(numberOr(mt["max_f1_sweep"]), 4);
+      s << reportCell(r1) << reportCell(numberOr(mt["recall_at_n_percent"]["5"]))
+        << reportCell(numberOr(mt["max_f1_sweep"]), 4);
       count = mt["queries_evaluated"].get<std::size_t>();
       series[k].values.push_back(r1);
       all.push_back(r1);
@@ -342,7 +321,7 @@ std::string yawSection(const json& r) {
   std::size_t k = 0;
   double hi = 360.0;
   for (const json& m : r["models"]) {
-    SvgSeries v{text(m["label"]), colorOf(k++), {{0.0, recallOf(m, "baseline")}}, true, false, {}, ""};
+    SvgSeries v{text(m["label"]), reportColor(k++), {{0.0, recallOf(m, "baseline")}}, true, false, {}, ""};
     all.push_back(v.points.front().second);
     for (const json& e : m["experiments"]) {
       if (e["kind"] != "yaw" || !e["metrics"].is_object()) continue;
@@ -379,8 +358,8 @@ std::string experimentsSection(const json& r) {
     for (const json& m : r["models"]) {
       const json* x = experimentOf(m, text(e["id"]));
       const bool ok = x && (*x)["metrics"].is_object();
-      for (int n : {1, 5, 10}) s << cell(ok ? recallOf(m, text(e["id"]), n) : kNaN);
-      s << cell(ok ? numberOr((*x)["metrics"]["max_f1_sweep"]) : kNaN, 4);
+      for (int n : {1, 5, 10}) s << reportCell(ok ? recallOf(m, text(e["id"]), n) : kNaN);
+      s << reportCell(ok ? numberOr((*x)["metrics"]["max_f1_sweep"]) : kNaN, 4);
     }
     s << "</tr>";
   }
@@ -392,14 +371,14 @@ std::string experimentsSection(const json& r) {
 std::string trainingSection(const json& r) {
   if (!r.contains("training") || !r["training"].is_object() || !r["training"].contains("epochs")) return "";
   const json& epochs = r["training"]["epochs"];
-  SvgSeries loss{"triplet loss (mean over the epoch's queries)", colorOf(0), {}, true, false, {}, ""};
+  SvgSeries loss{"triplet loss (mean over the epoch's queries)", reportColor(0), {}, true, false, {}, ""};
   std::vector<SvgSeries> recall;
   std::vector<double> all;
   int k = 0;
   double last_epoch = 1.0;
   for (int n : {1, 5}) {
     SvgSeries v{"validation Recall@" + std::to_string(n),
-                colorOf(static_cast<std::size_t>(k++)),
+                reportColor(static_cast<std::size_t>(k++)),
                 {},
                 true,
                 n != 1,

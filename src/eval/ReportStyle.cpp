@@ -1,5 +1,9 @@
 #include "eval/ReportStyle.hpp"
 
+#include <cmath>
+
+#include "eval/XmlText.hpp"
+
 namespace lcpr {
 namespace {
 
@@ -50,10 +54,32 @@ footer { color: var(--muted); font-size: 12.5px; padding: 0 0 30px; }
 ul.failures li { font-size: 13px; margin: 3px 0; }
 )CSS";
 
+const char* kPalette[] = {"#2563eb", "#e11d48", "#059669", "#d97706", "#7c3aed", "#0891b2", "#4b5563"};
+
 }  // namespace
 
 const char* reportStyleCss() {
   return kCss;
+}
+
+std::string reportColor(std::size_t i) {
+  return kPalette[i % (sizeof kPalette / sizeof kPalette[0])];
+}
+
+std::string reportCell(double v, int decimals) {
+  if (std::isnan(v)) return "<td class=\"na\">&#8211;</td>";
+  return "<td>" + fixed(v, decimals) + "</td>";
+}
+
+std::string reportDeltaCell(double v, double base) {
+  if (std::isnan(v)) return "<td class=\"na\">&#8211;</td>";
+  std::string s = "<td>" + fixed(v, 2);
+  if (!std::isnan(base)) {
+    const double d = v - base;
+    s += std::string("<span class=\"") + (d < -0.005 ? "delta-neg" : "delta-pos") + "\">" +
+         (d >= 0 ? "+" : "") + fixed(d, 2) + "</span>";
+  }
+  return s + "</td>";
 }
 
 }  // namespace lcpr

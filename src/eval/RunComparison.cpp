@@ -18,7 +18,6 @@ namespace comparison {
 using nlohmann::json;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const char* kPalette[] = {"#2563eb", "#e11d48", "#059669", "#d97706", "#7c3aed", "#0891b2", "#4b5563"};
 
 double numberOr(const json& j) {
   return j.is_number() ? j.get<double>() : kNaN;
@@ -142,22 +141,6 @@ std::string trainingText(const json& t) {
          number(t["best_recall@1"], 2) + " @ " + number(t["best_epoch"], 0) + ")";
 }
 
-std::string htmlCell(const json& j, int decimals) {
-  if (!j.is_number()) return "<td class=\"na\">&#8211;</td>";
-  return "<td>" + fixed(j.get<double>(), decimals) + "</td>";
-}
-
-std::string deltaCell(const json& v, const json& base) {
-  if (!v.is_number()) return "<td class=\"na\">&#8211;</td>";
-  std::string s = "<td>" + fixed(v.get<double>(), 2);
-  if (base.is_number()) {
-    const double d = v.get<double>() - base.get<double>();
-    s += std::string("<span class=\"") + (d < -0.005 ? "delta-neg" : "delta-pos") + "\">" +
-         (d >= 0 ? "+" : "") + fixed(d, 2) + "</span>";
-  }
-  return s + "</td>";
-}
-
 std::string runsTable(const json& rows, bool with_model) {
   std::ostringstream s;
   s << "<section id=\"runs\"><h2>Runs</h2><p class=\"note\">Test metrics of each run's evaluation "
@@ -172,15 +155,15 @@ std::string runsTable(const json& rows, bool with_model) {
     const json none = nullptr;
     s << "<tr><td title=\"" << xmlEscape(row["source"].get<std::string>()) << "\">"
       << xmlEscape(rowName(row, with_model)) << "</td><td>" << xmlEscape(row["variant"].get<std::string>())
-      << "</td>" << htmlCell(row["queries"], 0) << htmlCell(row["recall@1"], 2)
-      << htmlCell(row["recall@5"], 2) << htmlCell(row["recall@10"], 2) << htmlCell(row["max_f1"], 4)
-      << htmlCell(t.is_object() ? t["epochs"] : none, 0)
-      << htmlCell(t.is_object() ? t["initial_recall@1"] : none, 2)
-      << htmlCell(t.is_object() ? t["last_recall@1"] : none, 2) << "<td>"
+      << "</td>" << reportCell(numberOr(row["queries"]), 0) << reportCell(numberOr(row["recall@1"]), 2)
+      << reportCell(numberOr(row["recall@5"]), 2) << reportCell(numberOr(row["recall@10"]), 2)
+      << reportCell(numberOr(row["max_f1"]), 4) << reportCell(numberOr(t.is_object() ? t["epochs"] : none), 0)
+      << reportCell(numberOr(t.is_object() ? t["initial_recall@1"] : none), 2)
+      << reportCell(numberOr(t.is_object() ? t["last_recall@1"] : none), 2) << "<td>"
       << (t.is_object() && t["best_recall@1"].is_number()
               ? fixed(t["best_recall@1"].get<double>(), 2) + " (" + number(t["best_epoch"], 0) + ")"
               : "&#8211;")
-      << "</td>" << htmlCell(t.is_object() ? t["last_loss"] : none, 4) << "</tr>";
+      << "</td>" << reportCell(numberOr(t.is_object() ? t["last_loss"] : none), 4) << "</tr>";
   }
   return s.str() + "</tbody></table></section>";
 }
@@ -195,13 +178,13 @@ std::string experimentsTable(const std::vector<RunRecord>& runs, const json& row
        "<table id=\"table-runs-experiments\"><thead><tr><th>experiment</th>";
   for (const json& row : rows) s << "<th>" << xmlEscape(rowName(row, with_model)) << "</th>";
   s << "</tr></thead><tbody><tr><td>baseline</td>";
-  for (const json& row : rows) s << htmlCell(row["recall@1"], 2);
+  for (const json& row : rows) s << reportCell(numberOr(row["recall@1"]), 2);
   s << "</tr>";
   for (const std::string& id : ids) {
     s << "<tr><td>" << xmlEscape(experimentLabel(runs, id)) << "</td>";
     for (const json& row : rows) {
       const json& x = row["experiments"];
-      s << deltaCell(x.contains(id) ? x[id] : json(nullptr), row["recall@1"]);
+      s << reportDeltaCell(x.contains(id) ? numberOr(x[id]) : kNaN, numberOr(row["recall@1"]));
     }
     s << "</tr>";
   }
@@ -215,7 +198,7 @@ std::string curves(const std::vector<RunRecord>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const json& t = trainingOf(runs[i]);
     if (!t.is_object() || !t.contains("epochs") || !t["epochs"].is_array()) continue;
-    const std::string color = kPalette[i % (sizeof kPalette / sizeof kPalette[0])];
+    const std::string color = reportColor(i);
     SvgSeries r{runs[i].label, color, {}, true, false, {}, ""};
     SvgSeries l{runs[i].label, color, {}, true, false, {}, ""};
     for (const json& e : t["epochs"]) {
