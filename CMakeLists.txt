@@ -18,16 +18,17 @@ option(LCPR_TESTS_BUILD_CLI "Test executables depend on the lcpr executable (tes
 option(LCPR_USE_PCH "Precompile <torch/torch.h> once for every torch translation unit" ON)
 option(LCPR_CTEST_PER_SUITE "One CTest entry per GoogleTest suite (OFF: one per test)" ON)
 option(LCPR_BUILD_PYTHON "Build the Python module (pybind11) in <build>/python" ON)
+option(LCPR_BUILD_LIBRARY "Build the installable shared library lcpr::lcpr (include/lcpr/)" ON)
 option(LCPR_UNITY_BUILD "Compile the torch targets' sources in batches (cmake/LcprLayer.cmake)" ON)
 set(LCPR_UNITY_BATCH 8 CACHE STRING "Torch sources per unity translation unit")
 set(LCPR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder with parity fixtures and real sensor data (tests only)")
 
-# The Python module is a shared object built from the same static libraries as the executables,
-# so with it every translation unit is position-independent: -fPIC for executables too (not
-# CMake's POSITION_INDEPENDENT_CODE, which gives executables -fPIE), so that libraries and
-# executables keep sharing one precompiled torch header (cmake/LcprLayer.cmake).
-if(LCPR_BUILD_PYTHON)
+# The Python module and the shared library are built from the same static libraries as the
+# executables, so with either every translation unit is position-independent: -fPIC for
+# executables too (not CMake's POSITION_INDEPENDENT_CODE, which gives executables -fPIE), so that
+# libraries and executables keep sharing one precompiled torch header (cmake/LcprLayer.cmake).
+if(LCPR_BUILD_PYTHON OR LCPR_BUILD_LIBRARY)
   add_compile_options(-fPIC)
 endif()
 
@@ -93,7 +94,10 @@ foreach(t torch torch_cpu c10)
   endif()
 endforeach()
 
+include(GNUInstallDirs)
 include(cmake/LcprLayer.cmake)
+# The public headers' version (include/lcpr/Version.hpp.in).
+configure_file(include/lcpr/Version.hpp.in "${CMAKE_BINARY_DIR}/include/lcpr/Version.hpp" @ONLY)
 
 # The one precompiled <torch/torch.h> that every torch target reuses (lcpr_torch_sources).
 if(LCPR_USE_PCH)
@@ -107,6 +111,7 @@ add_subdirectory(src)
 if(LCPR_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+include(cmake/LcprInstall.cmake)
 
 if(LCPR_BUILD_TESTS)
   enable_testing()

@@ -29,6 +29,10 @@ function(lcpr_torch_sources target)
   endif()
 endfunction()
 
+# What the layers include: their own headers as "<layer>/<Type>.hpp" (src/) and the public API as
+# "lcpr/<Type>.hpp" (include/, and the generated lcpr/Version.hpp in the build folder).
+set(LCPR_INTERNAL_INCLUDE_DIRS "${CMAKE_SOURCE_DIR}/src" "${CMAKE_SOURCE_DIR}/include" "${CMAKE_BINARY_DIR}/include")
+
 # lcpr_add_layer(NAME <dir> DEPS <targets...> [TORCH])
 # One static library per layer: every .cpp of src/<dir>/ (one type per file, so adding a type is
 # adding a file). TORCH marks layers whose sources include <torch/torch.h>: they get the
@@ -39,7 +43,7 @@ function(lcpr_add_layer)
   if(NOT _srcs)
     # Header-only so far.
     add_library(lcpr_${L_NAME} INTERFACE)
-    target_include_directories(lcpr_${L_NAME} INTERFACE "${CMAKE_SOURCE_DIR}/src")
+    target_include_directories(lcpr_${L_NAME} INTERFACE ${LCPR_INTERNAL_INCLUDE_DIRS})
     target_link_libraries(lcpr_${L_NAME} INTERFACE ${L_DEPS})
     if(L_TORCH)
       target_link_libraries(lcpr_${L_NAME} INTERFACE torch)
@@ -47,7 +51,7 @@ function(lcpr_add_layer)
     return()
   endif()
   add_library(lcpr_${L_NAME} STATIC ${_srcs})
-  target_include_directories(lcpr_${L_NAME} PUBLIC "${CMAKE_SOURCE_DIR}/src")
+  target_include_directories(lcpr_${L_NAME} PUBLIC ${LCPR_INTERNAL_INCLUDE_DIRS})
   target_compile_options(lcpr_${L_NAME} PRIVATE ${LCPR_WARNINGS})
   target_link_libraries(lcpr_${L_NAME} PUBLIC ${L_DEPS})
   if(L_TORCH)
@@ -67,6 +71,7 @@ function(lcpr_add_test)
   target_include_directories(${T_NAME} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} lcpr_testsupport GTest::gtest GTest::gmock)
   if(T_TORCH)
+    target_link_libraries(${T_NAME} PRIVATE lcpr_model)  # AsanTensorCacheInit.cpp
     lcpr_torch_sources(${T_NAME})
   endif()
   set(_env "LCPR_SHARED_DIR=${LCPR_SHARED_DIR};LCPR_BINARY_DIR=${CMAKE_BINARY_DIR};LCPR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

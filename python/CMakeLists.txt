@@ -8,5 +8,5 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(lcpr_python MODULE NO_EXTRAS lcpr_module.cpp)
 set_target_properties(lcpr_python PROPERTIES OUTPUT_NAME lcpr LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
 target_compile_options(lcpr_python PRIVATE ${LCPR_WARNINGS})
-target_link_libraries(lcpr_python PRIVATE lcpr_runtime lcpr_pipeline lcpr_retrieval lcpr_data lcpr_core)
-lcpr_torch_sources(lcpr_python)
+# The module is over the public API (torch-free headers) and the splits file reader.
+target_link_libraries(lcpr_python PRIVATE lcpr_runtime lcpr_data)

@@ -1,31 +1,23 @@
 // The Python module `lcpr` (pybind11): LCPR descriptors, range images, camera images, place
-// databases and splits files from Python, through the same code as the lcpr command line, so the
-// numbers are the CLI's. NumPy arrays in (read in place when they are C-ordered and of the right
-// type) and out (owning their buffers, no copy); the GIL is released while the network, the file
-// readers or the search run; lcpr's errors are raised as lcpr.Error with the CLI's message.
-#include <malloc.h>
+// databases and splits files from Python, through the C++ library's public API (include/lcpr/),
+// the same code as the lcpr command line, so the numbers are the CLI's. NumPy arrays in (read in place when
+// they are C-ordered and of the right type) and out (owning their buffers, no copy); the GIL is released
+// while the network, the file readers or the search run; lcpr's errors are raised as lcpr.Error with the
+// CLI's message.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
-#include <torch/torch.h>
 
 #include <array>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "core/Error.hpp"
-#include "core/PilResize.hpp"
-#include "core/RangeProjection.hpp"
-#include "data/BoundedJson.hpp"
-#include "data/CameraPipeline.hpp"
 #include "data/SplitsFile.hpp"
-#include "model/InputResolution.hpp"
-#include "pipeline/DescriptorPipeline.hpp"
-#include "retrieval/PlaceDatabase.hpp"
-#include "runtime/ModelLoader.hpp"
+#include "lcpr/lcpr.hpp"
 
 namespace py = pybind11;
 
@@ -50,138 +42,111 @@ py::object toPython(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
-lcpr::PointCloud pointsFrom(const Floats& points) {
+/// An N x 5 float32 array as a sweep view (read in place).
+lcpr::SweepView sweepFrom(const Floats& points) {
   if (points.ndim() != 2 || points.shape(1) != 5)
     throw Error("points: expected an N x 5 float32 array (x, y, z, intensity, ring), got " +
                 std::to_string(points.ndim()) + " dimensions");
-  lcpr::PointCloud cloud;
-  cloud.data.assign(points.data(), points.data() + points.size());
-  return cloud;
+  return {points.data(), static_cast<std::size_t>(points.shape(0))};
 }
 
-std::array<std::filesystem::path, lcpr::kNumCameras> cameraPaths(
-    const std::vector<std::filesystem::path>& paths) {
-  if (paths.size() != lcpr::kNumCameras)
+lcpr::CameraFiles cameraFiles(const std::vector<std::string>& paths) {
+  if (paths.size() != lcpr::kCameraCount)
     throw Error(
         "cameras: expected 6 files (CAM_FRONT, CAM_FRONT_RIGHT, CAM_BACK_RIGHT, CAM_BACK, "
         "CAM_BACK_LEFT, CAM_FRONT_LEFT), got " +
         std::to_string(paths.size()));
-  std::array<std::filesystem::path, lcpr::kNumCameras> out;
+  lcpr::CameraFiles out;
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = paths[i];
   return out;
 }
 
-lcpr::ImageU8 imageFrom(const Bytes& image, std::size_t i, int height, int width) {
-  if (image.ndim() != 3 || image.shape(2) != 3)
-    throw Error("images[" + std::to_string(i) + "]: expected an H x W x 3 uint8 RGB array");
-  const int h = static_cast<int>(image.shape(0)), w = static_cast<int>(image.shape(1));
-  if (h == height && w == width) {
-    lcpr::ImageU8 out(h, w, 3);
-    std::copy(image.data(), image.data() + image.size(), out.data.begin());
-    return out;
-  }
-  return lcpr::pilResizeBilinear(image.data(), h, w, 3, height, width);  // as the camera pipeline
-}
-
-/// A checkpoint's network with the pipeline that feeds it at one input resolution.
+/// The public API's model (include/lcpr/Model.hpp) with NumPy in and out.
 class Model {
  public:
   Model(const std::string& checkpoint, std::pair<int, int> image_size, std::pair<int, int> range_size,
-        const std::string& variant, const std::string& precision, bool circular_padding) {
-    lcpr::InputResolution r;
-    std::tie(r.image_height, r.image_width) = image_size;
-    std::tie(r.range_height, r.range_width) = range_size;
-    r.validate();
-    loaded_ = lcpr::loadModel(checkpoint, variant, circular_padding, precision);
-    lcpr::DescriptorPipelineSettings s;
-    s.frames.loader.cameras.height = r.image_height;
-    s.frames.loader.cameras.width = r.image_width;
-    s.frames.range.height = r.range_height;
-    s.frames.range.width = r.range_width;
-    pipeline_ = std::make_unique<lcpr::DescriptorPipeline>(loaded_.net, s);
-  }
+        const std::string& variant, const std::string& precision, bool circular_padding)
+      : model_(checkpoint, options(image_size, range_size, variant, precision, circular_padding)) {}
 
-  py::array_t<float> describeFiles(const std::filesystem::path& lidar,
-                                   const std::vector<std::filesystem::path>& cameras) {
-    const auto paths = cameraPaths(cameras);
+  py::array_t<float> describeFiles(const std::string& lidar, const std::vector<std::string>& cameras) {
+    const lcpr::CameraFiles files = cameraFiles(cameras);
     std::vector<float> d;
     {
       py::gil_scoped_release unlocked;
-      d = describe(pipeline_->preparer().loader().loadFiles(lidar, paths));
+      d = model_.describeFiles(lidar, files);
     }
-    return owningArray(std::move(d), {256});
+    return descriptorArray(std::move(d));
   }
 
   py::array_t<float> describeArrays(const std::vector<Bytes>& images, const Floats& points) {
-    if (images.size() != lcpr::kNumCameras)
+    if (images.size() != lcpr::kCameraCount)
       throw Error("images: expected 6 H x W x 3 uint8 arrays in camera order, got " +
                   std::to_string(images.size()));
-    lcpr::Frame frame;
-    const auto& cams = pipeline_->settings().frames.loader.cameras;
-    for (std::size_t i = 0; i < images.size(); ++i)
-      frame.cameras[i] = imageFrom(images[i], i, cams.height, cams.width);
-    frame.lidar = pointsFrom(points);
+    lcpr::CameraImagesView views;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      if (images[i].ndim() != 3 || images[i].shape(2) != 3)
+        throw Error("images[" + std::to_string(i) + "]: expected an H x W x 3 uint8 RGB array");
+      views[i] = {images[i].data(), static_cast<int>(images[i].shape(0)),
+                  static_cast<int>(images[i].shape(1))};
+    }
+    const lcpr::SweepView sweep = sweepFrom(points);
     std::vector<float> d;
     {
       py::gil_scoped_release unlocked;
-      d = describe(std::move(frame));
+      d = model_.describe(views, sweep);
     }
-    return owningArray(std::move(d), {256});
+    return descriptorArray(std::move(d));
   }
 
-  std::string variant() const { return lcpr::variantName(loaded_.net->config().variant); }
-  py::object info() const { return toPython(loaded_.info); }
+  std::string variant() const { return model_.variant(); }
+  py::object info() const { return py::module_::import("json").attr("loads")(model_.loadInfoJson()); }
 
  private:
-  std::vector<float> describe(lcpr::Frame frame) {
-    const torch::Tensor d = pipeline_->describeOne(pipeline_->preparer().prepare(std::move(frame)))
-                                .to(torch::kFloat32)
-                                .contiguous();
-    return std::vector<float>(d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
+  static lcpr::ModelOptions options(std::pair<int, int> image_size, std::pair<int, int> range_size,
+                                    const std::string& variant, const std::string& precision,
+                                    bool circular_padding) {
+    lcpr::ModelOptions o;
+    std::tie(o.image_height, o.image_width) = image_size;
+    std::tie(o.range_height, o.range_width) = range_size;
+    o.variant = variant;
+    o.precision = precision;
+    o.circular_padding = circular_padding;
+    return o;
+  }
+  static py::array_t<float> descriptorArray(std::vector<float> d) {
+    const auto n = static_cast<py::ssize_t>(d.size());
+    return owningArray(std::move(d), {n});
   }
 
-  lcpr::LoadedModel loaded_;
-  std::unique_ptr<lcpr::DescriptorPipeline> pipeline_;
+  lcpr::Model model_;
 };
 
 py::array_t<float> rangeImage(const Floats& points, int height, int width) {
-  lcpr::RangeProjectionSettings s;
-  s.height = height;
-  s.width = width;
-  s.validate();
-  const lcpr::PointCloud cloud = pointsFrom(points);
-  lcpr::RangeProjectionResult r;
+  const lcpr::SweepView sweep = sweepFrom(points);
+  std::vector<float> r;
   {
     py::gil_scoped_release unlocked;
-    r = lcpr::RangeProjection(s).project(cloud);
+    r = lcpr::rangeImage(sweep, height, width);
   }
-  return owningArray(std::move(r.image.data), {height, width});
+  return owningArray(std::move(r), {height, width});
 }
 
-py::array_t<std::uint8_t> cameraImages(const std::vector<std::filesystem::path>& files, int height,
-                                       int width) {
-  lcpr::CameraPipelineSettings s;
-  s.height = height;
-  s.width = width;
-  s.validate();
-  const auto paths = cameraPaths(files);
-  lcpr::CameraImages images;
+py::array_t<std::uint8_t> cameraImages(const std::vector<std::string>& files, int height, int width) {
+  const lcpr::CameraFiles paths = cameraFiles(files);
+  std::vector<std::uint8_t> all;
   {
     py::gil_scoped_release unlocked;
-    images = lcpr::CameraPipeline(s).load(paths);
+    all = lcpr::cameraImages(paths, height, width);
   }
-  std::vector<std::uint8_t> all;
-  all.reserve(6 * static_cast<std::size_t>(height) * width * 3);
-  for (const lcpr::ImageU8& im : images.images) all.insert(all.end(), im.data.begin(), im.data.end());
   return owningArray(std::move(all), {6, height, width, 3});
 }
 
-/// The place database: descriptors with their tokens, positions and times, searched exactly as
-/// lcpr query searches them.
+/// The public API's place database (include/lcpr/Database.hpp): descriptors with their tokens,
+/// positions and times, searched exactly as lcpr query searches them.
 class Database {
  public:
   explicit Database(int dim) : db_(dim) {}
-  explicit Database(lcpr::PlaceDatabase db) : db_(std::move(db)) {}
+  explicit Database(lcpr::Database db) : db_(std::move(db)) {}
 
   void add(const Floats& descriptors, const std::vector<std::string>& tokens, const Doubles& positions,
            const std::vector<std::int64_t>& timestamps) {
@@ -195,13 +160,12 @@ class Database {
     if (!timestamps.empty() && timestamps.size() != n)
       throw Error(std::to_string(timestamps.size()) + " timestamps for " + std::to_string(n) +
                   " descriptors");
-    std::vector<lcpr::PlaceRecord> records(n);
+    std::vector<lcpr::Place> places(n);
     for (std::size_t i = 0; i < n; ++i)
-      records[i] = {tokens[i],
-                    {positions.data()[2 * i], positions.data()[2 * i + 1]},
-                    timestamps.empty() ? 0 : timestamps[i]};
+      places[i] = {tokens[i], positions.data()[2 * i], positions.data()[2 * i + 1],
+                   timestamps.empty() ? 0 : timestamps[i]};
     py::gil_scoped_release unlocked;
-    db_.add(descriptors.data(), records);
+    db_.add(descriptors.data(), places);
   }
 
   /// (ids N x k int64, squared L2 distances N x k float32), nearest first; -1 / inf beyond the size.
@@ -209,16 +173,16 @@ class Database {
     if (queries.ndim() != 2 || queries.shape(1) != db_.dim())
       throw Error("queries: expected an N x " + std::to_string(db_.dim()) + " float32 array");
     const auto n = static_cast<std::size_t>(queries.shape(0));
-    std::vector<std::vector<lcpr::PlaceMatch>> matches;
+    std::vector<std::vector<lcpr::Match>> matches;
     {
       py::gil_scoped_release unlocked;
-      matches = db_.query(queries.data(), n, k);
+      matches = db_.search(queries.data(), n, k);
     }
     std::vector<std::int64_t> ids(n * k, -1);
     std::vector<float> distances(n * k, std::numeric_limits<float>::infinity());
     for (std::size_t q = 0; q < n; ++q)
       for (std::size_t j = 0; j < matches[q].size() && j < k; ++j) {
-        ids[q * k + j] = matches[q][j].id;
+        ids[q * k + j] = static_cast<std::int64_t>(matches[q][j].id);
         distances[q * k + j] = matches[q][j].distance;
       }
     const auto rows = static_cast<py::ssize_t>(n), cols = static_cast<py::ssize_t>(k);
@@ -226,30 +190,33 @@ class Database {
                           owningArray(std::move(distances), {rows, cols}));
   }
 
-  void save(const std::filesystem::path& path) const {
+  void save(const std::string& path) const {
     py::gil_scoped_release unlocked;
     db_.save(path);
   }
-  static Database load(const std::filesystem::path& path) {
+  static Database load(const std::string& path) {
     py::gil_scoped_release unlocked;
-    return Database(lcpr::PlaceDatabase::load(path));
+    return Database(lcpr::Database::load(path));
   }
 
   std::vector<std::string> tokens() const {
     std::vector<std::string> out;
-    for (const lcpr::PlaceRecord& r : db_.records()) out.push_back(r.token);
+    for (std::size_t i = 0; i < db_.size(); ++i) out.push_back(db_.place(i).token);
     return out;
   }
   py::array_t<double> positions() const {
     std::vector<double> xy;
-    for (const lcpr::PlaceRecord& r : db_.records()) xy.insert(xy.end(), {r.xy.x, r.xy.y});
+    for (std::size_t i = 0; i < db_.size(); ++i) {
+      const lcpr::Place p = db_.place(i);
+      xy.insert(xy.end(), {p.x, p.y});
+    }
     return owningArray(std::move(xy), {static_cast<py::ssize_t>(db_.size()), 2});
   }
   std::size_t size() const { return db_.size(); }
   int dim() const { return db_.dim(); }
 
  private:
-  lcpr::PlaceDatabase db_;
+  lcpr::Database db_;
 };
 
 /// A splits file as a dict: location, settings, counts and the samples (token, x, y, timestamp, role).
@@ -284,8 +251,7 @@ PYBIND11_MODULE(lcpr, m) {
   m.doc() = "LCPR multimodal (six cameras + LiDAR) place recognition: the lcpr C++ library from Python";
   // As every lcpr program (docs/PLATFORM.md "Allocator"): large tensors stay mapped instead of
   // being returned to the system after every forward pass (2-3.5x faster).
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocator();
 
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
@@ -293,14 +259,12 @@ PYBIND11_MODULE(lcpr, m) {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
       error(e.what());
-    } catch (const c10::Error& e) {
-      error(e.what_without_backtrace());
     }
   });
 
   m.def(
-      "set_threads", [](int n) { at::set_num_threads(n); }, py::arg("threads"),
-      "LibTorch's intra-op threads for the network");
+      "set_threads", [](int n) { lcpr::setThreads(n); }, py::arg("threads"),
+      "LibTorch's intra-op threads for the network (the whole process; 0 leaves the default)");
 
   py::class_<Model>(m, "Model", "A checkpoint's network at one input resolution")
       .def(py::init<const std::string&, std::pair<int, int>, std::pair<int, int>, const std::string&,

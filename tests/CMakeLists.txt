@@ -43,10 +43,17 @@ lcpr_layer_tests(retrieval DEPS lcpr_retrieval)
 lcpr_layer_tests(synth DEPS lcpr_synth lcpr_data)
 lcpr_layer_tests(pipeline DEPS lcpr_pipeline lcpr_testsupport_model TORCH)
 lcpr_layer_tests(eval DEPS lcpr_eval lcpr_checkpoint lcpr_synth lcpr_testsupport_model TORCH)
-lcpr_layer_tests(train DEPS lcpr_train TORCH)
+lcpr_layer_tests(train DEPS lcpr_train lcpr_eval TORCH)
 lcpr_layer_tests(cli DEPS lcpr_core)
+lcpr_layer_tests(layout DEPS lcpr_core)
 # The Python module against the CLI (not in builds without the module, e.g. the sanitizer build).
 if(LCPR_BUILD_PYTHON)
   lcpr_layer_tests(python DEPS lcpr_checkpoint lcpr_synth lcpr_data TORCH)
   add_dependencies(test_python lcpr_python)
+endif()
+# The installed library: cmake --install, then examples/ built against the prefix (needs what is
+# installed built: the library, the program and the Python module).
+if(LCPR_BUILD_LIBRARY AND LCPR_BUILD_PYTHON)
+  lcpr_layer_tests(install DEPS lcpr_checkpoint lcpr_synth lcpr_retrieval lcpr_data TORCH)
+  add_dependencies(test_install lcpr_library lcpr_python)
 endif()

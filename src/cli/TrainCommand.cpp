@@ -182,7 +182,8 @@ void runTrain(const TrainArgs& a) {
       const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
       args.insert(args.end(), {"--threads", std::to_string(std::max(1, cores / a.nproc))});
     }
-    const int code = ProcessLauncher::run(args, a.nproc, a.has("--master-port") ? a.master_port : 0);
+    const int code =
+        ProcessLauncher::run(args, a.nproc, a.has("--master-port") ? a.master_port : 0, std::cerr);
     if (code != 0) throw CLI::RuntimeError(code);
     return;
   }
@@ -191,7 +192,7 @@ void runTrain(const TrainArgs& a) {
   const TrainSettings& settings = resolved.settings;
   const StopPoint stop_point;  // a signal stops after the current step, writing last.pth.tar
   DistributedContext dist(settings.distributed);
-  Trainer trainer(settings, dist, std::cout);
+  Trainer trainer(settings, dist, std::cout, std::cerr);
   const TrainResult result = trainer.run(a.validate_initial);
   if (dist.isMain()) {
     if (result.initial_recall)

@@ -7,7 +7,7 @@
 namespace lcpr {
 
 /// The spherical projection of a LiDAR sweep into a range image. The defaults are the reference
-/// preprocessing (../shared/parity/README.md, LCPR's gen_range.py): nuScenes HDL-32E, 32 x 1056.
+/// preprocessing (docs/PROTOCOL.md "Inputs", LCPR's gen_range.py): nuScenes HDL-32E, 32 x 1056.
 struct RangeProjectionSettings {
   int height = 32;                ///< image rows
   int width = 1056;               ///< image columns
@@ -34,7 +34,7 @@ struct RangeProjectionResult {
   std::size_t dropped_out_of_range = 0;  ///< range <= min_range or range >= max_range
 };
 
-/// Range projection with the reference's exact conventions (parity README): rotate by the yaw
+/// Range projection with the reference's exact conventions (docs/PROTOCOL.md): rotate by the yaw
 /// offset, range r = |p|, column = floor(0.5 * (1 - atan2(y, x) / pi) * W),
 /// row = floor((1 - (asin(z / r) - fov_down) / (fov_up - fov_down)) * H), both clamped into the
 /// image; the closest point of a pixel wins. Angles and ranges are computed in float64 as the

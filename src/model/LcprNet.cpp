@@ -17,7 +17,6 @@ namespace F = torch::nn::functional;
 constexpr int64_t kCameras = static_cast<int64_t>(kNumCameras);
 constexpr int64_t kHeads = 4;
 constexpr int64_t kClusters = 32;
-constexpr int64_t kDescriptorSize = 256;
 
 std::string shapeText(const torch::Tensor& t) {
   std::string s;
@@ -67,7 +66,7 @@ LcprNetImpl::LcprNetImpl(const ModelConfig& config) : config_(config) {
   if (image) v_conv_i = register_module("v_conv_i", VertConv(512, 256, 256, circ));
   if (lidar) v_conv_l = register_module("v_conv_l", VertConv(512, 256, 256, circ));
   // Full model: two 128-D sub-descriptors; ablations: one NetVLAD widened to 256 (paper IV-C).
-  const int64_t vlad_out = full ? kDescriptorSize / 2 : kDescriptorSize;
+  const int64_t vlad_out = full ? int64_t{kDescriptorDim} / 2 : int64_t{kDescriptorDim};
   if (image) netvlad_i = register_module("netvlad_i", NetVLADLoupe(256, kClusters, vlad_out));
   if (lidar) netvlad_l = register_module("netvlad_l", NetVLADLoupe(256, kClusters, vlad_out));
   eca = register_module("eca", EcaLayer(3));

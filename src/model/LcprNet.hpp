@@ -13,7 +13,7 @@ namespace lcpr {
 
 /// The LCPR network (docs/PROTOCOL.md "Network"): six cameras and a LiDAR range image -> one 256-D,
 /// L2-normalised descriptor. Module names equal the reference's state-dict keys
-/// (../shared/parity/state_dict_keys.tsv: 573 entries, 31,139,651 parameters for Variant::Lcpr).
+/// (573 entries, 31,139,651 parameters for Variant::Lcpr; docs/PROTOCOL.md "Network").
 ///
 /// The ablations keep the names of the branch they use and drop the rest:
 ///   lcpr-i: conv1_i, bn1_i, layer1_i..layer4_i, v_conv_i, netvlad_i (output 256), eca

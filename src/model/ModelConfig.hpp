@@ -18,6 +18,9 @@ std::string variantName(Variant variant);
 /// the value and the choices.
 Variant parseVariant(const std::string& name);
 
+/// The length of every variant's descriptor (LCPR's two 128-D NetVLADs, or one 256-D one).
+inline constexpr int kDescriptorDim = 256;
+
 /// Settings of LcprNet. Defaults give the reference network, whose published weights were trained
 /// with zero padding.
 struct ModelConfig {

@@ -31,7 +31,10 @@ InputResolution resolutionOf(const FramePreparerSettings& s) {
 }  // namespace
 
 DescriptorPipeline::DescriptorPipeline(LcprNet net, const DescriptorPipelineSettings& settings)
-    : net_(std::move(net)), settings_(settings), preparer_(settings.frames), resolution_(resolutionOf(settings.frames)) {
+    : net_(std::move(net)),
+      settings_(settings),
+      preparer_(settings.frames),
+      resolution_(resolutionOf(settings.frames)) {
   if (settings_.batch_size < 1) throw Error("descriptor pipeline: batch size must be >= 1");
   if (settings_.loader_threads < 1) throw Error("descriptor pipeline: loader threads must be >= 1");
   if (settings_.prefetch < 1) throw Error("descriptor pipeline: prefetch must be >= 1");
@@ -44,6 +47,7 @@ void DescriptorPipeline::prepareNetwork() {
     torch::NoGradGuard no_grad;
     net_->optimiseForInference();
   }
+  prepared_ = true;
 }
 
 torch::Tensor DescriptorPipeline::forward(const std::vector<PreparedFrame>& batch) {
@@ -61,7 +65,7 @@ torch::Tensor DescriptorPipeline::forward(const std::vector<PreparedFrame>& batc
 }
 
 torch::Tensor DescriptorPipeline::describeOne(const PreparedFrame& frame) {
-  if (net_->is_training()) prepareNetwork();
+  if (!prepared_ || net_->is_training()) prepareNetwork();
   return forward({frame});
 }
 
@@ -73,18 +77,19 @@ DescriptorSet DescriptorPipeline::describe(const std::vector<const SampleRecord*
   return out;
 }
 
-DescriptorSet DescriptorPipeline::describe(std::size_t n, const Producer& produce, const ProgressFn& progress) {
+DescriptorSet DescriptorPipeline::describe(std::size_t n, const Producer& produce,
+                                           const ProgressFn& progress) {
   prepareNetwork();
   const auto start = std::chrono::steady_clock::now();
   DescriptorSet out;
   out.valid.assign(n, 0);
   if (n == 0) {
-    out.descriptors = torch::empty({0, 256}, torch::kFloat32);
+    out.descriptors = torch::empty({0, kDescriptorDim}, torch::kFloat32);
     return out;
   }
 
-  const std::size_t capacity =
-      std::max<std::size_t>(static_cast<std::size_t>(settings_.prefetch), static_cast<std::size_t>(settings_.batch_size));
+  const std::size_t capacity = std::max<std::size_t>(static_cast<std::size_t>(settings_.prefetch),
+                                                     static_cast<std::size_t>(settings_.batch_size));
   ReorderQueue<Slot> queue(n, capacity);
   std::vector<std::thread> workers;
   for (int t = 0; t < settings_.loader_threads; ++t)
@@ -112,7 +117,8 @@ DescriptorSet DescriptorPipeline::describe(std::size_t n, const Producer& produc
     if (batch.empty()) return;
     torch::Tensor d = forward(batch);
     if (!descriptors.defined()) {
-      descriptors = torch::full({static_cast<int64_t>(n), d.size(1)}, std::numeric_limits<float>::quiet_NaN());
+      descriptors =
+          torch::full({static_cast<int64_t>(n), d.size(1)}, std::numeric_limits<float>::quiet_NaN());
     }
     for (std::size_t b = 0; b < batch.size(); ++b) {
       descriptors[static_cast<int64_t>(batch[b].index)].copy_(d[static_cast<int64_t>(b)]);
@@ -145,7 +151,8 @@ DescriptorSet DescriptorPipeline::describe(std::size_t n, const Producer& produc
   }
   joinAll();
   if (!descriptors.defined())  // every frame failed
-    descriptors = torch::full({static_cast<int64_t>(n), 256}, std::numeric_limits<float>::quiet_NaN());
+    descriptors =
+        torch::full({static_cast<int64_t>(n), kDescriptorDim}, std::numeric_limits<float>::quiet_NaN());
   out.descriptors = descriptors;
   return out;
 }

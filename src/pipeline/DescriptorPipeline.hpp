@@ -33,10 +33,10 @@ struct FrameFailure {
 
 /// Descriptors of a request, row i for request item i.
 struct DescriptorSet {
-  torch::Tensor descriptors;          ///< N x D float32 (D = 256); rows of failed frames are NaN
-  std::vector<std::uint8_t> valid;    ///< N flags: 1 where the row was computed
-  std::vector<FrameFailure> failures; ///< the failed frames, in index order
-  std::size_t dropped_non_finite = 0; ///< NaN/inf LiDAR points dropped over all frames
+  torch::Tensor descriptors;           ///< N x D float32 (D = 256); rows of failed frames are NaN
+  std::vector<std::uint8_t> valid;     ///< N flags: 1 where the row was computed
+  std::vector<FrameFailure> failures;  ///< the failed frames, in index order
+  std::size_t dropped_non_finite = 0;  ///< NaN/inf LiDAR points dropped over all frames
 };
 
 /// Progress of a describe() call, reported after every batch.
@@ -60,15 +60,16 @@ class DescriptorPipeline {
   DescriptorPipeline(LcprNet net, const DescriptorPipelineSettings& settings);
 
   /// Descriptors of samples (e.g. a split's database), with the experiment transforms applied.
-  DescriptorSet describe(const std::vector<const SampleRecord*>& samples, const FrameTransforms& transforms = {},
-                         const ProgressFn& progress = {});
+  DescriptorSet describe(const std::vector<const SampleRecord*>& samples,
+                         const FrameTransforms& transforms = {}, const ProgressFn& progress = {});
 
   /// The general form: `produce(i)` makes frame i on a loader thread (throws lcpr::Error on
   /// unreadable input).
   DescriptorSet describe(std::size_t n, const Producer& produce, const ProgressFn& progress = {});
 
-  /// One prepared frame now, on the calling thread (online use): 1 x D. Does not re-fold the
-  /// BatchNorms: call prepareNetwork() after changing the weights.
+  /// One prepared frame now, on the calling thread (online use): 1 x D, the row describe() gives
+  /// the frame in a batch of one. Prepares the network on the first call (and when it is in
+  /// training mode); after changing the weights otherwise, call prepareNetwork().
   torch::Tensor describeOne(const PreparedFrame& frame);
 
   /// Eval mode and, with `optimise`, the inference speed-ups from the current weights.
@@ -85,6 +86,7 @@ class DescriptorPipeline {
   DescriptorPipelineSettings settings_;
   FramePreparer preparer_;
   InputResolution resolution_;
+  bool prepared_ = false;  ///< prepareNetwork() has run
 };
 
 }  // namespace lcpr

@@ -6,7 +6,7 @@
 namespace lcpr::synth {
 namespace {
 
-// The released sensor.json tokens (see ../shared/data/nuscenes-keyframe/v1.0-mini/sensor.json),
+// The tokens of nuScenes' released sensor.json (the same in every release of the dataset),
 // kCameraChannels order, then LIDAR_TOP.
 const char* const kSensorTokens[SynthNaming::kChannels] = {
     "725903f5b62f56118f4094b46a4470d8",  // CAM_FRONT

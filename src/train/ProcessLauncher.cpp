@@ -10,7 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <iostream>
+#include <ostream>
 #include <thread>
 
 #include "core/Error.hpp"
@@ -65,7 +65,8 @@ int ProcessLauncher::freePort() {
   return ntohs(addr.sin_port);
 }
 
-int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int port) {
+int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int port,
+                         std::ostream& diagnostics) {
   if (nproc < 1) throw Error("--nproc must be >= 1");
   if (port == 0) port = freePort();
   struct sigaction sa {};
@@ -126,8 +127,8 @@ int ProcessLauncher::run(const std::vector<std::string>& args, int nproc, int po
       const int code = statusCode(status);
       if (code != 0 && result == 0) {
         result = code;
-        std::cerr << "lcpr train: rank " << r << " failed (exit status " << code
-                  << "); stopping the others\n";
+        diagnostics << "lcpr train: rank " << r << " failed (exit status " << code
+                    << "); stopping the others\n";
         stopAll(SIGTERM);
         deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
       }

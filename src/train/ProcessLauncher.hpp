@@ -1,5 +1,6 @@
 #pragma once
 // Torch-free.
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,9 @@ class ProcessLauncher {
   /// passed on to the ranks; a rank
   /// dies with the launcher (PR_SET_PDEATHSIG). `port` 0 picks a free port. Returns 0 when every
   /// rank succeeded, else the first failing rank's exit status (128 + signal when killed).
-  /// Throws lcpr::Error if a process cannot be started.
-  static int run(const std::vector<std::string>& args, int nproc, int port = 0);
+  /// `diagnostics` receives one line for the rank that failed first. Throws lcpr::Error if a
+  /// process cannot be started.
+  static int run(const std::vector<std::string>& args, int nproc, int port, std::ostream& diagnostics);
 
   /// A TCP port on 127.0.0.1 that was free a moment ago (bind to port 0).
   static int freePort();

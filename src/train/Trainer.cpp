@@ -7,7 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <iomanip>
-#include <iostream>
+#include <ostream>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -99,8 +99,9 @@ void freezeBatchNorm(torch::nn::Module& net) {
 
 }  // namespace
 
-Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::ostream& out)
-    : settings_(settings), dist_(dist), out_(out), rng_(settings.seed) {
+Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::ostream& out,
+                 std::ostream& warnings)
+    : settings_(settings), dist_(dist), out_(out), warnings_(warnings), rng_(settings.seed) {
   settings_.check();
   tty_ = ProgressBar::stdoutIsTty();
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -113,7 +114,8 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
     std::shuffle(database_xy.begin(), database_xy.end(), shuffle);
     std::shuffle(train_xy.begin(), train_xy.end(), shuffle);
   }
-  hoods_ = QueryNeighbourhoods::build(database_xy, train_xy, settings_.positive_radius_m, settings_.negative_radius_m);
+  hoods_ = QueryNeighbourhoods::build(database_xy, train_xy, settings_.positive_radius_m,
+                                      settings_.negative_radius_m);
   state_.negative_cache.assign(data_.train.size(), {});
   state_.fingerprint = fingerprint();
   state_.splits_digest = data_.digest;
@@ -256,7 +258,7 @@ void Trainer::logLine(const nlohmann::json& line) {
   try {
     log_->write(line);
   } catch (const Error& e) {
-    if (!log_failed_) std::cerr << "lcpr: warning: " << e.what() << "; training goes on\n";
+    if (!log_failed_) warnings_ << "lcpr: warning: " << e.what() << "; training goes on\n";
     log_failed_ = true;
   }
 }
@@ -266,7 +268,7 @@ void Trainer::reportFailures(const std::vector<FrameFailure>& failures, std::int
   failed_frames_ += failures.size();
   if (!dist_.isMain()) return;
   for (const FrameFailure& f : failures) {
-    std::cerr << "lcpr: warning: " << phase << ": frame " << f.token << " skipped: " << f.message << "\n";
+    warnings_ << "lcpr: warning: " << phase << ": frame " << f.token << " skipped: " << f.message << "\n";
     logLine({{"kind", "frame_failure"},
              {"phase", phase},
              {"epoch", epoch},
@@ -334,7 +336,7 @@ std::optional<RecallAtN> Trainer::validate(std::int64_t epoch) {
     }
   if (query_xy.empty()) {
     if (dist_.isMain())
-      std::cerr << "lcpr: warning: " << label << ": no validation frame could be described\n";
+      warnings_ << "lcpr: warning: " << label << ": no validation frame could be described\n";
     return std::nullopt;
   }
   TopK top = index.search(rows.data(), query_xy.size(), static_cast<std::size_t>(kRecallNs.back()));
@@ -594,7 +596,7 @@ void Trainer::writeCheckpoint(bool epoch_end) {
              {"path", (epoch_end ? files_->epochFile(state_.completed_epochs) : files_->last()).string()}});
   } catch (const Error& e) {
     checkpoint_failed_ = true;
-    std::cerr << "lcpr: warning: checkpoint of " << what << " not written: " << e.what() << "; "
+    warnings_ << "lcpr: warning: checkpoint of " << what << " not written: " << e.what() << "; "
               << files_->last().string()
               << (last_written_.empty() ? " does not exist yet"
                                         : " still holds " + last_written_ + ", intact")

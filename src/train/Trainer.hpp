@@ -55,8 +55,10 @@ class Trainer {
  public:
   /// Reads the data, builds the network (seeded; ResNet-18 or checkpoint initialisation), the
   /// optimiser and the schedule, and with settings.resume restores <out>/last.pth.tar.
-  /// `out` receives rank 0's progress and messages.
-  Trainer(const TrainSettings& settings, DistributedContext& dist, std::ostream& out);
+  /// `out` receives rank 0's progress and messages, `warnings` one "lcpr: warning: ..." line for
+  /// each thing that went wrong without stopping the run (a skipped frame, a checkpoint or log
+  /// line that could not be written).
+  Trainer(const TrainSettings& settings, DistributedContext& dist, std::ostream& out, std::ostream& warnings);
   ~Trainer();
 
   /// Validates the weights before training (an "epoch 0" line in the log); part of run() when
@@ -87,6 +89,7 @@ class Trainer {
   TrainSettings settings_;
   DistributedContext& dist_;
   std::ostream& out_;
+  std::ostream& warnings_;
   bool tty_ = false;
   TrainingData data_;
   QueryNeighbourhoods hoods_;

@@ -18,17 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) {
-  return " " + shellQuote(p.string());
-}
-
-/// The one file in a folder of the real keyframe.
-fs::path onlyFile(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir)) return e.path();
-  ADD_FAILURE() << "no file in " << dir;
-  return {};
-}
-
 const char* kInputs = R"PY(
 import sys
 import numpy as np
@@ -131,30 +120,31 @@ std::string cliMessage(const CommandResult& r) {
 TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
   TempDir dir;
   const fs::path samples = sharedDir() / "data/nuscenes-keyframe/samples";
-  const fs::path lidar = onlyFile(samples / "LIDAR_TOP");
+  const fs::path lidar = onlyFileIn(samples / "LIDAR_TOP");
   const fs::path ck = dir / "lcpr.pth";
   writeRandomCheckpoint(ck, Variant::Lcpr, 31);
   std::string cameras, camera_args;
   for (const std::string_view c : kCameraChannels) {
-    const fs::path f = onlyFile(samples / std::string(c));
-    cameras += q(f);
+    const fs::path f = onlyFileIn(samples / std::string(c));
+    cameras += shellArg(f);
     camera_args += " --camera " + std::string(c) + "=" + shellQuote(f.string());
   }
   const std::string sizes = " --image-size 64x192 --range-size 8x288 --threads 1";
-  const CommandResult d = runLcpr("describe --checkpoint" + q(ck) + " --lidar" + q(lidar) + camera_args +
-                                  sizes + " --out" + q(dir / "describe.json"));
+  const CommandResult d = runLcpr("describe --checkpoint" + shellArg(ck) + " --lidar" + shellArg(lidar) +
+                                  camera_args + sizes + " --out" + shellArg(dir / "describe.json"));
   ASSERT_EQ(d.exit_code, 0) << d.output;
-  const CommandResult p =
-      runLcpr("project --lidar" + q(lidar) + " --range-size 8x288 --out" + q(dir / "range.f32"));
+  const CommandResult p = runLcpr("project --lidar" + shellArg(lidar) + " --range-size 8x288 --out" +
+                                  shellArg(dir / "range.f32"));
   ASSERT_EQ(p.exit_code, 0) << p.output;
   const CommandResult in = runPython(kInputs, {dir.path().string()});
   ASSERT_EQ(in.exit_code, 0) << in.output;
   const CommandResult index =
-      runLcpr("index --descriptors" + q(dir / "db.npy") + " --tokens" + q(dir / "tokens.txt") +
-              " --positions" + q(dir / "positions.npy") + " --out" + q(dir / "places.lcprdb"));
+      runLcpr("index --descriptors" + shellArg(dir / "db.npy") + " --tokens" + shellArg(dir / "tokens.txt") +
+              " --positions" + shellArg(dir / "positions.npy") + " --out" + shellArg(dir / "places.lcprdb"));
   ASSERT_EQ(index.exit_code, 0) << index.output;
-  const CommandResult query = runLcpr("query --db" + q(dir / "places.lcprdb") + " --descriptors" +
-                                      q(dir / "queries.npy") + " -k 5 --out" + q(dir / "query.json"));
+  const CommandResult query =
+      runLcpr("query --db" + shellArg(dir / "places.lcprdb") + " --descriptors" +
+              shellArg(dir / "queries.npy") + " -k 5 --out" + shellArg(dir / "query.json"));
   ASSERT_EQ(query.exit_code, 0) << query.output;
 
   // A synthetic world's splits file, an edited copy, a damaged database: the CLI's messages.
@@ -168,20 +158,21 @@ TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
   db[db.size() / 2] ^= 0x5a;
   writeText(dir / "damaged.lcprdb", db);
   const nlohmann::json errors = {
-      {"missing", cliMessage(runLcpr("describe --checkpoint" + q(dir / "missing.pth") + " --lidar" +
-                                     q(lidar) + camera_args + sizes + " --out" + q(dir / "x.json")))},
-      {"damaged", cliMessage(runLcpr("query --db" + q(dir / "damaged.lcprdb") + " --descriptors" +
-                                     q(dir / "queries.npy") + " --out" + q(dir / "x.json")))},
-      {"edited", cliMessage(runLcpr("describe --checkpoint" + q(ck) + " --dataroot" + q(world.dataroot) +
-                                    " --splits" + q(dir / "edited.json") + " --role database" + sizes +
-                                    " --out" + q(dir / "x.npy")))},
+      {"missing",
+       cliMessage(runLcpr("describe --checkpoint" + shellArg(dir / "missing.pth") + " --lidar" +
+                          shellArg(lidar) + camera_args + sizes + " --out" + shellArg(dir / "x.json")))},
+      {"damaged", cliMessage(runLcpr("query --db" + shellArg(dir / "damaged.lcprdb") + " --descriptors" +
+                                     shellArg(dir / "queries.npy") + " --out" + shellArg(dir / "x.json")))},
+      {"edited", cliMessage(runLcpr("describe --checkpoint" + shellArg(ck) + " --dataroot" +
+                                    shellArg(world.dataroot) + " --splits" + shellArg(dir / "edited.json") +
+                                    " --role database" + sizes + " --out" + shellArg(dir / "x.npy")))},
   };
   writeText(dir / "cli_errors.json", errors.dump());
 
   std::vector<std::string> args = {(binaryDir() / "python").string(), dir.path().string(), ck.string(),
                                    lidar.string()};
   for (const std::string_view c : kCameraChannels)
-    args.push_back(onlyFile(samples / std::string(c)).string());
+    args.push_back(onlyFileIn(samples / std::string(c)).string());
   const CommandResult r = runPython(kCompare, args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   std::printf("%s", r.output.c_str());

@@ -101,6 +101,17 @@ std::vector<std::string> errorLines(const std::string& output) {
   return out;
 }
 
+std::string shellArg(const std::filesystem::path& path) {
+  return " " + shellQuote(path.string());
+}
+
+std::filesystem::path onlyFileIn(const std::filesystem::path& dir) {
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir)) return e.path();
+  ADD_FAILURE() << "no file in " << dir;
+  return {};
+}
+
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {

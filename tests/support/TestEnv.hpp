@@ -62,5 +62,11 @@ std::vector<std::string> errorLines(const std::string& output);
 
 /// Single-quotes a string for the shell.
 std::string shellQuote(const std::string& s);
+/// " '<path>'": one more argument of a command line.
+std::string shellArg(const std::filesystem::path& path);
+
+/// The one file in a folder (e.g. a channel's folder of the one-sample nuScenes keyframe); fails
+/// the calling test if there is none.
+std::filesystem::path onlyFileIn(const std::filesystem::path& dir);
 
 }  // namespace lcpr::test

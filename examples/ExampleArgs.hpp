@@ -1,0 +1,44 @@
+#pragma once
+// What both examples parse: "--image-size HxW" and "--range-size HxW" into lcpr::ModelOptions.
+#include <lcpr/lcpr.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace example {
+
+/// "64x192" -> (64, 192); throws lcpr::Error for anything else.
+inline void parseSize(const std::string& text, int& height, int& width) {
+  const auto x = text.find('x');
+  std::size_t end_h = 0, end_w = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(text);
+    height = std::stoi(text.substr(0, x), &end_h);
+    width = std::stoi(text.substr(x + 1), &end_w);
+  } catch (const std::exception&) {
+    throw lcpr::Error("size '" + text + "': expected HEIGHTxWIDTH, e.g. 256x704");
+  }
+  if (end_h != x || end_w != text.size() - x - 1)
+    throw lcpr::Error("size '" + text + "': expected HEIGHTxWIDTH");
+}
+
+/// Takes the size options out of `args` (the rest stays, in order).
+inline lcpr::ModelOptions modelOptions(std::vector<std::string>& args) {
+  lcpr::ModelOptions options;
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if ((args[i] == "--image-size" || args[i] == "--range-size") && i + 1 < args.size()) {
+      if (args[i] == "--image-size")
+        parseSize(args[i + 1], options.image_height, options.image_width);
+      else
+        parseSize(args[i + 1], options.range_height, options.range_width);
+      ++i;
+    } else {
+      rest.push_back(args[i]);
+    }
+  }
+  args = rest;
+  return options;
+}
+
+}  // namespace example
