@@ -204,6 +204,10 @@ int run(int argc, char** argv) {
   app.add_flag("--fast-attention", o.fast_attention, "attention through oneDNN 1x1 convolutions");
   bool all = false;
   app.add_flag("--optimised", all, "all three: --fold-bn --channels-last --fast-attention");
+  bool cpu_layout = false;
+  app.add_flag("--cpu-layout", cpu_layout,
+               "the speed-ups lcpr chooses for this CPU (model/InferenceLayout: all three with AVX-512, "
+               "BN folding alone without)");
   app.add_flag("--compare", o.compare, "also time the plain network, alternating with the chosen options");
   app.add_option("--precision", o.precision, "precision of the optimised network: fp32 | bf16 | auto");
   app.add_option("--profile", o.profile,
@@ -214,6 +218,13 @@ int run(int argc, char** argv) {
                "also time the same options in fp32, alternating (with --precision bf16)");
   CLI11_PARSE(app, argc, argv);
   if (all) o.fold = o.channels_last = o.fast_attention = true;
+  if (cpu_layout) {
+    const lcpr::InferenceLayout layout = lcpr::InferenceLayout::forThisCpu();
+    o.fold = layout.fold_batchnorm;
+    o.channels_last = layout.channels_last;
+    o.fast_attention = layout.fast_attention;
+    std::printf("this CPU's inference layout: %s (%s)\n", layout.name().c_str(), layout.reason.c_str());
+  }
 
   at::set_num_threads(o.threads);
   const lcpr::InputResolution res;  // paper size

@@ -7,8 +7,11 @@
 #
 # Usage: bench/learning.sh BUILD_DIR OUT_DIR
 # Environment (defaults in brackets):
-#   SEEDS [1 2 3]  VARIANTS [lcpr lcpr-i lcpr-l]  EPOCHS [3]  IMAGE_SIZE [32x96]  RANGE_SIZE [8x144]
-#   THREADS [2]  TRAIN_FLAGS [extra lcpr train flags, e.g. the recipe]  WORLD_SEED [7]
+#   SEEDS [1 2 3]  VARIANTS [lcpr lcpr-i lcpr-l]  EPOCHS [6]  IMAGE_SIZE [32x96]  RANGE_SIZE [8x144]
+#   THREADS [2]  WORLD_SEED [7]
+#   TRAIN_FLAGS [the synthetic recipe: --lr 3e-4 halved every epoch, --config OUT/schedule.yaml]
+# The default budget and recipe are the ones docs/LEARNING.md measured: 6 epochs of lr 3e-4 halved
+# every epoch (StepLR step 1, gamma 0.5), the reference's mining, random initialisation.
 # Every step is skipped when its output exists, and an interrupted training resumes: run it again
 # to go on after a stop.
 set -euo pipefail
@@ -18,12 +21,13 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 lcpr="$(cd "$build" && pwd)/lcpr"
 seeds=${SEEDS:-1 2 3}
 variants=${VARIANTS:-lcpr lcpr-i lcpr-l}
-epochs=${EPOCHS:-3}
+epochs=${EPOCHS:-6}
 image_size=${IMAGE_SIZE:-32x96}
 range_size=${RANGE_SIZE:-8x144}
 threads=${THREADS:-2}
-train_flags=${TRAIN_FLAGS:-}
 mkdir -p "$out/runs"
+printf 'step_size: 1\ngamma: 0.5\n' > "$out/schedule.yaml"
+train_flags=${TRAIN_FLAGS:---config $out/schedule.yaml --lr 3e-4}
 world="$out/world"
 stamp() { printf '== [%s] %s\n' "$(date +%H:%M:%S)" "$*"; }
 

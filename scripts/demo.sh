@@ -6,7 +6,8 @@
 #   4. lcpr eval     the untrained network (the epoch-0 checkpoint) on the test queries, then the
 #                    trained one with every experiment of the paper -> results.json, report.html
 #                    (with the training curves); both test Recall@1 are printed at the end
-# Usage: scripts/demo.sh [BUILD_DIR]   (environment: LCPR_DEMO_DIR, default ./demo-run)
+# Usage: scripts/demo.sh [BUILD_DIR]   (environment: LCPR_DEMO_DIR, default ./demo-run;
+#        LCPR_DEMO_SEED, the training seed, default 1)
 # Each step is skipped when its output exists from an earlier complete run (delete the folder to
 # start over); an interrupted training resumes where it stopped.
 set -euo pipefail
@@ -16,6 +17,7 @@ build="${1:-build}"
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
 lcpr="$build/lcpr"
 out="${LCPR_DEMO_DIR:-$root/demo-run}"
+seed="${LCPR_DEMO_SEED:-1}"
 [ -x "$lcpr" ] || { echo "demo: $lcpr is not built (run make demo)" >&2; exit 1; }
 mkdir -p "$out"
 
@@ -56,7 +58,7 @@ else
   printf 'step_size: 1\ngamma: 0.5\n' > "$out/demo-schedule.yaml"
   "$lcpr" train --dataroot "$world" --splits "$splits" --out "$train" --config "$out/demo-schedule.yaml" \
     --image-size "$image_size" --range-size "$range_size" --epochs 4 --lr 3e-4 --threads 1 \
-    --validate-initial "${resume[@]}"
+    --seed "$seed" --validate-initial "${resume[@]}"
   touch "$train/.complete"
 fi
 

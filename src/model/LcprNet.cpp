@@ -163,16 +163,21 @@ void LcprNetImpl::setPrecision(Precision precision) {
 }
 
 void LcprNetImpl::optimiseForInference() {
-  setChannelsLast(true);  // first: the folded weights are laid out for it
-  foldBatchNorm(true);
-  setFastAttention(true);
+  optimiseForInference(InferenceLayout::forThisCpu());
+}
+
+void LcprNetImpl::optimiseForInference(const InferenceLayout& layout) {
+  if (folded_ && layout.channels_last != channels_last_) foldBatchNorm(false);
+  setChannelsLast(layout.channels_last);  // first: the folded weights are laid out for it
+  foldBatchNorm(layout.fold_batchnorm);
+  setFastAttention(layout.fast_attention);
 }
 
 void LcprNetImpl::optimiseForInference(Precision precision) {
   const Precision resolved = runnablePrecision(precision);  // a refusal leaves the network as it was
   if (folded_) foldBatchNorm(false);                        // fold once, below
   setPrecision(resolved);
-  optimiseForInference();
+  optimiseForInference(resolved == Precision::Bf16 ? InferenceLayout::all() : InferenceLayout::forThisCpu());
 }
 
 torch::ScalarType LcprNetImpl::computeType() const {

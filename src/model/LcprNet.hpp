@@ -3,6 +3,7 @@
 
 #include "model/EcaLayer.hpp"
 #include "model/FusionBlock.hpp"
+#include "model/InferenceLayout.hpp"
 #include "model/InputResolution.hpp"
 #include "model/ModelConfig.hpp"
 #include "model/NetVLADLoupe.hpp"
@@ -66,10 +67,12 @@ struct LcprNetImpl : torch::nn::Module {
   /// The resolved precision (Fp32 or Bf16).
   Precision precision() const { return precision_; }
 
-  /// All inference speed-ups at once, at precision(): foldBatchNorm(), setChannelsLast(true),
-  /// setFastAttention(true).
+  /// The inference speed-ups that suit this CPU (InferenceLayout::forThisCpu()), at precision().
   void optimiseForInference();
-  /// setPrecision(precision), then optimiseForInference().
+  /// The speed-ups of `layout`, at precision(): foldBatchNorm, setChannelsLast, setFastAttention.
+  void optimiseForInference(const InferenceLayout& layout);
+  /// setPrecision(precision), then optimiseForInference(); bf16 runs every speed-up (it needs
+  /// AVX-512, where all of them pay).
   void optimiseForInference(Precision precision);
 
   /// Module::train, dropping folded BatchNorms when switching to train mode.

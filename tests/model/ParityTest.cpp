@@ -58,20 +58,45 @@ TEST(Parity, ChannelsLastWithin1e5AndWithFoldingWithin1e4OnEveryCase) {
   }
 }
 
-TEST(Parity, AllInferenceOptimisationsWithin1e4OnEveryCase) {
-  for (const auto& c : test::loadParityCases()) {
-    LcprNet net;
-    test::makeParityWeights(*net, c.weight_seed);
-    net->eval();
-    net->optimiseForInference();
-    EXPECT_TRUE(net->batchNormFolded() && net->channelsLast() && net->fastAttention());
-    const auto in = test::makeParityInputs(c);
-    torch::InferenceMode guard;
-    const float diff = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
-    std::printf("[parity] case %s, all inference optimisations: max abs difference %.3g\n", c.name.c_str(),
-                diff);
-    EXPECT_LT(diff, 1e-4f) << c.name;
+TEST(Parity, EveryCpusInferenceLayoutWithin1e4OnEveryCase) {
+  // Both layouts run on any CPU (only their speed differs), so both are checked on every machine.
+  for (const bool avx512 : {true, false}) {
+    const InferenceLayout layout = InferenceLayout::forCpu(avx512);
+    for (const auto& c : test::loadParityCases()) {
+      LcprNet net;
+      test::makeParityWeights(*net, c.weight_seed);
+      net->eval();
+      net->optimiseForInference(layout);
+      EXPECT_EQ(net->batchNormFolded(), layout.fold_batchnorm);
+      EXPECT_EQ(net->channelsLast(), layout.channels_last);
+      EXPECT_EQ(net->fastAttention(), layout.fast_attention);
+      const auto in = test::makeParityInputs(c);
+      torch::InferenceMode guard;
+      const float diff = test::maxAbsDiff(net->forward(in.images, in.lidar), c.descriptor);
+      std::printf("[parity] case %s, %s (the %s layout): max abs difference %.3g\n", c.name.c_str(),
+                  layout.name().c_str(), avx512 ? "AVX-512" : "AVX2", diff);
+      EXPECT_LT(diff, 1e-4f) << c.name << ", " << layout.name();
+    }
   }
+}
+
+TEST(Parity, OptimiseForInferenceAppliesThisCpusLayout) {
+  const InferenceLayout avx512 = InferenceLayout::forCpu(true), avx2 = InferenceLayout::forCpu(false);
+  EXPECT_EQ(avx512.name(), "BN folded + channels-last + fast attention");
+  EXPECT_EQ(avx2.name(), "BN folded");
+  const bool here = cpuRunsBf16();
+  std::printf("[layout] this CPU %s AVX-512: %s\n", here ? "has" : "has no",
+              InferenceLayout::forThisCpu().name().c_str());
+  LcprNet net;
+  net->eval();
+  net->optimiseForInference();
+  const InferenceLayout& want = here ? avx512 : avx2;
+  EXPECT_EQ(net->batchNormFolded(), want.fold_batchnorm);
+  EXPECT_EQ(net->channelsLast(), want.channels_last);
+  EXPECT_EQ(net->fastAttention(), want.fast_attention);
+  // Switching back to the plain layout drops every speed-up.
+  net->optimiseForInference(InferenceLayout{false, false, false, "plain"});
+  EXPECT_FALSE(net->batchNormFolded() || net->channelsLast() || net->fastAttention());
 }
 
 TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {

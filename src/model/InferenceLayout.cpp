@@ -1,0 +1,32 @@
+#include "model/InferenceLayout.hpp"
+
+#include "model/Precision.hpp"
+
+namespace lcpr {
+
+InferenceLayout InferenceLayout::all() {
+  return {true, true, true, "all speed-ups"};
+}
+
+InferenceLayout InferenceLayout::forCpu(bool has_avx512) {
+  if (has_avx512)
+    return {true, true, true, "AVX-512: channels-last and 1x1-convolution attention are faster"};
+  return {true, false, false, "no AVX-512: channels-last and 1x1-convolution attention are slower"};
+}
+
+InferenceLayout InferenceLayout::forThisCpu() {
+  // cpuRunsBf16's condition: AVX-512 F/BW/VL/DQ with the OS saving the registers, i.e. oneDNN
+  // runs its AVX-512 kernels here.
+  return forCpu(cpuRunsBf16());
+}
+
+std::string InferenceLayout::name() const {
+  std::string s;
+  for (const auto& [on, what] :
+       {std::pair{fold_batchnorm, "BN folded"}, std::pair{channels_last, "channels-last"},
+        std::pair{fast_attention, "fast attention"}})
+    if (on) s += (s.empty() ? "" : " + ") + std::string(what);
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace lcpr
