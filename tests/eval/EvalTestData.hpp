@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "checkpoint/ReferenceCheckpoint.hpp"
 #include "checkpoint/StateDict.hpp"
@@ -47,6 +48,29 @@ struct SynthEvalData {
     split.location_trains = false;
     SplitsFile::make(NuScenesDataset::load(opts), d.location, split).write(d.splits);
     return d;
+  }
+
+  /// The samples of `role`, in the splits file's order (their files and positions).
+  std::vector<SampleRecord> samplesOf(SplitRole role) const {
+    NuScenesOptions opts;
+    opts.dataroot = dataroot;
+    const NuScenesDataset dataset = NuScenesDataset::load(opts);
+    const auto by_token = dataset.indexByToken();
+    std::vector<SampleRecord> out;
+    for (const auto& s : SplitsFile::read(splits).samples)
+      if (s.role == role) out.push_back(dataset.samples.at(by_token.at(s.token)));
+    return out;
+  }
+
+  /// One line a sample of `role`: "<token> <x> <y> <lidar> <six cameras>" (paths in camera order).
+  std::string frameList(SplitRole role) const {
+    std::string lines;
+    for (const SampleRecord& r : samplesOf(role)) {
+      lines += r.token + " " + std::to_string(r.x) + " " + std::to_string(r.y) + " " + r.lidar.path;
+      for (const SensorRecord& c : r.cameras) lines += " " + c.path;
+      lines += "\n";
+    }
+    return lines;
   }
 };
 

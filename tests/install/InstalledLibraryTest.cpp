@@ -14,8 +14,6 @@
 #include <vector>
 
 #include "data/NpyArray.hpp"
-#include "data/NuScenesDataset.hpp"
-#include "data/SplitsFile.hpp"
 #include "eval/EvalTestData.hpp"
 #include "lcpr/Version.hpp"
 #include "retrieval/PlaceDatabase.hpp"
@@ -125,23 +123,10 @@ TEST(InstalledLibrary, ExamplesBuiltAgainstTheInstalledTreeAnswerAsTheCommandLin
   // one frame a batch (as the library describes; a batch of several rounds differently), and its
   // saved database answers as lcpr query does.
   const SynthEvalData world = SynthEvalData::make(dir.path());
-  NuScenesOptions opts;
-  opts.dataroot = world.dataroot;
-  const NuScenesDataset dataset = NuScenesDataset::load(opts);
-  const auto by_token = dataset.indexByToken();
-  const SplitsFile splits = SplitsFile::read(world.splits);
-  std::string frames;
   std::vector<std::string> tokens;
-  for (const auto& s : splits.samples) {
-    if (s.role != SplitRole::Database) continue;
-    const SampleRecord& r = dataset.samples.at(by_token.at(s.token));
-    frames += r.token + " " + std::to_string(r.x) + " " + std::to_string(r.y) + " " + r.lidar.path;
-    for (const SensorRecord& c : r.cameras) frames += " " + c.path;
-    frames += "\n";
-    tokens.push_back(r.token);
-  }
+  for (const SampleRecord& r : world.samplesOf(SplitRole::Database)) tokens.push_back(r.token);
   ASSERT_GE(tokens.size(), 3u);
-  writeText(dir / "frames.txt", frames);
+  writeText(dir / "frames.txt", world.frameList(SplitRole::Database));
   const CommandResult search =
       run((ex / "place_search").string() + shellArg(ck) + shellArg(dir / "frames.txt") +
           shellArg(dir / "places.lcprdb") + kSizes + " 2>&1");

@@ -1,8 +1,9 @@
 // The Python module (python/lcpr_module.cpp) against the command line: on the real keyframe, its
 // descriptors (from files, and from NumPy images at camera size and at full size), its range
 // image, and its place database's answers equal what lcpr describe / project / index / query
-// write; a synthetic world's splits file reads back; bad inputs raise lcpr.Error with the CLI's
-// message. Runs /usr/bin/python3 with the module built into <build>/python.
+// write; on a synthetic world, its descriptors of the database frames (from files and from
+// arrays) and a range image too; the world's splits file reads back; bad inputs raise lcpr.Error with the
+// CLI's message. Runs /usr/bin/python3 with the module built into <build>/python.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -84,6 +85,22 @@ check([s['token'] for s in splits['samples']] == [s['token'] for s in doc['sampl
 check([s['role'] for s in splits['samples']] == [s['role'] for s in doc['samples']], 'splits roles')
 check(splits['counts']['database'] == doc['counts']['database'], 'splits counts')
 
+# The synthetic world's database frames: from their files and from arrays, the descriptors of
+# lcpr describe --splits (one frame a batch); the first sweep's range image, lcpr project's.
+frames = [line.split() for line in open(d + '/frames.txt').read().split('\n') if line]
+cli_synth = np.load(d + '/synth.npy')
+check(len(frames) == cli_synth.shape[0] and len(frames) >= 3, 'synthetic frames %d' % len(frames))
+for i, f in enumerate(frames):
+    lidar_f, cams_f = f[3], f[4:10]
+    got = m.describe_files(lidar_f, cams_f)
+    check(np.array_equal(got, cli_synth[i]), 'synthetic frame %d: describe_files differs by %g' % (i, np.abs(got - cli_synth[i]).max()))
+    sweep = np.fromfile(lidar_f, dtype=np.float32).reshape(-1, 5)
+    check(np.array_equal(m.describe(list(lcpr.camera_images(cams_f, 64, 192)), sweep), cli_synth[i]),
+          'synthetic frame %d: describe(arrays) differs' % i)
+first = np.fromfile(frames[0][3], dtype=np.float32).reshape(-1, 5)
+check(np.array_equal(lcpr.range_image(first, 8, 288), np.fromfile(d + '/synth_range.f32', dtype=np.float32).reshape(8, 288)),
+      'synthetic range_image differs from lcpr project')
+
 def raises(call, message, what):
     try:
         call()
@@ -101,7 +118,7 @@ raises(lambda: lcpr.read_splits(d + '/edited.json'), cli_errors['edited'], 'an e
 raises(lambda: m.describe(list(small)[:5], points), 'images: expected 6 H x W x 3 uint8 arrays in camera order, got 5', 'five images')
 raises(lambda: lcpr.range_image(points[:, :4]), 'points: expected an N x 5 float32 array (x, y, z, intensity, ring), got 2 dimensions', 'four columns')
 raises(lambda: lcpr.Model(ck, (64, 100), (8, 288)), 'image size 64x100: the camera width must be a multiple of 32 (the image branch has stride 32)', 'a width not a multiple of 32')
-print('checked %d descriptor values, %d range pixels, %d queries' % (cli.size, r.size, len(answer)))
+print('checked %d descriptor values, %d range pixels, %d queries, %d synthetic frames' % (cli.size, r.size, len(answer), len(frames)))
 if problems:
     print('\n'.join(problems))
     sys.exit(1)
@@ -147,8 +164,20 @@ TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
               shellArg(dir / "queries.npy") + " -k 5 --out" + shellArg(dir / "query.json"));
   ASSERT_EQ(query.exit_code, 0) << query.output;
 
-  // A synthetic world's splits file, an edited copy, a damaged database: the CLI's messages.
+  // A synthetic world: its database frames described by the CLI (one frame a batch, as the module
+  // describes), the first sweep projected; its splits file, an edited copy, a damaged database:
+  // the CLI's messages.
   const SynthEvalData world = SynthEvalData::make(dir.path());
+  writeText(dir / "frames.txt", world.frameList(SplitRole::Database));
+  const CommandResult synth_d =
+      runLcpr("describe --checkpoint" + shellArg(ck) + " --dataroot" + shellArg(world.dataroot) +
+              " --splits" + shellArg(world.splits) + " --role database --batch-size 1 --quiet" + sizes +
+              " --out" + shellArg(dir / "synth.npy"));
+  ASSERT_EQ(synth_d.exit_code, 0) << synth_d.output;
+  const CommandResult synth_p =
+      runLcpr("project --lidar" + shellArg(world.samplesOf(SplitRole::Database).at(0).lidar.path) +
+              " --range-size 8x288 --out" + shellArg(dir / "synth_range.f32"));
+  ASSERT_EQ(synth_p.exit_code, 0) << synth_p.output;
   std::string text = readText(world.splits);
   const std::string role = "\"role\":\"database\"";
   ASSERT_NE(text.find(role), std::string::npos);
