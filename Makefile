@@ -27,10 +27,11 @@ SANITIZE_CLI = ON
 endif
 # -O1: faster to compile than -O3 and reports stay readable; -g1: line numbers in reports.
 # Asserts stay on (no NDEBUG). No benchmarks (they measure nothing under sanitizers), no Python
-# module (python3 is not instrumented: ASan's runtime would have to be preloaded into it).
+# module (python3 is not instrumented: ASan's runtime would have to be preloaded into it), no
+# installable shared library (its consumer test builds against an uninstrumented install).
 SANITIZE_CMAKE_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DLCPR_BUILD_FUZZERS=ON -DLCPR_BUILD_BENCHMARKS=OFF \
-  -DLCPR_BUILD_PYTHON=OFF
+  -DLCPR_BUILD_PYTHON=OFF -DLCPR_BUILD_LIBRARY=OFF
 
 .PHONY: all setup build test demo clean format bench sanitize-build test-sanitize fuzz
 
