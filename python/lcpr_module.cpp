@@ -37,9 +37,9 @@ py::array_t<T> owningArray(std::vector<T> values, std::vector<py::ssize_t> shape
   return py::array_t<T>(shape, owned->data(), free_when_done);
 }
 
-/// Python's JSON value of an nlohmann document (through the json module: the documents are small).
-py::object toPython(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
+/// Python's value of a JSON text (through the json module: the documents are small).
+py::object fromJsonText(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
 }
 
 /// An N x 5 float32 array as a sweep view (read in place).
@@ -99,7 +99,7 @@ class Model {
   }
 
   std::string variant() const { return model_.variant(); }
-  py::object info() const { return py::module_::import("json").attr("loads")(model_.loadInfoJson()); }
+  py::object info() const { return fromJsonText(model_.loadInfoJson()); }
 
  private:
   static lcpr::ModelOptions options(std::pair<int, int> image_size, std::pair<int, int> range_size,
@@ -233,16 +233,17 @@ py::object readSplits(const std::filesystem::path& path) {
                        {"y", e.y},
                        {"timestamp", e.timestamp},
                        {"role", std::string(lcpr::splitRoleName(e.role))}});
-  return toPython({{"location", f.location},
-                   {"dataroot", f.dataroot},
-                   {"counts",
-                    {{"samples", f.counts.samples},
-                     {"database", f.counts.database},
-                     {"train", f.counts.train},
-                     {"val", f.counts.validation},
-                     {"test", f.counts.test},
-                     {"dropped", f.counts.dropped}}},
-                   {"samples", samples}});
+  const nlohmann::json doc = {{"location", f.location},
+                              {"dataroot", f.dataroot},
+                              {"counts",
+                               {{"samples", f.counts.samples},
+                                {"database", f.counts.database},
+                                {"train", f.counts.train},
+                                {"val", f.counts.validation},
+                                {"test", f.counts.test},
+                                {"dropped", f.counts.dropped}}},
+                              {"samples", samples}};
+  return fromJsonText(doc.dump());
 }
 
 }  // namespace

@@ -38,10 +38,9 @@ add_subdirectory(cli)
 # headers alone. cmake/LcprInstall.cmake installs it with its package configuration.
 if(LCPR_BUILD_LIBRARY)
   add_library(lcpr_library SHARED "${CMAKE_SOURCE_DIR}/cmake/SharedLibrary.cpp")
-  target_include_directories(lcpr_library PRIVATE "${CMAKE_BINARY_DIR}/include")
   target_compile_options(lcpr_library PRIVATE ${LCPR_WARNINGS})
   target_link_libraries(lcpr_library PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,lcpr_runtime>")
-  target_include_directories(lcpr_library INTERFACE
+  target_include_directories(lcpr_library PUBLIC
     "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include;${CMAKE_BINARY_DIR}/include>"
     "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   target_compile_features(lcpr_library INTERFACE cxx_std_17)

@@ -4,10 +4,6 @@
 
 namespace lcpr {
 
-InferenceLayout InferenceLayout::all() {
-  return {true, true, true, "all speed-ups"};
-}
-
 InferenceLayout InferenceLayout::forCpu(bool has_avx512) {
   if (has_avx512)
     return {true, true, true, "AVX-512: channels-last and 1x1-convolution attention are faster"};

@@ -18,8 +18,6 @@ struct InferenceLayout {
   bool fast_attention = true;  ///< the fusion blocks' attention through 1x1 convolutions
   std::string reason;          ///< why this layout (for benchmark output)
 
-  /// All three speed-ups.
-  static InferenceLayout all();
   /// The layout for a CPU with (true) or without AVX-512 F/BW/VL/DQ.
   static InferenceLayout forCpu(bool has_avx512);
   /// forCpu(this CPU has AVX-512 and the OS saves its registers).

@@ -177,7 +177,7 @@ void LcprNetImpl::optimiseForInference(Precision precision) {
   const Precision resolved = runnablePrecision(precision);  // a refusal leaves the network as it was
   if (folded_) foldBatchNorm(false);                        // fold once, below
   setPrecision(resolved);
-  optimiseForInference(resolved == Precision::Bf16 ? InferenceLayout::all() : InferenceLayout::forThisCpu());
+  optimiseForInference();  // bf16 runs only with AVX-512, where this CPU's layout is every speed-up
 }
 
 torch::ScalarType LcprNetImpl::computeType() const {

@@ -17,6 +17,20 @@ std::vector<Match> publicMatches(const std::vector<PlaceMatch>& matches) {
   return out;
 }
 
+/// Throws unless a descriptor has the database's dimension.
+void checkLength(const std::vector<float>& descriptor, int dim) {
+  if (descriptor.size() != static_cast<std::size_t>(dim))
+    throw Error("descriptor: " + std::to_string(descriptor.size()) + " values, the database holds " +
+                std::to_string(dim) + "-dimensional descriptors");
+}
+
+/// Throws unless `id` is an entry of a database of `size` entries.
+void checkId(const char* what, std::size_t id, std::size_t size) {
+  if (id >= size)
+    throw Error(std::string(what) + " " + std::to_string(id) + ": the database holds " +
+                std::to_string(size) + " entries");
+}
+
 }  // namespace
 
 struct Database::Impl {
@@ -39,16 +53,12 @@ void Database::add(const float* descriptors, const std::vector<Place>& places) {
 }
 
 void Database::add(const std::vector<float>& descriptor, const Place& place) {
-  if (descriptor.size() != static_cast<std::size_t>(dim()))
-    throw Error("descriptor: " + std::to_string(descriptor.size()) + " values, the database holds " +
-                std::to_string(dim()) + "-dimensional descriptors");
+  checkLength(descriptor, dim());
   add(descriptor.data(), {place});
 }
 
 std::vector<Match> Database::search(const std::vector<float>& descriptor, std::size_t k) const {
-  if (descriptor.size() != static_cast<std::size_t>(dim()))
-    throw Error("descriptor: " + std::to_string(descriptor.size()) + " values, the database holds " +
-                std::to_string(dim()) + "-dimensional descriptors");
+  checkLength(descriptor, dim());
   return publicMatches(impl_->db.query(descriptor.data(), k));
 }
 
@@ -69,17 +79,13 @@ int Database::dim() const {
 }
 
 Place Database::place(std::size_t id) const {
-  if (id >= size())
-    throw Error("place " + std::to_string(id) + ": the database holds " + std::to_string(size()) +
-                " entries");
+  checkId("place", id, size());
   const PlaceRecord& r = impl_->db.record(id);
   return {r.token, r.xy.x, r.xy.y, r.timestamp_us};
 }
 
 std::vector<float> Database::descriptor(std::size_t id) const {
-  if (id >= size())
-    throw Error("descriptor " + std::to_string(id) + ": the database holds " + std::to_string(size()) +
-                " entries");
+  checkId("descriptor", id, size());
   const float* row = impl_->db.descriptors() + id * static_cast<std::size_t>(dim());
   return std::vector<float>(row, row + dim());
 }

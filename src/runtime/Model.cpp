@@ -17,6 +17,7 @@
 #include "model/InputResolution.hpp"
 #include "pipeline/DescriptorPipeline.hpp"
 #include "runtime/ModelLoader.hpp"
+#include "runtime/SensorViews.hpp"
 
 namespace lcpr {
 namespace {
@@ -87,20 +88,17 @@ Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(Model&&) noexcept = default;
 
 std::vector<float> Model::describe(const CameraImagesView& images, const SweepView& sweep) const {
-  if (!sweep.points && sweep.count > 0)
-    throw Error("points: a null pointer for " + std::to_string(sweep.count) + " points");
   Frame frame;
+  frame.lidar = pointCloudOf(sweep);
   for (std::size_t i = 0; i < kCameraCount; ++i)
     frame.cameras[i] = modelImage(images[i], i, impl_->options.image_height, impl_->options.image_width);
-  frame.lidar.data.assign(sweep.points, sweep.points + PointCloud::kFieldsPerPoint * sweep.count);
   return impl_->describe(std::move(frame));
 }
 
 std::vector<float> Model::describeFiles(const std::string& lidar_file,
                                         const CameraFiles& camera_files) const {
-  std::array<std::filesystem::path, kCameraCount> paths;
-  for (std::size_t i = 0; i < kCameraCount; ++i) paths[i] = camera_files[i];
-  return impl_->describe(impl_->pipeline->preparer().loader().loadFiles(lidar_file, paths));
+  return impl_->describe(
+      impl_->pipeline->preparer().loader().loadFiles(lidar_file, cameraPaths(camera_files)));
 }
 
 std::string Model::variant() const {

@@ -84,16 +84,11 @@ TEST(InstalledLibrary, ExamplesBuiltAgainstTheInstalledTreeAnswerAsTheCommandLin
   EXPECT_EQ(commands.find((sourceDir() / "include").string()), std::string::npos) << commands;
 
   // describe_frame (from files) on the real keyframe = lcpr describe.
-  const fs::path samples = sharedDir() / "data/nuscenes-keyframe/samples";
-  const fs::path lidar = onlyFileIn(samples / "LIDAR_TOP");
+  const RealKeyframeFiles frame = RealKeyframeFiles::find();
+  const fs::path& lidar = frame.lidar;
   const fs::path ck = dir / "lcpr.pth";
   writeRandomCheckpoint(ck, Variant::Lcpr, 41);
-  std::string cameras, camera_args;
-  for (const std::string_view c : kCameraChannels) {
-    const fs::path f = onlyFileIn(samples / std::string(c));
-    cameras += shellArg(f);
-    camera_args += " --camera " + std::string(c) + "=" + shellQuote(f.string());
-  }
+  const std::string cameras = frame.cameraArgs(), camera_args = frame.cameraOptions();
   const CommandResult cli =
       runLcpr("describe --checkpoint" + shellArg(ck) + " --lidar" + shellArg(lidar) + camera_args + kSizes +
               " --threads 1 --out" + shellArg(dir / "describe.json"));
@@ -166,9 +161,8 @@ TEST(InstalledLibrary, ExamplesBuiltAgainstTheInstalledTreeAnswerAsTheCommandLin
   // The installed Python module imports from the prefix and describes as the library does.
   const fs::path module = findUnder(prefix, "dist-packages");
   ASSERT_FALSE(module.empty());
-  std::vector<std::string> py_args = {module.string(), ck.string(), lidar.string()};
-  for (const std::string_view c : kCameraChannels)
-    py_args.push_back(onlyFileIn(samples / std::string(c)).string());
+  std::vector<std::string> py_args = {module.string(), ck.string()};
+  for (const std::string& f : frame.paths()) py_args.push_back(f);
   const CommandResult py = runPython(
       "import sys\nsys.path.insert(0, sys.argv[1])\nimport lcpr\nprint(lcpr.__file__)\n"
       "m = lcpr.Model(sys.argv[2], (64, 192), (8, 288))\n"

@@ -136,16 +136,11 @@ std::string cliMessage(const CommandResult& r) {
 
 TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
   TempDir dir;
-  const fs::path samples = sharedDir() / "data/nuscenes-keyframe/samples";
-  const fs::path lidar = onlyFileIn(samples / "LIDAR_TOP");
+  const RealKeyframeFiles frame = RealKeyframeFiles::find();
+  const fs::path& lidar = frame.lidar;
   const fs::path ck = dir / "lcpr.pth";
   writeRandomCheckpoint(ck, Variant::Lcpr, 31);
-  std::string cameras, camera_args;
-  for (const std::string_view c : kCameraChannels) {
-    const fs::path f = onlyFileIn(samples / std::string(c));
-    cameras += shellArg(f);
-    camera_args += " --camera " + std::string(c) + "=" + shellQuote(f.string());
-  }
+  const std::string camera_args = frame.cameraOptions();
   const std::string sizes = " --image-size 64x192 --range-size 8x288 --threads 1";
   const CommandResult d = runLcpr("describe --checkpoint" + shellArg(ck) + " --lidar" + shellArg(lidar) +
                                   camera_args + sizes + " --out" + shellArg(dir / "describe.json"));
@@ -198,10 +193,8 @@ TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
   };
   writeText(dir / "cli_errors.json", errors.dump());
 
-  std::vector<std::string> args = {(binaryDir() / "python").string(), dir.path().string(), ck.string(),
-                                   lidar.string()};
-  for (const std::string_view c : kCameraChannels)
-    args.push_back(onlyFileIn(samples / std::string(c)).string());
+  std::vector<std::string> args = {(binaryDir() / "python").string(), dir.path().string(), ck.string()};
+  for (const std::string& f : frame.paths()) args.push_back(f);
   const CommandResult r = runPython(kCompare, args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   std::printf("%s", r.output.c_str());

@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/CameraOrder.hpp"
+
 namespace fs = std::filesystem;
 
 extern char** environ;
@@ -105,11 +107,42 @@ std::string shellArg(const std::filesystem::path& path) {
   return " " + shellQuote(path.string());
 }
 
+namespace {
+
 std::filesystem::path onlyFileIn(const std::filesystem::path& dir) {
   if (std::filesystem::is_directory(dir))
     for (const auto& e : std::filesystem::directory_iterator(dir)) return e.path();
   ADD_FAILURE() << "no file in " << dir;
   return {};
+}
+
+}  // namespace
+
+RealKeyframeFiles RealKeyframeFiles::find() {
+  const std::filesystem::path samples = sharedDir() / "data/nuscenes-keyframe/samples";
+  RealKeyframeFiles f;
+  f.lidar = onlyFileIn(samples / "LIDAR_TOP");
+  for (const std::string_view c : kCameraChannels) f.cameras.push_back(onlyFileIn(samples / std::string(c)));
+  return f;
+}
+
+std::string RealKeyframeFiles::cameraOptions() const {
+  std::string s;
+  for (std::size_t i = 0; i < cameras.size(); ++i)
+    s += " --camera " + std::string(kCameraChannels[i]) + "=" + shellQuote(cameras[i].string());
+  return s;
+}
+
+std::string RealKeyframeFiles::cameraArgs() const {
+  std::string s;
+  for (const std::filesystem::path& c : cameras) s += shellArg(c);
+  return s;
+}
+
+std::vector<std::string> RealKeyframeFiles::paths() const {
+  std::vector<std::string> out = {lidar.string()};
+  for (const std::filesystem::path& c : cameras) out.push_back(c.string());
+  return out;
 }
 
 std::string shellQuote(const std::string& s) {

@@ -65,8 +65,20 @@ std::string shellQuote(const std::string& s);
 /// " '<path>'": one more argument of a command line.
 std::string shellArg(const std::filesystem::path& path);
 
-/// The one file in a folder (e.g. a channel's folder of the one-sample nuScenes keyframe); fails
-/// the calling test if there is none.
-std::filesystem::path onlyFileIn(const std::filesystem::path& dir);
+/// The seven sensor files of the one-sample nuScenes keyframe of the shared folder
+/// (data/nuscenes-keyframe/samples/<channel>/, one file each).
+struct RealKeyframeFiles {
+  std::filesystem::path lidar;                 ///< the LIDAR_TOP .pcd.bin
+  std::vector<std::filesystem::path> cameras;  ///< the six JPEGs, kCameraChannels order
+
+  /// Fails the calling test for a channel folder without a file.
+  static RealKeyframeFiles find();
+  /// " --camera CAM_FRONT='...' ...": the six cameras as lcpr describe takes them.
+  std::string cameraOptions() const;
+  /// " '...' ... '...'": the six cameras as positional arguments, in order.
+  std::string cameraArgs() const;
+  /// The lidar, then the cameras (a program's argv).
+  std::vector<std::string> paths() const;
+};
 
 }  // namespace lcpr::test
