@@ -158,11 +158,13 @@ double minCosine(const torch::Tensor& a, const torch::Tensor& b) {
 struct Options {
   int threads = 2, iterations = 10, warmup = 3, batch = 1, profile = 0;
   std::string variant = "lcpr";
-  std::string precision = "fp32";  ///< of the optimised network: fp32 | bf16 | auto
+  std::string precision = "fp32";  ///< of the optimised network: fp32 | bf16 | int8 | auto
   bool circular = false, fold = false, channels_last = false, fast_attention = false, compare = false;
 };
 
-lcpr::LcprNet makeNet(const Options& o, bool optimised, lcpr::Precision precision = lcpr::Precision::Fp32) {
+/// `calibration`: the frames an int8 network's activation ranges are recorded on.
+lcpr::LcprNet makeNet(const Options& o, bool optimised, lcpr::Precision precision = lcpr::Precision::Fp32,
+                      const std::pair<torch::Tensor, torch::Tensor>& calibration = {}) {
   lcpr::ModelConfig config;
   config.variant = lcpr::parseVariant(o.variant);
   config.circular_padding = o.circular;
@@ -172,6 +174,11 @@ lcpr::LcprNet makeNet(const Options& o, bool optimised, lcpr::Precision precisio
   if (optimised && o.fold) net->foldBatchNorm();
   if (optimised && o.channels_last) net->setChannelsLast(true);
   if (optimised && o.fast_attention) net->setFastAttention(true);
+  if (optimised && precision == lcpr::Precision::Int8 && o.fold) {
+    net->setCalibrating(true);
+    net->forward(calibration.first, calibration.second);
+    net->setCalibrating(false);
+  }
   if (optimised) net->setPrecision(precision);
   return net;
 }
@@ -209,13 +216,15 @@ int run(int argc, char** argv) {
                "the speed-ups lcpr chooses for this CPU (model/InferenceLayout: all three with AVX-512, "
                "BN folding alone without)");
   app.add_flag("--compare", o.compare, "also time the plain network, alternating with the chosen options");
-  app.add_option("--precision", o.precision, "precision of the optimised network: fp32 | bf16 | auto");
+  app.add_option(
+      "--precision", o.precision,
+      "precision of the optimised network: fp32 | bf16 | int8 (calibrated on random frames) | auto");
   app.add_option("--profile", o.profile,
                  "then profile this many forwards of the chosen network (and of fp32 with --compare-fp32)")
       ->check(CLI::NonNegativeNumber);
   bool compare_fp32 = false;
   app.add_flag("--compare-fp32", compare_fp32,
-               "also time the same options in fp32, alternating (with --precision bf16)");
+               "also time the same options in fp32, alternating (with --precision bf16 or int8)");
   CLI11_PARSE(app, argc, argv);
   if (all) o.fold = o.channels_last = o.fast_attention = true;
   if (cpu_layout) {
@@ -235,7 +244,9 @@ int run(int argc, char** argv) {
   const std::string load_before = loadText();
   torch::InferenceMode guard;
   const lcpr::Precision precision = lcpr::parsePrecision(o.precision);
-  lcpr::LcprNet net = makeNet(o, true, precision);
+  // int8's calibration frames: other random frames than the timed ones.
+  const std::pair calibration{torch::randn_like(images), torch::randn_like(lidar)};
+  lcpr::LcprNet net = makeNet(o, true, precision, calibration);
   std::vector<std::function<void()>> runs = {[&] { net->forward(images, lidar); }};
   lcpr::LcprNet plain{nullptr}, fp32{nullptr};
   if (o.compare) {

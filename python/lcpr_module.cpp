@@ -65,8 +65,10 @@ lcpr::CameraFiles cameraFiles(const std::vector<std::string>& paths) {
 class Model {
  public:
   Model(const std::string& checkpoint, std::pair<int, int> image_size, std::pair<int, int> range_size,
-        const std::string& variant, const std::string& precision, bool circular_padding)
-      : model_(checkpoint, options(image_size, range_size, variant, precision, circular_padding)) {}
+        const std::string& variant, const std::string& precision, bool circular_padding,
+        const std::string& calibration)
+      : model_(checkpoint,
+               options(image_size, range_size, variant, precision, circular_padding, calibration)) {}
 
   py::array_t<float> describeFiles(const std::string& lidar, const std::vector<std::string>& cameras) {
     const lcpr::CameraFiles files = cameraFiles(cameras);
@@ -104,13 +106,14 @@ class Model {
  private:
   static lcpr::ModelOptions options(std::pair<int, int> image_size, std::pair<int, int> range_size,
                                     const std::string& variant, const std::string& precision,
-                                    bool circular_padding) {
+                                    bool circular_padding, const std::string& calibration) {
     lcpr::ModelOptions o;
     std::tie(o.image_height, o.image_width) = image_size;
     std::tie(o.range_height, o.range_width) = range_size;
     o.variant = variant;
     o.precision = precision;
     o.circular_padding = circular_padding;
+    o.calibration = calibration;
     return o;
   }
   static py::array_t<float> descriptorArray(std::vector<float> d) {
@@ -269,10 +272,10 @@ PYBIND11_MODULE(lcpr, m) {
 
   py::class_<Model>(m, "Model", "A checkpoint's network at one input resolution")
       .def(py::init<const std::string&, std::pair<int, int>, std::pair<int, int>, const std::string&,
-                    const std::string&, bool>(),
+                    const std::string&, bool, const std::string&>(),
            py::arg("checkpoint"), py::arg("image_size") = std::make_pair(256, 704),
            py::arg("range_size") = std::make_pair(32, 1056), py::arg("variant") = "",
-           py::arg("precision") = "fp32", py::arg("circular_padding") = false,
+           py::arg("precision") = "fp32", py::arg("circular_padding") = false, py::arg("calibration") = "",
            py::call_guard<py::gil_scoped_release>(),
            "Reads a PyTorch checkpoint (the reference's or lcpr train's); the variant from its keys unless "
            "given")

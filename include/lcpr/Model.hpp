@@ -11,13 +11,16 @@ namespace lcpr {
 
 /// How a Model is built and fed.
 struct ModelOptions {
-  int image_height = 256;          ///< camera images are resized to this (pixels)
-  int image_width = 704;           ///< (pixels; a multiple of 32, the image branch's stride)
-  int range_height = 32;           ///< the LiDAR range image (rows)
-  int range_width = 1056;          ///< (columns; a multiple of 8, the LiDAR branch's stride)
-  std::string variant;             ///< "lcpr", "lcpr-i", "lcpr-l"; "" = read from the checkpoint's keys
-  std::string precision = "fp32";  ///< "fp32", "bf16" (fast with AVX512_BF16) or "auto"
-  bool circular_padding = false;   ///< the yaw-exact padding (the published weights use zero padding)
+  int image_height = 256;  ///< camera images are resized to this (pixels)
+  int image_width = 704;   ///< (pixels; a multiple of 32, the image branch's stride)
+  int range_height = 32;   ///< the LiDAR range image (rows)
+  int range_width = 1056;  ///< (columns; a multiple of 8, the LiDAR branch's stride)
+  std::string variant;     ///< "lcpr", "lcpr-i", "lcpr-l"; "" = read from the checkpoint's keys
+  /// "fp32", "bf16" (fast with AVX512_BF16), "int8" (needs `calibration`) or "auto" (the fastest
+  /// that meets its accuracy bar on this CPU; int8 only with a calibration)
+  std::string precision = "fp32";
+  std::string calibration;        ///< int8 calibration file of the checkpoint (`lcpr calibrate`), or ""
+  bool circular_padding = false;  ///< the yaw-exact padding (the published weights use zero padding)
 };
 
 /// A trained network with the preprocessing that feeds it. Describing is thread-compatible, not

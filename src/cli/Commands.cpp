@@ -21,6 +21,7 @@ void addCommands(CLI::App& app) {
   addDescribeCommand(app);
   addLoopsCommand(app);
   addBenchCommand(app);
+  addCalibrateCommand(app);
   addReportCommand(app);
 }
 

@@ -24,6 +24,7 @@ void addEvalCommand(CLI::App& app);
 void addDescribeCommand(CLI::App& app);
 void addLoopsCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
+void addCalibrateCommand(CLI::App& app);
 void addReportCommand(CLI::App& app);
 
 }  // namespace lcpr::cli

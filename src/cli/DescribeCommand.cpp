@@ -122,7 +122,7 @@ void runDescribe(const DescribeOptions& o) {
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   checkInputs(o);
   const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
-                                  o.model.circular_padding, o.model.precision);
+                                  o.model.circular_padding, o.model.precision, o.model.calibration);
   if (!o.splits.empty()) {
     describeSplitToNpy(o, m);
   } else {

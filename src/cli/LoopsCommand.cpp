@@ -90,7 +90,7 @@ void runLoops(const LoopsOptions& o) {
   const std::vector<SampleRecord> drive =
       driveSamples(dataset, o);  // before the checkpoint: cheap errors first
   const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
-                                  o.model.circular_padding, o.model.precision);
+                                  o.model.circular_padding, o.model.precision, o.model.calibration);
   std::cout << "lcpr loops: " << drive.size() << " frames over "
             << fixed(1e-6 * static_cast<double>(drive.back().timestamp - drive.front().timestamp), 1)
             << " s; places of the last " << o.loops.exclude_recent_s << " s are not candidates\n";

@@ -23,7 +23,7 @@ std::vector<LoadedModel> loadModels(const ModelOptions& o) {
     const std::string variant = o.variants.empty()       ? ""
                                 : o.variants.size() == 1 ? o.variants[0]
                                                          : o.variants[i];
-    out.push_back(loadModel(o.checkpoints[i], variant, o.circular_padding, o.precision));
+    out.push_back(loadModel(o.checkpoints[i], variant, o.circular_padding, o.precision, o.calibration));
   }
   return out;
 }

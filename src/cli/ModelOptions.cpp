@@ -38,12 +38,15 @@ void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required
                   "threads reading and preprocessing frames ahead of the network")
       ->check(loaderThreadCount())
       ->capture_default_str();
-  cmd->add_option(
-         "--precision", o.precision,
-         "arithmetic of the network: fp32 (the reference's), bf16 (backbone and fusion in bfloat16, "
-         "descriptor cosine >= 0.999 to fp32; needs AVX-512) or auto (bf16 where the CPU has AVX512_BF16)")
-      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
+  cmd->add_option("--precision", o.precision,
+                  "arithmetic of the network: fp32 (the reference's), bf16 (backbone and fusion in bfloat16, "
+                  "descriptor cosine >= 0.999 to fp32; needs AVX-512), int8 (ResNet stages in int8; needs "
+                  "--calibration) or auto (the fastest that meets its accuracy bar here: int8 with a "
+                  "calibration of cosine >= 0.995, bf16 where the CPU has AVX512_BF16, else fp32)")
+      ->check(CLI::IsMember({"fp32", "bf16", "int8", "auto"}))
       ->capture_default_str();
+  cmd->add_option("--calibration", o.calibration,
+                  "int8 calibration of the checkpoint (JSON written by lcpr calibrate)");
   cmd->add_flag("--strict", o.strict, "stop at the first unreadable frame (default: skip it and report it)");
 }
 

@@ -21,7 +21,8 @@ struct ModelOptions {
   int batch_size = 4;      ///< --batch-size frames per forward pass
   int loader_threads = 1;  ///< --loader-threads reading frames ahead of the network
   bool strict = false;     ///< --strict: the first unreadable frame ends the run
-  std::string precision = "fp32";  ///< --precision fp32|bf16|auto of the network (model/Precision.hpp)
+  std::string precision = "fp32";  ///< --precision fp32|bf16|int8|auto of the network (model/Precision.hpp)
+  std::string calibration;         ///< --calibration FILE: int8's activation ranges (lcpr calibrate)
 };
 
 /// Adds the options to `cmd`. `several`: --checkpoint and --variant may repeat (eval's ablation);

@@ -12,9 +12,8 @@
 
 namespace lcpr::cli {
 
-SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& options,
-                               const std::string& dataroot, const std::string& splits_path,
-                               const std::string& role, bool quiet) {
+RoleSamples readRoleSamples(const std::string& dataroot, const std::string& splits_path,
+                            const std::string& role) {
   const SplitsFile splits = SplitsFile::read(splits_path);
   std::optional<SplitRole> wanted;
   if (role != "all") {
@@ -29,18 +28,26 @@ SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& opt
   const NuScenesDataset dataset = NuScenesDataset::load(opts);
   splits.checkAgainst(dataset, splits_path);
   const auto by_token = dataset.indexByToken();
-  std::vector<SampleRecord> samples;
-  std::vector<PlaceXY> xy;
+  RoleSamples r;
+  r.location = splits.location;
   for (const SplitsFile::Entry& e : splits.samples) {
     if (wanted && e.role != *wanted) continue;
     const auto it = by_token.find(e.token);
     if (it == by_token.end())
       throw Error::at(splits_path, "sample " + e.token + " is not in the tables under " + dataroot);
-    samples.push_back(dataset.samples[it->second]);
-    xy.push_back({e.x, e.y});
+    r.samples.push_back(dataset.samples[it->second]);
+    r.xy.push_back({e.x, e.y});
   }
-  if (samples.empty()) throw Error::at(splits_path, "has no sample with role '" + role + "'");
+  if (r.samples.empty()) throw Error::at(splits_path, "has no sample with role '" + role + "'");
+  return r;
+}
 
+SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& options,
+                               const std::string& dataroot, const std::string& splits_path,
+                               const std::string& role, bool quiet) {
+  const RoleSamples role_samples = readRoleSamples(dataroot, splits_path, role);
+  const std::vector<SampleRecord>& samples = role_samples.samples;
+  const std::vector<PlaceXY>& xy = role_samples.xy;
   DescriptorPipeline pipeline(model.net, pipelineSettings(options));
   std::vector<const SampleRecord*> ptrs;
   for (const SampleRecord& s : samples) ptrs.push_back(&s);
@@ -51,7 +58,7 @@ SplitDescriptors describeSplit(const LoadedModel& model, const ModelOptions& opt
     throwIfStopRequested("stopped while describing the " + role + " frames; nothing was written");
   });
   SplitDescriptors out;
-  out.location = splits.location;
+  out.location = role_samples.location;
   out.dim = static_cast<int>(set.descriptors.size(1));
   out.failures = set.failures;
   const torch::Tensor d = set.descriptors.contiguous();

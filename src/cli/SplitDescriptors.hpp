@@ -21,6 +21,18 @@ struct SplitDescriptors {
   std::string location;
 };
 
+/// The samples of one role of a splits file, in splits order, with their positions.
+struct RoleSamples {
+  std::vector<SampleRecord> samples;
+  std::vector<PlaceXY> xy;  ///< metres, from the splits file
+  std::string location;
+};
+
+/// Reads `splits`, checks it against the tables under `dataroot` and returns the samples of
+/// `role` ("database", "train", "val", "test", "dropped" or "all"); lcpr::Error naming the file
+/// for a bad role, a sample missing from the tables or a role with no sample.
+RoleSamples readRoleSamples(const std::string& dataroot, const std::string& splits, const std::string& role);
+
 /// The samples of `role` ("database", "train", "val", "test", "dropped" or "all") of `splits`
 /// under `dataroot`, described by `model` with the options' sizes, batch and threads. Prints
 /// progress unless `quiet`. Unreadable frames are skipped and listed unless options.strict.

@@ -1,5 +1,6 @@
 #include "model/BasicBlock.hpp"
 
+#include "core/Error.hpp"
 #include "model/WidthPadding.hpp"
 
 namespace lcpr {
@@ -41,15 +42,59 @@ void BasicBlockImpl::foldBatchNorm(bool on, torch::ScalarType type, at::MemoryFo
   folded1_ = on ? FoldedConv::fold(conv1, bn1).to(type, weights) : FoldedConv{};
   folded2_ = on ? FoldedConv::fold(conv2, bn2).to(type, weights) : FoldedConv{};
   folded_down_ = FoldedConv{};
+  int8_1_ = int8_2_ = int8_down_ = QuantizedConv{};  // built from the folded ones: quantize()
   if (on && downsample) folded_down_ = FoldedConv::fold(down_conv_, down_bn_).to(type, weights);
 }
 
-torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) const {
+torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) {
+  if (calibrating_) observe(ranges_["input"], x);
   torch::Tensor out = folded1_.forward(padded(x)).relu_();
+  if (calibrating_) observe(ranges_["conv1"], out);
   out = folded2_.forward(padded(out));
+  if (calibrating_) observe(ranges_["conv2"], out);
   const torch::Tensor identity = folded_down_.defined() ? folded_down_.forward(x) : x;
-  if (out.scalar_type() == torch::kFloat32) return torch::_add_relu_(out, identity);  // one pass
-  return out.add_(identity).relu_();  // LibTorch 1.13's _add_relu_ has no bfloat16 kernel
+  if (calibrating_ && folded_down_.defined()) observe(ranges_["downsample"], identity);
+  if (out.scalar_type() == torch::kFloat32)
+    out = torch::_add_relu_(out, identity);  // one pass
+  else
+    out = out.add_(identity).relu_();  // LibTorch 1.13's _add_relu_ has no bfloat16 kernel
+  if (calibrating_) observe(ranges_["output"], out);
+  return out;
+}
+
+void BasicBlockImpl::setCalibrating(bool on) {
+  if (on) ranges_.clear();
+  calibrating_ = on;
+}
+
+void BasicBlockImpl::quantize(bool on, const std::string& name) {
+  int8_1_ = int8_2_ = int8_down_ = QuantizedConv{};
+  if (!on) return;
+  if (!folded1_.defined() || folded1_.weight.scalar_type() != torch::kFloat32)
+    throw Error::at("int8 block " + name, "needs the float32 folded convolutions first");
+  const auto params = [&](const char* point) {
+    const auto it = ranges_.find(point);
+    return QuantParams::of(it == ranges_.end() ? ActivationRange{} : it->second, name + "." + point);
+  };
+  input_params_ = params("input");
+  output_params_ = params("output");
+  QuantizedConv c1 = QuantizedConv::from(folded1_, params("conv1"), /*relu=*/true);
+  QuantizedConv c2 = QuantizedConv::from(folded2_, params("conv2"), /*relu=*/false);
+  if (folded_down_.defined()) int8_down_ = QuantizedConv::from(folded_down_, params("downsample"), false);
+  int8_1_ = std::move(c1);
+  int8_2_ = std::move(c2);
+}
+
+torch::Tensor BasicBlockImpl::paddedInt8(const torch::Tensor& q) const {
+  if (!circular_width_) return q;
+  return at::_make_per_tensor_quantized_tensor(padWidthCircular(q.int_repr(), 1), q.q_scale(),
+                                               q.q_zero_point());
+}
+
+torch::Tensor BasicBlockImpl::forwardInt8(const torch::Tensor& q) const {
+  const torch::Tensor out = int8_2_.forward(paddedInt8(int8_1_.forward(paddedInt8(q))));
+  const torch::Tensor identity = int8_down_.defined() ? int8_down_.forward(q) : q;
+  return quantizedAddRelu(out, identity, output_params_);
 }
 
 torch::Tensor BasicBlockImpl::forward(const torch::Tensor& x) {

@@ -1,7 +1,9 @@
 #pragma once
 #include <torch/torch.h>
 
+#include "model/ActivationRange.hpp"
 #include "model/FoldedConv.hpp"
+#include "model/QuantizedConv.hpp"
 
 namespace lcpr {
 
@@ -25,6 +27,26 @@ struct BasicBlockImpl : torch::nn::Module {
   void foldBatchNorm(bool on, torch::ScalarType type = torch::kFloat32,
                      at::MemoryFormat weights = at::MemoryFormat::Contiguous);
 
+  /// Int8 calibration: while on, the folded float32 path (foldBatchNorm at float32) widens the
+  /// range of each quantised point by what it computes: "input", "conv1" (after its ReLU),
+  /// "conv2", "downsample" (with a downsample) and "output" (after the final ReLU). Turning it on
+  /// clears the ranges.
+  void setCalibrating(bool on);
+  /// The ranges by point name (those above), recorded or set.
+  const ActivationRanges& ranges() const { return ranges_; }
+  /// Ranges recorded elsewhere (a calibration file); used by the next quantize(true).
+  void setRanges(const ActivationRanges& ranges) { ranges_ = ranges; }
+  /// Builds the int8 convolutions (QuantizedConv) from the float32 folded ones and ranges();
+  /// false drops them. Needs foldBatchNorm(true) at float32 first; a missing range is an
+  /// lcpr::Error naming it (`name`: this block's module path, for that message).
+  void quantize(bool on, const std::string& name);
+  bool quantized() const { return int8_1_.defined(); }
+  /// The int8 forward (after quantize(true)): q N x in x H x W quint8 -> N x out x H' x W'
+  /// quint8. The block's float input quantised as the first block of a stage must be:
+  /// inputParams().quantize(x).
+  torch::Tensor forwardInt8(const torch::Tensor& q) const;
+  const QuantParams& inputParams() const { return input_params_; }
+
   torch::nn::Conv2d conv1{nullptr}, conv2{nullptr};
   torch::nn::BatchNorm2d bn1{nullptr}, bn2{nullptr};
   torch::nn::Sequential downsample{nullptr};  ///< empty (nullptr) when the identity fits
@@ -32,8 +54,15 @@ struct BasicBlockImpl : torch::nn::Module {
  private:
   torch::Tensor conv3x3(torch::nn::Conv2d& conv, const torch::Tensor& x) const;
   torch::Tensor padded(const torch::Tensor& x) const;
-  torch::Tensor forwardFolded(const torch::Tensor& x) const;
+  torch::Tensor forwardFolded(const torch::Tensor& x);
+  /// padded() for quint8 tensors (the padding copied on the uint8 values: LibTorch 1.13's cat of
+  /// quantised tensors is about 15x slower).
+  torch::Tensor paddedInt8(const torch::Tensor& q) const;
   bool circular_width_ = false;
+  bool calibrating_ = false;
+  ActivationRanges ranges_;
+  QuantParams input_params_, output_params_;
+  QuantizedConv int8_1_, int8_2_, int8_down_;
   torch::nn::Conv2d down_conv_{nullptr};     ///< downsample[0]
   torch::nn::BatchNorm2d down_bn_{nullptr};  ///< downsample[1]
   FoldedConv folded1_, folded2_, folded_down_;

@@ -122,8 +122,13 @@ void LcprNetImpl::foldBatchNorm(bool on) {
   const torch::ScalarType backbone = precision_ == Precision::Bf16 ? torch::kBFloat16 : torch::kFloat32;
   const at::MemoryFormat weights =
       channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Contiguous;
-  for (const auto& m : modules(/*include_self=*/false)) {
-    if (auto* block = m->as<BasicBlock>()) block->foldBatchNorm(on, backbone, weights);
+  const bool int8 = on && precision_ == Precision::Int8;
+  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false)) {
+    const auto& m = item.value();
+    if (auto* block = m->as<BasicBlock>()) {
+      block->foldBatchNorm(on, backbone, weights);
+      block->quantize(int8, item.key());
+    }
     if (auto* fusion = m->as<FusionBlock>()) fusion->foldBatchNorm(on, backbone);
     if (auto* vlad = m->as<NetVLADLoupe>()) vlad->foldBatchNorm(on);
   }
@@ -131,6 +136,38 @@ void LcprNetImpl::foldBatchNorm(bool on) {
   if (v_conv_l) v_conv_l->foldBatchNorm(on);
   folded_stem_ = on && conv1_i ? FoldedConv::fold(conv1_i, bn1_i).to(backbone, weights) : FoldedConv{};
   folded_ = on;
+}
+
+void LcprNetImpl::setCalibrating(bool on) {
+  if (on && (!folded_ || precision_ != Precision::Fp32))
+    throw Error::at("int8 calibration", "needs the folded float32 network (optimiseForInference at fp32)");
+  for (const auto& m : modules(/*include_self=*/false))
+    if (auto* block = m->as<BasicBlock>()) block->setCalibrating(on);
+}
+
+ActivationRanges LcprNetImpl::activationRanges() const {
+  ActivationRanges all;
+  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false))
+    if (const auto* block = item.value()->as<BasicBlock>())
+      for (const auto& [point, range] : block->ranges()) all[item.key() + "." + point] = range;
+  return all;
+}
+
+void LcprNetImpl::setActivationRanges(const ActivationRanges& ranges) {
+  std::map<std::string, ActivationRanges> by_block;
+  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false))
+    if (item.value()->as<BasicBlock>()) by_block[item.key()];
+  for (const auto& [name, range] : ranges) {
+    const auto dot = name.rfind('.');
+    const auto block = dot == std::string::npos ? by_block.end() : by_block.find(name.substr(0, dot));
+    if (block == by_block.end())
+      throw Error::at("activation range " + name,
+                      "names no residual block of this " + variantName(config_.variant) + " network");
+    block->second[name.substr(dot + 1)] = range;
+  }
+  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false))
+    if (auto* block = item.value()->as<BasicBlock>()) block->setRanges(by_block[item.key()]);
+  if (folded_ && precision_ == Precision::Int8) foldBatchNorm(true);  // requantised with them
 }
 
 void LcprNetImpl::setChannelsLast(bool on) {
@@ -158,8 +195,16 @@ Precision runnablePrecision(Precision precision) {
 }  // namespace
 
 void LcprNetImpl::setPrecision(Precision precision) {
+  const Precision before = precision_;
   precision_ = runnablePrecision(precision);
-  if (folded_) foldBatchNorm(true);
+  if (!folded_) return;
+  try {
+    foldBatchNorm(true);
+  } catch (...) {  // e.g. int8 without a calibration: the network stays as it was
+    precision_ = before;
+    foldBatchNorm(true);
+    throw;
+  }
 }
 
 void LcprNetImpl::optimiseForInference() {
@@ -175,9 +220,16 @@ void LcprNetImpl::optimiseForInference(const InferenceLayout& layout) {
 
 void LcprNetImpl::optimiseForInference(Precision precision) {
   const Precision resolved = runnablePrecision(precision);  // a refusal leaves the network as it was
-  if (folded_) foldBatchNorm(false);                        // fold once, below
-  setPrecision(resolved);
-  optimiseForInference();  // bf16 runs only with AVX-512, where this CPU's layout is every speed-up
+  const Precision before = precision_;
+  if (folded_) foldBatchNorm(false);  // fold once, below
+  precision_ = resolved;
+  try {
+    optimiseForInference();  // bf16 runs only with AVX-512, where this CPU's layout is every speed-up
+  } catch (...) {            // e.g. int8 without a calibration
+    precision_ = before;
+    optimiseForInference();
+    throw;
+  }
 }
 
 torch::ScalarType LcprNetImpl::computeType() const {
@@ -189,6 +241,22 @@ torch::ScalarType LcprNetImpl::computeType() const {
 void LcprNetImpl::train(bool on) {
   if (on && folded_) foldBatchNorm(false);
   torch::nn::Module::train(on);
+}
+
+bool LcprNetImpl::runsInt8() const {
+  return precision_ == Precision::Int8 && folded_ && !is_training() && !torch::GradMode::is_enabled();
+}
+
+torch::Tensor LcprNetImpl::stage(torch::nn::Sequential& layer, const torch::Tensor& x) {
+  if (!runsInt8()) return layer->forward(x);
+  torch::Tensor q;
+  for (const auto& module : layer->children()) {
+    const auto* block = module->as<BasicBlock>();
+    q = q.defined() ? block->forwardInt8(q) : block->forwardInt8(block->inputParams().quantize(x));
+  }
+  // oneDNN's int8 output is channels-last; the float32 parts after it get this CPU's layout.
+  return QuantParams::dequantize(q).contiguous(channels_last_ ? at::MemoryFormat::ChannelsLast
+                                                              : at::MemoryFormat::Contiguous);
 }
 
 torch::Tensor LcprNetImpl::toMapLayout(const torch::Tensor& x) const {
@@ -205,7 +273,7 @@ torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
   const bool folded = folded_stem_.defined() && !is_training() && !torch::GradMode::is_enabled();
   torch::Tensor y = (folded ? folded_stem_.forward(x) : bn1_i->forward(conv1_i->forward(x))).relu_();
   y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));
-  return layer1_i->forward(y);
+  return stage(layer1_i, y);
 }
 
 torch::Tensor LcprNetImpl::imageHead(const torch::Tensor& features) {
@@ -229,9 +297,9 @@ torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch:
   torch::Tensor x_i = imageStem(images);
   torch::Tensor x_l = lidarStem(lidar);
   std::tie(x_i, x_l) = fusion1->forward(x_i, x_l);
-  std::tie(x_i, x_l) = fusion2->forward(layer2_i->forward(x_i), layer2_l->forward(x_l));
-  std::tie(x_i, x_l) = fusion3->forward(layer3_i->forward(x_i), layer3_l->forward(x_l));
-  std::tie(x_i, x_l) = fusion4->forward(layer4_i->forward(x_i), layer4_l->forward(x_l));
+  std::tie(x_i, x_l) = fusion2->forward(stage(layer2_i, x_i), stage(layer2_l, x_l));
+  std::tie(x_i, x_l) = fusion3->forward(stage(layer3_i, x_i), stage(layer3_l, x_l));
+  std::tie(x_i, x_l) = fusion4->forward(stage(layer4_i, x_i), stage(layer4_l, x_l));
   const torch::Tensor d_i = imageHead(x_i);                                                  // B x 128
   const torch::Tensor d_l = netvlad_l->forward(v_conv_l->forward(x_l.to(torch::kFloat32)));  // B x 128
   return torch::cat({d_i, d_l}, 1);
@@ -239,13 +307,13 @@ torch::Tensor LcprNetImpl::forwardFull(const torch::Tensor& images, const torch:
 
 torch::Tensor LcprNetImpl::forwardImageOnly(const torch::Tensor& images) {
   torch::Tensor x = imageStem(images);
-  x = layer4_i->forward(layer3_i->forward(layer2_i->forward(x)));
+  x = stage(layer4_i, stage(layer3_i, stage(layer2_i, x)));
   return imageHead(x);
 }
 
 torch::Tensor LcprNetImpl::forwardLidarOnly(const torch::Tensor& lidar) {
   torch::Tensor x = lidarStem(lidar);
-  x = layer4_l->forward(layer3_l->forward(layer2_l->forward(x)));
+  x = stage(layer4_l, stage(layer3_l, stage(layer2_l, x)));
   return netvlad_l->forward(v_conv_l->forward(x.to(torch::kFloat32)));
 }
 

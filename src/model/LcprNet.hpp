@@ -1,6 +1,7 @@
 #pragma once
 #include <torch/torch.h>
 
+#include "model/ActivationRange.hpp"
 #include "model/EcaLayer.hpp"
 #include "model/FusionBlock.hpp"
 #include "model/InferenceLayout.hpp"
@@ -64,8 +65,23 @@ struct LcprNetImpl : torch::nn::Module {
   /// folded. The descriptor stays float32, within cosine 0.999 of the float32 one (tests). The
   /// state dict is unchanged; train mode always runs float32.
   void setPrecision(Precision precision);
-  /// The resolved precision (Fp32 or Bf16).
+  /// Int8 runs every convolution of the ResNet stages (layer1_i..layer4_i, layer2_l..layer4_l) in
+  /// int8 (QuantizedConv, oneDNN), quantising at each stage's entry and dequantising at its exit;
+  /// the stems, fusion blocks and heads stay float32. It needs activation ranges
+  /// (setActivationRanges, or recorded with setCalibrating) and takes effect on the folded path;
+  /// without ranges setPrecision(Int8) is an lcpr::Error and the network stays as it was.
+  /// The resolved precision (Fp32, Bf16 or Int8).
   Precision precision() const { return precision_; }
+
+  /// Int8 calibration: while on, every forward of the folded float32 network (optimiseForInference
+  /// at Fp32) widens the ranges of the quantised activations; on clears them. Needs that network
+  /// (else lcpr::Error).
+  void setCalibrating(bool on);
+  /// The ranges recorded or set, named "<block>.<point>" (BasicBlock::setCalibrating).
+  ActivationRanges activationRanges() const;
+  /// Sets the ranges Int8 quantises with (re-quantising when it runs Int8). A name that is no
+  /// block of this network is an lcpr::Error naming it; missing ones are reported by setPrecision.
+  void setActivationRanges(const ActivationRanges& ranges);
 
   /// The inference speed-ups that suit this CPU (InferenceLayout::forThisCpu()), at precision().
   void optimiseForInference();
@@ -102,6 +118,11 @@ struct LcprNetImpl : torch::nn::Module {
   torch::Tensor forwardImageOnly(const torch::Tensor& images);
   torch::Tensor forwardLidarOnly(const torch::Tensor& lidar);
   void initialiseLikeReference();
+
+  /// The int8 path runs (Precision::Int8, folded, eval mode, no gradients).
+  bool runsInt8() const;
+  /// A ResNet stage: its blocks' forward, or in int8 x quantised, the blocks, dequantised.
+  torch::Tensor stage(torch::nn::Sequential& layer, const torch::Tensor& x);
 
   ModelConfig config_;
   /// x in channels-last layout when channels_last_ is set, else x.

@@ -28,6 +28,8 @@ std::string precisionName(Precision precision) {
       return "fp32";
     case Precision::Bf16:
       return "bf16";
+    case Precision::Int8:
+      return "int8";
     case Precision::Auto:
       return "auto";
   }
@@ -37,8 +39,10 @@ std::string precisionName(Precision precision) {
 Precision parsePrecision(const std::string& name) {
   if (name == "fp32") return Precision::Fp32;
   if (name == "bf16") return Precision::Bf16;
+  if (name == "int8") return Precision::Int8;
   if (name == "auto") return Precision::Auto;
-  throw Error::at("precision '" + name + "'", "unknown inference precision (choose fp32, bf16 or auto)");
+  throw Error::at("precision '" + name + "'",
+                  "unknown inference precision (choose fp32, bf16, int8 or auto)");
 }
 
 bool cpuHasAvx512Bf16() {

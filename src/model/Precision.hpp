@@ -1,6 +1,6 @@
 #pragma once
 // The arithmetic the network runs in for inference. Torch-free, so that the CLI can
-// parse and pass it (`--precision fp32|bf16|auto`) without compiling LibTorch.
+// parse and pass it (`--precision fp32|bf16|int8|auto`) without compiling LibTorch.
 #include <string>
 
 namespace lcpr {
@@ -13,13 +13,17 @@ enum class Precision {
   /// Fast only where the CPU has AVX512_BF16; elsewhere oneDNN emulates it (slower than float32),
   /// and without AVX-512 (cpuRunsBf16() false) it is refused with an lcpr::Error.
   Bf16,
+  /// int8 convolutions in the ResNet stages (oneDNN's quantised engine, per-channel weight scales,
+  /// activation scales from a calibration), float32 elsewhere. Runs on every x86 CPU; it needs
+  /// the calibration of the checkpoint's activations (LcprNetImpl::setActivationRanges).
+  Int8,
   /// Bf16 where the CPU has AVX512_BF16 (cpuHasAvx512Bf16()), otherwise Fp32.
   Auto,
 };
 
-/// "fp32", "bf16" or "auto".
+/// "fp32", "bf16", "int8" or "auto".
 std::string precisionName(Precision precision);
-/// Parses "fp32", "bf16" or "auto" (case-sensitive); anything else is an lcpr::Error naming the
+/// Parses "fp32", "bf16", "int8" or "auto" (case-sensitive); anything else is an lcpr::Error naming the
 /// value and the choices.
 Precision parsePrecision(const std::string& name);
 /// True when this CPU executes AVX512_BF16 instructions (CPUID leaf 7, sub-leaf 1, EAX bit 5)
@@ -29,7 +33,8 @@ bool cpuHasAvx512Bf16();
 /// AVX512_BF16 it emulates the bf16 instructions, slower than float32). LibTorch 1.13 refuses
 /// bf16 convolutions otherwise.
 bool cpuRunsBf16();
-/// Auto -> Bf16 or Fp32 for this CPU; Fp32 and Bf16 unchanged.
+/// Auto -> Bf16 or Fp32 for this CPU (Int8 needs a calibration, which the network alone does not
+/// have: runtime/ModelLoader chooses it); Fp32, Bf16 and Int8 unchanged.
 Precision resolvePrecision(Precision precision);
 
 }  // namespace lcpr

@@ -73,7 +73,8 @@ Model::Model(const std::string& checkpoint, const ModelOptions& options) : impl_
   r.validate();
   impl_->options = options;
   impl_->loaded = torchGuarded(checkpoint.c_str(), [&] {
-    return loadModel(checkpoint, options.variant, options.circular_padding, options.precision);
+    return loadModel(checkpoint, options.variant, options.circular_padding, options.precision,
+                     options.calibration);
   });
   DescriptorPipelineSettings s;
   s.frames.loader.cameras.height = r.image_height;

@@ -1,11 +1,13 @@
 #include "runtime/ModelLoader.hpp"
 
 #include <filesystem>
+#include <vector>
 
 #include "checkpoint/CheckpointReader.hpp"
 #include "checkpoint/StateDict.hpp"
 #include "core/Error.hpp"
 #include "model/Precision.hpp"
+#include "runtime/Int8Calibration.hpp"
 
 namespace lcpr {
 namespace {
@@ -32,6 +34,50 @@ Variant variantOf(const PyValue& root, const std::string& source) {
                   "LCPR, LCPR-I or LCPR-L have); give --variant");
 }
 
+/// Auto with a calibration: the fastest of the precisions that run here and meet their accuracy
+/// bar (bf16: the tests' cosine 0.999; int8: the calibration's measured minimum cosine), by the
+/// calibration's timings where they were measured on this CPU model, else int8 before bf16
+/// before fp32 (the order measured on the CPUs in BENCHMARKS.md).
+Precision autoPrecision(const Int8Calibration& c, std::string& reason) {
+  std::vector<Precision> candidates = {Precision::Fp32};
+  if (cpuHasAvx512Bf16()) candidates.push_back(Precision::Bf16);
+  if (c.min_cosine >= Int8Calibration::kAutoMinCosine) candidates.push_back(Precision::Int8);
+  bool timed = c.cpu == cpuModelName();
+  for (const Precision p : candidates) timed = timed && c.ms_per_frame.count(precisionName(p)) > 0;
+  if (!timed) {
+    reason = "int8 before bf16 before fp32 (no timing of this CPU model in the calibration)";
+    return candidates.back();
+  }
+  Precision best = candidates.front();
+  for (const Precision p : candidates)
+    if (c.ms_per_frame.at(precisionName(p)) < c.ms_per_frame.at(precisionName(best))) best = p;
+  reason = "the fastest on this CPU model by the calibration's timings";
+  return best;
+}
+
+/// Sets the network's precision; with a calibration file its ranges first (checked against the
+/// weights), and an int8 network quantised at once, so that a bad calibration fails before any
+/// frame is read.
+void applyPrecision(LoadedModel& m, Precision arithmetic, const std::string& calibration) {
+  if (arithmetic == Precision::Int8 && calibration.empty())
+    throw Error::at("precision int8", "needs --calibration FILE (made by lcpr calibrate for these weights)");
+  Precision chosen = arithmetic;
+  if (!calibration.empty()) {
+    const Int8Calibration c = Int8Calibration::read(calibration);
+    c.applyTo(m.net, calibration);
+    m.info["calibration"] = calibration;
+    m.info["calibration_min_cosine"] = c.min_cosine;
+    if (arithmetic == Precision::Auto) {
+      std::string reason;
+      chosen = autoPrecision(c, reason);
+      m.info["precision_choice"] = reason;
+    }
+  }
+  m.net->setPrecision(chosen);
+  if (m.net->precision() == Precision::Int8) m.net->optimiseForInference();
+  m.info["precision"] = precisionName(m.net->precision());
+}
+
 }  // namespace
 
 Variant detectVariant(const std::string& checkpoint) {
@@ -39,7 +85,7 @@ Variant detectVariant(const std::string& checkpoint) {
 }
 
 LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
-                      const std::string& precision) {
+                      const std::string& precision, const std::string& calibration) {
   const Precision arithmetic = parsePrecision(precision);  // a bad name before reading the file
   const CheckpointReader::Result ck = CheckpointReader::read(checkpoint);
   ModelConfig config;
@@ -60,13 +106,14 @@ LoadedModel loadModel(const std::string& checkpoint, const std::string& variant,
     m.info["epoch"] = epoch->asInt();
   }
   m.net->eval();
-  m.net->setPrecision(arithmetic);
-  m.info["precision"] = precisionName(m.net->precision());
+  applyPrecision(m, arithmetic, calibration);
   return m;
 }
 
 LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision) {
   const Precision arithmetic = parsePrecision(precision);
+  if (arithmetic == Precision::Int8)
+    throw Error::at("precision int8", "needs trained weights and their calibration, not a random network");
   ModelConfig config;
   config.variant = variant.empty() ? Variant::Lcpr : parseVariant(variant);
   config.circular_padding = circular_padding;

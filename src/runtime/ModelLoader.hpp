@@ -22,9 +22,11 @@ Variant detectVariant(const std::string& checkpoint);
 
 /// Reads a checkpoint into a new network of `variant` ("" = detectVariant) and the padding
 /// option, strictly (StateDict::load), in eval mode, set to run inference in `precision` ("fp32",
-/// "bf16", "auto": model/Precision.hpp). Throws lcpr::Error naming the file or the precision.
+/// "bf16", "int8", "auto": model/Precision.hpp). `calibration`: an int8 calibration file of these
+/// weights (runtime/Int8Calibration.hpp), which int8 needs and with which auto may choose int8.
+/// Throws lcpr::Error naming the file, the calibration or the precision.
 LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
-                      const std::string& precision);
+                      const std::string& precision, const std::string& calibration = "");
 
 /// A network with the reference's random initialisation (for timing only).
 LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision);

@@ -1,0 +1,49 @@
+#pragma once
+// The calibration of a checkpoint for int8 inference (Precision::Int8): the ranges of the
+// quantised activations recorded on real frames, the weights they belong to, and what int8 gave
+// against float32 there. `lcpr calibrate` writes it as JSON; --precision int8|auto --calibration
+// FILE reads it (docs/INT8.md).
+#include <map>
+#include <string>
+
+#include "model/ActivationRange.hpp"
+#include "model/LcprNet.hpp"
+
+namespace lcpr {
+
+struct Int8Calibration {
+  std::string weights_digest;  ///< weightsDigest() of the network calibrated
+  std::string variant;         ///< lcpr, lcpr-i or lcpr-l
+  bool circular_padding = false;
+  std::string image_size, range_size;  ///< the input sizes calibrated at (HxW)
+  int frames = 0;                      ///< frames the ranges were recorded on
+  ActivationRanges ranges;
+  /// Descriptors of held-out frames, int8 against float32.
+  int accuracy_frames = 0;
+  double min_cosine = 0.0, mean_cosine = 0.0;
+  /// Milliseconds a frame, measured at calibration on `cpu`, by precision name ("fp32", "int8",
+  /// "bf16" where it runs).
+  std::string cpu;
+  std::map<std::string, double> ms_per_frame;
+
+  /// The lowest descriptor cosine to float32 that lets --precision auto choose int8.
+  static constexpr double kAutoMinCosine = 0.995;
+
+  std::string toJsonText() const;
+  /// Parses and checks a calibration file's text; every problem is an lcpr::Error naming `source`.
+  static Int8Calibration fromJsonText(const std::string& text, const std::string& source);
+  static Int8Calibration read(const std::string& path);
+
+  /// Sets the ranges on `net` after checking that they were made for its weights and variant
+  /// (lcpr::Error naming `source` otherwise).
+  void applyTo(LcprNet& net, const std::string& source) const;
+};
+
+/// FNV-1a 64 over the names, shapes and float32 values of every parameter and buffer of `net`,
+/// "fnv1a64:<16 hex digits>": ties a calibration to the weights whatever file they came from.
+std::string weightsDigest(const LcprNet& net);
+
+/// This CPU's model name (/proc/cpuinfo), "unknown CPU" where it cannot be read.
+std::string cpuModelName();
+
+}  // namespace lcpr
