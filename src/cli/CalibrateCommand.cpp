@@ -144,7 +144,7 @@ void addCalibrateCommand(CLI::App& app) {
   cmd->add_option("--splits", o->splits, "splits file whose --role frames calibrate")->required();
   cmd->add_option("--role", o->role, "database, train, val, test, dropped or all")->capture_default_str();
   cmd->add_option("--frames", o->frames,
-                  "frames the activation ranges are recorded on (spread over the role)")
+                  "frames the activation ranges are recorded on (spread over the role; at most half of it)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   cmd->add_option("--held-out", o->held_out, "other frames int8 is measured against fp32 on")

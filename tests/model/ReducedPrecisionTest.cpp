@@ -12,13 +12,6 @@ namespace {
 
 constexpr double kMinCosine = 0.999;
 
-/// Row-wise cosine of two B x D matrices; the smallest over the rows.
-double minCosine(const torch::Tensor& a, const torch::Tensor& b) {
-  const torch::Tensor a64 = a.to(torch::kFloat64), b64 = b.to(torch::kFloat64);
-  const torch::Tensor cos = (a64 * b64).sum(1) / (a64.norm(2, 1) * b64.norm(2, 1));
-  return cos.min().item<double>();
-}
-
 TEST(ReducedPrecision, NamesParseAndPrint) {
   for (Precision p : {Precision::Fp32, Precision::Bf16, Precision::Auto})
     EXPECT_EQ(parsePrecision(precisionName(p)), p);
@@ -50,7 +43,7 @@ TEST(ReducedPrecision, Bf16WithinCosine0999OnEveryParityCase) {
     ASSERT_EQ(d.scalar_type(), torch::kFloat32);
     ASSERT_EQ(d.sizes(), c.descriptor.sizes());
     EXPECT_LT((d.norm(2, 1) - 1).abs().max().item<float>(), 1e-5f);
-    const double cosine = minCosine(d, c.descriptor);
+    const double cosine = test::minRowCosine(d, c.descriptor);
     std::printf("[bf16] case %s: min cosine to the float32 reference %.6f, max abs difference %.3g\n",
                 c.name.c_str(), cosine, test::maxAbsDiff(d, c.descriptor));
     EXPECT_GE(cosine, kMinCosine) << c.name;
@@ -71,7 +64,7 @@ TEST(ReducedPrecision, Bf16WithinCosine0999OnTheRealKeyframe) {
   net->optimiseForInference(Precision::Bf16);
   torch::InferenceMode guard;
   const torch::Tensor d = net->forward(batch.images, batch.lidar);
-  const double cosine = minCosine(d, s.descriptor);
+  const double cosine = test::minRowCosine(d, s.descriptor);
   std::printf("[bf16] real keyframe: cosine to the float32 reference %.6f, max abs difference %.3g\n", cosine,
               test::maxAbsDiff(d, s.descriptor));
   EXPECT_GE(cosine, kMinCosine);
@@ -128,7 +121,7 @@ TEST(ReducedPrecision, Bf16AblationsGiveUnitDescriptorsCloseToFp32) {
     const torch::Tensor d32 = net->forward(images, lidar);
     net->optimiseForInference(Precision::Bf16);
     const torch::Tensor d16 = net->forward(images, lidar);
-    const double cosine = minCosine(d32, d16);
+    const double cosine = test::minRowCosine(d32, d16);
     std::printf("[bf16] %s (64x128 images, 32x256 range): cosine to fp32 %.6f\n", variantName(v).c_str(),
                 cosine);
     EXPECT_GE(cosine, kMinCosine) << variantName(v);

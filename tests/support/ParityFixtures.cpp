@@ -138,4 +138,9 @@ float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
   return (a - b).abs().max().item<float>();
 }
 
+double minRowCosine(const torch::Tensor& a, const torch::Tensor& b) {
+  const torch::Tensor a64 = a.to(torch::kFloat64), b64 = b.to(torch::kFloat64);
+  return ((a64 * b64).sum(1) / (a64.norm(2, 1) * b64.norm(2, 1))).min().item<double>();
+}
+
 }  // namespace lcpr::test

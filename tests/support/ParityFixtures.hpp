@@ -52,6 +52,9 @@ ParitySampleFiles loadParitySample();
 /// InputBatch::fromFrame does).
 InputBatch paritySampleBatch(const ParitySampleFiles& s);
 
+/// The smallest row-wise cosine of two B x D matrices (in float64).
+double minRowCosine(const torch::Tensor& a, const torch::Tensor& b);
+
 /// The largest |a - b| over the elements of two tensors of one shape.
 float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b);
 

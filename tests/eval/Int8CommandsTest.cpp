@@ -1,0 +1,157 @@
+// lcpr calibrate and --precision int8|auto --calibration on a synthetic world: the calibration
+// file, int8 descriptors within cosine 0.995 of float32 for every frame, auto's choice by the
+// file's timings, and one-line errors for a missing, foreign or corrupt calibration.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "data/NpyArray.hpp"
+#include "eval/EvalTestData.hpp"
+#include "model/Precision.hpp"
+#include "support/JsonFile.hpp"
+#include "support/TestEnv.hpp"
+
+namespace lcpr {
+namespace {
+
+using nlohmann::json;
+using test::shellQuote;
+
+struct Int8Fixture {
+  test::TempDir dir;
+  test::SynthEvalData data = test::SynthEvalData::make(dir.path());
+  std::filesystem::path checkpoint = dir / "lcpr.pth", calibration = dir / "calibration.json";
+  Int8Fixture() { test::writeRandomCheckpoint(checkpoint, Variant::Lcpr, 41); }
+  std::string model() const {
+    return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + test::kTestImageSize +
+           " --range-size " + test::kTestRangeSize + " --threads 1 --quiet";
+  }
+  std::string split() const {
+    return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " +
+           shellQuote(data.splits.string());
+  }
+  /// describe --splits of the test role at `precision` (with the calibration) into NAME.npy.
+  std::vector<float> describeTest(const std::string& precision, const std::string& name) const {
+    const auto npy = dir / (name + ".npy");
+    const auto r = test::runLcpr("describe" + model() + split() + " --role test --precision " + precision +
+                                 " --calibration " + shellQuote(calibration.string()) + " --out " +
+                                 shellQuote(npy.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return readNpy(npy).toFloat32();
+  }
+};
+
+TEST(Int8Commands, CalibrateThenDescribeInInt8WithinCosine0995OfFp32) {
+  Int8Fixture f;
+  auto r = test::runLcpr("calibrate" + f.model() + f.split() + " --role all --frames 6 --held-out 4 --out " +
+                         shellQuote(f.calibration.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::cout << r.output;
+  const json c = test::readJson(f.calibration);
+  EXPECT_EQ(c["format"], "lcpr-int8-calibration");
+  EXPECT_EQ(c["variant"], "lcpr");
+  EXPECT_EQ(c["image_size"], test::kTestImageSize);
+  EXPECT_EQ(c["frames"], 6);
+  EXPECT_EQ(c["ranges"].size(), 14u * 4 + 6);  // per block input, conv1, conv2, output; 6 downsamples
+  for (const auto& [name, range] : c["ranges"].items()) {
+    ASSERT_EQ(range.size(), 2u) << name;
+    EXPECT_LE(range[0].get<double>(), range[1].get<double>()) << name;
+  }
+  EXPECT_EQ(c["accuracy"]["frames"], 4);
+  EXPECT_GE(c["accuracy"]["min_cosine"].get<double>(), 0.995);
+  EXPECT_GT(c["timing"]["ms_per_frame"]["fp32"].get<double>(), 0.0);
+  EXPECT_GT(c["timing"]["ms_per_frame"]["int8"].get<double>(), 0.0);
+  EXPECT_EQ(c["timing"]["ms_per_frame"].contains("bf16"), cpuHasAvx512Bf16());
+
+  // Every test frame: int8 within cosine 0.995 of float32, and not float32 itself.
+  const std::vector<float> d32 = f.describeTest("fp32", "fp32"), d8 = f.describeTest("int8", "int8");
+  ASSERT_EQ(d32.size(), d8.size());
+  ASSERT_FALSE(d32.empty());
+  double min_cosine = 1.0, max_diff = 0.0;
+  for (std::size_t row = 0; row < d32.size() / 256; ++row) {
+    double dot = 0.0;
+    for (std::size_t k = 0; k < 256; ++k) {
+      dot += double(d32[row * 256 + k]) * d8[row * 256 + k];
+      max_diff = std::max(max_diff, double(std::abs(d32[row * 256 + k] - d8[row * 256 + k])));
+    }
+    min_cosine = std::min(min_cosine, dot);  // unit rows
+  }
+  std::cout << "int8 against fp32 on " << d32.size() / 256 << " test frames: min cosine " << min_cosine
+            << ", max |diff| " << max_diff << "\n";
+  EXPECT_GE(min_cosine, 0.995);
+  EXPECT_GT(max_diff, 1e-6);
+
+  // auto: the fastest of the modes that run here and meet their bar, by the file's timings
+  // (measured on this CPU just now).
+  const json ms = c["timing"]["ms_per_frame"];
+  std::string fastest = "fp32";
+  for (const auto& [name, v] : ms.items())
+    if (v.get<double>() < ms[fastest].get<double>()) fastest = name;
+  const auto one = f.dir / "one.json";
+  const std::string first_test = test::readJson(f.dir / "fp32.tokens.json")[0];
+  r = test::runLcpr("describe" + f.model() + " --dataroot " + shellQuote(f.data.dataroot.string()) +
+                    " --sample " + first_test + " --precision auto --calibration " +
+                    shellQuote(f.calibration.string()) + " --out " + shellQuote(one.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(test::readJson(one)["model"]["precision"], fastest) << ms.dump();
+}
+
+TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
+  Int8Fixture f;
+  auto r = test::runLcpr("calibrate" + f.model() + f.split() + " --frames 2 --held-out 1 --out " +
+                         shellQuote(f.calibration.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json good = test::readJson(f.calibration);
+  const auto other = f.dir / "other.pth";
+  test::writeRandomCheckpoint(other, Variant::Lcpr, 42);
+  const auto lcpr_l = f.dir / "lcpr-l.pth";
+  test::writeRandomCheckpoint(lcpr_l, Variant::LcprL, 41);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const auto p = f.dir / name;
+    test::writeText(p, text);
+    return p;
+  };
+  json min_above_max = good;
+  min_above_max["ranges"]["layer2_i.0.conv1"] = {2.0, 1.0};
+  json one_missing = good;
+  one_missing["ranges"].erase("layer4_l.1.output");
+  json unknown = good;
+  unknown["ranges"]["layer7_i.0.conv1"] = {0.0, 1.0};
+  json wrong_format = good;
+  wrong_format["format"] = "something-else";
+  struct Case {
+    std::string checkpoint, precision, calibration, expect;
+  };
+  const std::string ck = f.checkpoint.string();
+  const std::vector<Case> cases = {
+      {ck, "int8", "", "needs --calibration"},
+      {other.string(), "int8", f.calibration.string(), "other weights"},
+      {other.string(), "auto", f.calibration.string(), "other weights"},
+      {lcpr_l.string(), "int8", f.calibration.string(), "calibrates an lcpr network"},
+      {ck, "int8", (f.dir / "absent.json").string(), "absent.json"},
+      {ck, "int8", write("text.json", "not json").string(), "not JSON"},
+      {ck, "int8", write("deep.json", std::string(100, '[') + std::string(100, ']')).string(),
+       "nested deeper"},
+      {ck, "int8", write("minmax.json", min_above_max.dump()).string(), "layer2_i.0.conv1\" has min > max"},
+      {ck, "int8", write("missing.json", one_missing.dump()).string(), "layer4_l.1.output"},
+      {ck, "int8", write("unknown.json", unknown.dump()).string(), "layer7_i.0.conv1"},
+      {ck, "int8", write("format.json", wrong_format.dump()).string(), "not an int8 calibration"},
+      {ck, "int8", write("big.json", std::string(2 << 20, ' ')).string(), "larger than any int8 calibration"},
+  };
+  for (const Case& c : cases) {
+    const std::string args = "describe --checkpoint " + shellQuote(c.checkpoint) + " --image-size " +
+                             test::kTestImageSize + " --range-size " + test::kTestRangeSize + f.split() +
+                             " --quiet --precision " + c.precision +
+                             (c.calibration.empty() ? "" : " --calibration " + shellQuote(c.calibration)) +
+                             " --out " + shellQuote((f.dir / "d.npy").string());
+    r = test::runLcpr(args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.rfind("lcpr: error: ", 0), 0u) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(f.dir / "d.npy"));
+}
+
+}  // namespace
+}  // namespace lcpr
