@@ -42,6 +42,9 @@ lcpr_add_fuzzer(train_config lcpr_model lcpr_core lcpr_data yaml-cpp)
 target_sources(fuzz_train_config PRIVATE ${PROJECT_SOURCE_DIR}/src/train/TrainConfigFile.cpp
                                          ${PROJECT_SOURCE_DIR}/src/train/TrainSettings.cpp
                                          ${PROJECT_SOURCE_DIR}/src/train/TripletMiner.cpp)
+# --calibration's int8 calibration file: the torch-free reader of the runtime layer, compiled in.
+lcpr_add_fuzzer(int8_calibration lcpr_data lcpr_core)
+target_sources(fuzz_int8_calibration PRIVATE ${PROJECT_SOURCE_DIR}/src/runtime/Int8Calibration.cpp)
 # The whole `lcpr` command line (the CLI's objects, built once for the lcpr executable).
 lcpr_add_fuzzer(cli_options lcpr_cli)
 

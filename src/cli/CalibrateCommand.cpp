@@ -14,6 +14,7 @@
 #include "core/StopRequest.hpp"
 #include "data/FileBytes.hpp"
 #include "runtime/Int8Calibration.hpp"
+#include "runtime/ModelLoader.hpp"
 
 namespace lcpr::cli {
 namespace {

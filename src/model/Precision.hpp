@@ -33,6 +33,8 @@ bool cpuHasAvx512Bf16();
 /// AVX512_BF16 it emulates the bf16 instructions, slower than float32). LibTorch 1.13 refuses
 /// bf16 convolutions otherwise.
 bool cpuRunsBf16();
+/// This CPU's model name (/proc/cpuinfo "model name"), "unknown CPU" where it cannot be read.
+std::string cpuModelName();
 /// Auto -> Bf16 or Fp32 for this CPU (Int8 needs a calibration, which the network alone does not
 /// have: runtime/ModelLoader chooses it); Fp32, Bf16 and Int8 unchanged.
 Precision resolvePrecision(Precision precision);

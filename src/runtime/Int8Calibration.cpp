@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "core/Error.hpp"
 #include "data/BoundedJson.hpp"
@@ -18,15 +17,6 @@ constexpr int kVersion = 1;
 /// Far more than any variant's quantised points (LCPR has 14 blocks x 5): a bound on hostile files.
 constexpr std::size_t kMaxRanges = 1000;
 constexpr std::uintmax_t kMaxFileBytes = 1 << 20;
-
-std::uint64_t fnvBytes(std::uint64_t h, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 template <class T>
 T field(const nlohmann::json& j, const char* key, const std::string& source) {
@@ -47,33 +37,6 @@ double finiteNumber(const nlohmann::json& v, const std::string& what, const std:
 }
 
 }  // namespace
-
-std::string weightsDigest(const LcprNet& net) {
-  torch::NoGradGuard no_grad;
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  const auto add = [&](const std::string& name, const torch::Tensor& t) {
-    h = fnvBytes(h, name.data(), name.size());
-    const torch::Tensor c = t.to(torch::kFloat32).contiguous();
-    for (const int64_t s : c.sizes()) h = fnvBytes(h, &s, sizeof s);
-    h = fnvBytes(h, c.data_ptr(), static_cast<std::size_t>(c.numel()) * sizeof(float));
-  };
-  for (const auto& p : net->named_parameters(/*recurse=*/true)) add(p.key(), p.value());
-  for (const auto& b : net->named_buffers(/*recurse=*/true)) add(b.key(), b.value());
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return std::string("fnv1a64:") + hex;
-}
-
-std::string cpuModelName() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) != 0) continue;
-    const auto colon = line.find(':');
-    if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
-  }
-  return "unknown CPU";
-}
 
 std::string Int8Calibration::toJsonText() const {
   nlohmann::json ranges_json = nlohmann::json::object();
@@ -144,20 +107,6 @@ Int8Calibration Int8Calibration::read(const std::string& path) {
                               std::to_string(kMaxFileBytes) + ")");
   const std::vector<std::uint8_t> bytes = readFileBytes(path);
   return fromJsonText(std::string(bytes.begin(), bytes.end()), path);
-}
-
-void Int8Calibration::applyTo(LcprNet& net, const std::string& source) const {
-  if (variant != variantName(net->config().variant))
-    throw Error::at(source, "calibrates an " + variant + " network, the checkpoint is " +
-                                variantName(net->config().variant));
-  if (weights_digest != weightsDigest(net))
-    throw Error::at(source, "was made for other weights (digest " + weights_digest + ", the checkpoint's " +
-                                weightsDigest(net) + "): run lcpr calibrate for this checkpoint");
-  try {
-    net->setActivationRanges(ranges);
-  } catch (const Error& e) {
-    throw Error::at(source, e.what());
-  }
 }
 
 }  // namespace lcpr

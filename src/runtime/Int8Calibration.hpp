@@ -7,12 +7,11 @@
 #include <string>
 
 #include "model/ActivationRange.hpp"
-#include "model/LcprNet.hpp"
 
 namespace lcpr {
 
 struct Int8Calibration {
-  std::string weights_digest;  ///< weightsDigest() of the network calibrated
+  std::string weights_digest;  ///< weightsDigest() of the network calibrated (runtime/ModelLoader.hpp)
   std::string variant;         ///< lcpr, lcpr-i or lcpr-l
   bool circular_padding = false;
   std::string image_size, range_size;  ///< the input sizes calibrated at (HxW)
@@ -33,17 +32,6 @@ struct Int8Calibration {
   /// Parses and checks a calibration file's text; every problem is an lcpr::Error naming `source`.
   static Int8Calibration fromJsonText(const std::string& text, const std::string& source);
   static Int8Calibration read(const std::string& path);
-
-  /// Sets the ranges on `net` after checking that they were made for its weights and variant
-  /// (lcpr::Error naming `source` otherwise).
-  void applyTo(LcprNet& net, const std::string& source) const;
 };
-
-/// FNV-1a 64 over the names, shapes and float32 values of every parameter and buffer of `net`,
-/// "fnv1a64:<16 hex digits>": ties a calibration to the weights whatever file they came from.
-std::string weightsDigest(const LcprNet& net);
-
-/// This CPU's model name (/proc/cpuinfo), "unknown CPU" where it cannot be read.
-std::string cpuModelName();
 
 }  // namespace lcpr

@@ -1,5 +1,6 @@
 #include "runtime/ModelLoader.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -34,6 +35,32 @@ Variant variantOf(const PyValue& root, const std::string& source) {
                   "LCPR, LCPR-I or LCPR-L have); give --variant");
 }
 
+std::uint64_t fnvBytes(std::uint64_t h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+/// Sets a calibration's ranges on `net` after checking that they were made for its weights and
+/// variant (lcpr::Error naming `source` otherwise).
+void applyCalibration(const Int8Calibration& c, LcprNet& net, const std::string& source) {
+  const std::string variant = variantName(net->config().variant);
+  if (c.variant != variant)
+    throw Error::at(source, "calibrates an " + c.variant + " network, the checkpoint is " + variant);
+  const std::string digest = weightsDigest(net);
+  if (c.weights_digest != digest)
+    throw Error::at(source, "was made for other weights (digest " + c.weights_digest + ", the checkpoint's " +
+                                digest + "): run lcpr calibrate for this checkpoint");
+  try {
+    net->setActivationRanges(c.ranges);
+  } catch (const Error& e) {
+    throw Error::at(source, e.what());
+  }
+}
+
 /// Auto with a calibration: the fastest of the precisions that run here and meet their accuracy
 /// bar (bf16: the tests' cosine 0.999; int8: the calibration's measured minimum cosine), by the
 /// calibration's timings where they were measured on this CPU model, else int8 before bf16
@@ -64,7 +91,7 @@ void applyPrecision(LoadedModel& m, Precision arithmetic, const std::string& cal
   Precision chosen = arithmetic;
   if (!calibration.empty()) {
     const Int8Calibration c = Int8Calibration::read(calibration);
-    c.applyTo(m.net, calibration);
+    applyCalibration(c, m.net, calibration);
     m.info["calibration"] = calibration;
     m.info["calibration_min_cosine"] = c.min_cosine;
     if (arithmetic == Precision::Auto) {
@@ -108,6 +135,22 @@ LoadedModel loadModel(const std::string& checkpoint, const std::string& variant,
   m.net->eval();
   applyPrecision(m, arithmetic, calibration);
   return m;
+}
+
+std::string weightsDigest(const LcprNet& net) {
+  torch::NoGradGuard no_grad;
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto add = [&](const std::string& name, const torch::Tensor& t) {
+    h = fnvBytes(h, name.data(), name.size());
+    const torch::Tensor c = t.to(torch::kFloat32).contiguous();
+    for (const int64_t s : c.sizes()) h = fnvBytes(h, &s, sizeof s);
+    h = fnvBytes(h, c.data_ptr(), static_cast<std::size_t>(c.numel()) * sizeof(float));
+  };
+  for (const auto& p : net->named_parameters(/*recurse=*/true)) add(p.key(), p.value());
+  for (const auto& b : net->named_buffers(/*recurse=*/true)) add(b.key(), b.value());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return std::string("fnv1a64:") + hex;
 }
 
 LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision) {

@@ -28,6 +28,10 @@ Variant detectVariant(const std::string& checkpoint);
 LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
                       const std::string& precision, const std::string& calibration = "");
 
+/// FNV-1a 64 over the names, shapes and float32 values of every parameter and buffer of `net`,
+/// "fnv1a64:<16 hex digits>": ties an int8 calibration to the weights, whatever file they came from.
+std::string weightsDigest(const LcprNet& net);
+
 /// A network with the reference's random initialisation (for timing only).
 LoadedModel randomModel(const std::string& variant, bool circular_padding, const std::string& precision);
 
