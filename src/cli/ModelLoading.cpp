@@ -61,7 +61,7 @@ int applyModelOptions(const ModelOptions& o) {
 }
 
 nlohmann::json modelSettingsJson(const LoadedModel& m, const ModelOptions& o) {
-  return {
+  nlohmann::json settings = {
       {"checkpoint", m.checkpoint.empty() ? nlohmann::json(nullptr)
                                           : nlohmann::json(std::filesystem::absolute(m.checkpoint).string())},
       {"variant", variantName(m.net->config().variant)},
@@ -70,6 +70,11 @@ nlohmann::json modelSettingsJson(const LoadedModel& m, const ModelOptions& o) {
       {"image_size", o.image_size},
       {"range_size", o.range_size},
       {"descriptor", "LCPR, 256-D, L2-normalised"}};
+  // int8's descriptors depend on the calibration too; auto says why it chose its precision.
+  if (m.info.contains("calibration"))
+    settings["calibration"] = std::filesystem::absolute(m.info["calibration"].get<std::string>()).string();
+  if (m.info.contains("precision_choice")) settings["precision_choice"] = m.info["precision_choice"];
+  return settings;
 }
 
 }  // namespace lcpr::cli

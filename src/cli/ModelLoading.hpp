@@ -28,8 +28,9 @@ int applyThreads(int threads, int loader_threads = 0);
 /// command that runs the network calls it first, before reading any file. Returns the threads.
 int applyModelOptions(const ModelOptions& options);
 
-/// {"checkpoint", "variant", "circular_padding", "image_size", "range_size"}: what a place
-/// database records about the descriptors it holds.
+/// {"checkpoint", "variant", "circular_padding", "precision", "image_size", "range_size"}, and
+/// with a calibration "calibration" and (auto) "precision_choice": what a place database records
+/// about the descriptors it holds.
 nlohmann::json modelSettingsJson(const LoadedModel& model, const ModelOptions& options);
 
 }  // namespace lcpr::cli

@@ -127,7 +127,7 @@ void LcprNetImpl::foldBatchNorm(bool on) {
     const auto& m = item.value();
     if (auto* block = m->as<BasicBlock>()) {
       block->foldBatchNorm(on, backbone, weights);
-      block->quantize(int8, item.key());
+      block->quantize(int8 && runsStageInInt8(item.key()), item.key());
     }
     if (auto* fusion = m->as<FusionBlock>()) fusion->foldBatchNorm(on, backbone);
     if (auto* vlad = m->as<NetVLADLoupe>()) vlad->foldBatchNorm(on);
@@ -243,12 +243,22 @@ void LcprNetImpl::train(bool on) {
   torch::nn::Module::train(on);
 }
 
+bool LcprNetImpl::runsStageInInt8(const std::string& block) {
+  // The LiDAR branch's first stage stays float32: its input is the range image in metres through
+  // one 1x1 convolution (conv_l), and 256 steps over its span of about +-80 m lose the fine range
+  // differences that tell places apart. Measured with trained LCPR on the benchmark world (docs/INT8.md):
+  // every stage in int8 gave top-1 agreement with float32 of 94.4 %, this stage in float32 97.1 %,
+  // any other stage in float32 at most 94.9 %, for about 7 % of the network's arithmetic.
+  return block.rfind("layer2_l.", 0) != 0;
+}
+
 bool LcprNetImpl::runsInt8() const {
   return precision_ == Precision::Int8 && folded_ && !is_training() && !torch::GradMode::is_enabled();
 }
 
 torch::Tensor LcprNetImpl::stage(torch::nn::Sequential& layer, const torch::Tensor& x) {
-  if (!runsInt8()) return layer->forward(x);
+  const auto* first = layer->children().front()->as<BasicBlock>();
+  if (!runsInt8() || !first->quantized()) return layer->forward(x);
   torch::Tensor q;
   for (const auto& module : layer->children()) {
     const auto* block = module->as<BasicBlock>();

@@ -65,8 +65,9 @@ struct LcprNetImpl : torch::nn::Module {
   /// folded. The descriptor stays float32, within cosine 0.999 of the float32 one (tests). The
   /// state dict is unchanged; train mode always runs float32.
   void setPrecision(Precision precision);
-  /// Int8 runs every convolution of the ResNet stages (layer1_i..layer4_i, layer2_l..layer4_l) in
-  /// int8 (QuantizedConv, oneDNN), quantising at each stage's entry and dequantising at its exit;
+  /// Int8 runs every convolution of the ResNet stages (layer1_i..layer4_i, layer3_l, layer4_l; the
+  /// LiDAR branch's first stage layer2_l stays float32, see runsStageInInt8) in int8
+  /// (QuantizedConv, oneDNN), quantising at each stage's entry and dequantising at its exit;
   /// the stems, fusion blocks and heads stay float32. It needs activation ranges
   /// (setActivationRanges, or recorded with setCalibrating) and takes effect on the folded path;
   /// without ranges setPrecision(Int8) is an lcpr::Error and the network stays as it was.
@@ -121,6 +122,8 @@ struct LcprNetImpl : torch::nn::Module {
 
   /// The int8 path runs (Precision::Int8, folded, eval mode, no gradients).
   bool runsInt8() const;
+  /// Whether Int8 quantises the residual block of this module path (every stage but layer2_l).
+  static bool runsStageInInt8(const std::string& block);
   /// A ResNet stage: its blocks' forward, or in int8 x quantised, the blocks, dequantised.
   torch::Tensor stage(torch::nn::Sequential& layer, const torch::Tensor& x);
 

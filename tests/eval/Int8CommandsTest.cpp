@@ -93,7 +93,11 @@ TEST(Int8Commands, CalibrateThenDescribeInInt8WithinCosine0995OfFp32) {
                     " --sample " + first_test + " --precision auto --calibration " +
                     shellQuote(f.calibration.string()) + " --out " + shellQuote(one.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(test::readJson(one)["model"]["precision"], fastest) << ms.dump();
+  const json settings = test::readJson(one)["model"];
+  EXPECT_EQ(settings["precision"], fastest) << ms.dump();
+  EXPECT_NE(settings["precision_choice"].get<std::string>().find("fastest on this CPU model"),
+            std::string::npos);
+  EXPECT_EQ(std::filesystem::path(settings["calibration"].get<std::string>()).filename(), "calibration.json");
 }
 
 TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {

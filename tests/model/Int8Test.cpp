@@ -58,7 +58,7 @@ TEST(Int8, WithinCosine0995OnEveryParityCase) {
     const auto [cal_images, cal_lidar] = otherFrame(in.images, in.lidar);
     calibrateAndQuantise(net, cal_images, cal_lidar);
     ASSERT_EQ(net->precision(), Precision::Int8);
-    EXPECT_EQ(quantisedBlocks(net), 14);  // 4 image + 3 LiDAR stages, two blocks each
+    EXPECT_EQ(quantisedBlocks(net), 12);  // 4 image + 2 LiDAR stages (layer2_l stays fp32), two blocks each
     torch::InferenceMode guard;
     const torch::Tensor d = net->forward(in.images, in.lidar);
     ASSERT_EQ(d.scalar_type(), torch::kFloat32);
@@ -110,7 +110,7 @@ TEST(Int8, EveryVariantAndPaddingCloseToFp32) {
       std::printf("[int8] %s%s (64x128 images, 16x192 range): cosine to fp32 %.6f\n", variantName(v).c_str(),
                   circular ? ", circular padding" : "", cosine);
       EXPECT_GE(cosine, kInt8MinCosine) << variantName(v) << " circular " << circular;
-      EXPECT_EQ(quantisedBlocks(net), v == Variant::Lcpr ? 14 : v == Variant::LcprI ? 8 : 6);
+      EXPECT_EQ(quantisedBlocks(net), v == Variant::Lcpr ? 12 : v == Variant::LcprI ? 8 : 4);
       // Back to float32: the optimised network again, no int8 left.
       net->optimiseForInference(Precision::Fp32);
       EXPECT_EQ(quantisedBlocks(net), 0);
