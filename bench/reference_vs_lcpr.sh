@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# lcpr's forward at each precision against the reference PyTorch forward, on this machine, in one
+# run: the reference (bench/reference_forward.py, which first reproduces the parity fixtures) and
+# bench_forward with this CPU's layout at fp32, int8 and (where the CPU runs it) bf16, alternated
+# ROUNDS times, all at paper size, batch 1, THREADS threads, with the same allocator settings.
+# Prints the CPU and one line per measurement. BENCHMARKS.md "Goals per CPU" holds the results.
+#
+# Usage: bench/reference_vs_lcpr.sh BUILD_DIR PARITY_DIR
+# Environment: THREADS [2]  ROUNDS [2]  ITERATIONS [8]
+set -euo pipefail
+build=${1:?usage: bench/reference_vs_lcpr.sh BUILD_DIR PARITY_DIR}
+parity=${2:?usage: bench/reference_vs_lcpr.sh BUILD_DIR PARITY_DIR}
+root="$(cd "$(dirname "$0")/.." && pwd)"
+threads=${THREADS:-2}
+iterations=${ITERATIONS:-8}
+export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824
+echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
+  "$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512_bf16|avx512_vnni|avx_vnni)$' | tr '\n' ' ')"
+precisions="fp32 int8"
+if grep -qw avx512_bf16 /proc/cpuinfo; then precisions="fp32 int8 bf16"; fi
+for round in $(seq "${ROUNDS:-2}"); do
+  echo "== round $round, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+  /usr/bin/python3 "$root/bench/reference_forward.py" --parity "$parity" --threads "$threads" \
+    --iterations "$iterations" --warmup 2 | tail -1
+  for p in $precisions; do
+    "$build/bench/bench_forward" --cpu-layout --precision "$p" --threads "$threads" \
+      --iterations "$iterations" --warmup 2 | grep -E '^\s+\S.*\[' | sed "s/^ */lcpr $p: /"
+  done
+done
