@@ -118,6 +118,11 @@ raises(lambda: lcpr.read_splits(d + '/edited.json'), cli_errors['edited'], 'an e
 raises(lambda: m.describe(list(small)[:5], points), 'images: expected 6 H x W x 3 uint8 arrays in camera order, got 5', 'five images')
 raises(lambda: lcpr.range_image(points[:, :4]), 'points: expected an N x 5 float32 array (x, y, z, intensity, ring), got 2 dimensions', 'four columns')
 raises(lambda: lcpr.Model(ck, (64, 100), (8, 288)), 'image size 64x100: the camera width must be a multiple of 32 (the image branch has stride 32)', 'a width not a multiple of 32')
+m8 = lcpr.Model(ck, (64, 192), (8, 288), precision='int8', calibration=d + '/calibration.json')
+cli8 = np.array(json.load(open(d + '/describe-int8.json'))['descriptor'], dtype=np.float32)
+check(np.array_equal(m8.describe_files(lidar, cams), cli8), 'int8: describe_files differs from lcpr describe --precision int8')
+check(m8.info['precision'] == 'int8', 'int8: info precision %r' % m8.info['precision'])
+raises(lambda: lcpr.Model(ck, (64, 192), (8, 288), precision='int8'), cli_errors['int8'], 'int8 without a calibration')
 print('checked %d descriptor values, %d range pixels, %d queries, %d synthetic frames' % (cli.size, r.size, len(answer), len(frames)))
 if problems:
     print('\n'.join(problems))
@@ -181,7 +186,7 @@ TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
   std::string db = readText(dir / "places.lcprdb");
   db[db.size() / 2] ^= 0x5a;
   writeText(dir / "damaged.lcprdb", db);
-  const nlohmann::json errors = {
+  nlohmann::json errors = {
       {"missing",
        cliMessage(runLcpr("describe --checkpoint" + shellArg(dir / "missing.pth") + " --lidar" +
                           shellArg(lidar) + camera_args + sizes + " --out" + shellArg(dir / "x.json")))},
@@ -191,6 +196,20 @@ TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
                                     shellArg(world.dataroot) + " --splits" + shellArg(dir / "edited.json") +
                                     " --role database" + sizes + " --out" + shellArg(dir / "x.npy")))},
   };
+  // int8: the world's calibration of the checkpoint, the real keyframe described with it.
+  const CommandResult cal =
+      runLcpr("calibrate --checkpoint" + shellArg(ck) + " --dataroot" + shellArg(world.dataroot) +
+              " --splits" + shellArg(world.splits) + " --frames 4 --held-out 2 --quiet" + sizes + " --out" +
+              shellArg(dir / "calibration.json"));
+  ASSERT_EQ(cal.exit_code, 0) << cal.output;
+  const std::string int8 = " --precision int8 --calibration" + shellArg(dir / "calibration.json");
+  const CommandResult d8 =
+      runLcpr("describe --checkpoint" + shellArg(ck) + " --lidar" + shellArg(lidar) + camera_args + sizes +
+              int8 + " --out" + shellArg(dir / "describe-int8.json"));
+  ASSERT_EQ(d8.exit_code, 0) << d8.output;
+  errors["int8"] =
+      cliMessage(runLcpr("describe --checkpoint" + shellArg(ck) + " --lidar" + shellArg(lidar) + camera_args +
+                         sizes + " --precision int8 --out" + shellArg(dir / "x.json")));
   writeText(dir / "cli_errors.json", errors.dump());
 
   std::vector<std::string> args = {(binaryDir() / "python").string(), dir.path().string(), ck.string()};
