@@ -3,8 +3,10 @@
 // times each precision on this CPU; writes the calibration JSON that --precision int8|auto
 // --calibration reads (docs/INT8.md).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <iterator>
 
 #include "cli/Commands.hpp"
 #include "cli/ModelLoading.hpp"
@@ -26,14 +28,10 @@ struct CalibrateOptions {
   bool quiet = false;
 };
 
-/// `count` indices spread evenly over 0..n-1, starting at `offset` of a step (0 or 0.5).
-std::vector<std::size_t> spread(std::size_t n, std::size_t count, double offset) {
+/// `count` of `indices` (count <= indices.size()), spread evenly over them.
+std::vector<std::size_t> spread(const std::vector<std::size_t>& indices, std::size_t count) {
   std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < count; ++i) {
-    const auto k = static_cast<std::size_t>((static_cast<double>(i) + offset) * static_cast<double>(n) /
-                                            static_cast<double>(count));
-    if (out.empty() || k != out.back()) out.push_back(std::min(k, n - 1));
-  }
+  for (std::size_t i = 0; i < count; ++i) out.push_back(indices[i * indices.size() / count]);
   return out;
 }
 
@@ -67,8 +65,14 @@ void runCalibrate(const CalibrateOptions& o) {
                     "role '" + o.role + "' has " + std::to_string(n) + " sample: calibration needs two");
   const std::size_t cal_count = std::min<std::size_t>(static_cast<std::size_t>(o.frames), (n + 1) / 2);
   const std::size_t held_count = std::min<std::size_t>(static_cast<std::size_t>(o.held_out), n - cal_count);
+  std::vector<std::size_t> all(n), rest;
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  const std::vector<std::size_t> cal_indices = spread(all, cal_count);
   std::vector<const SampleRecord*> cal;
-  for (const std::size_t i : spread(n, cal_count, 0.0)) cal.push_back(&role.samples[i]);
+  for (const std::size_t i : cal_indices) cal.push_back(&role.samples[i]);
+  // Held out: frames of the role that calibrate nothing, spread over those.
+  std::set_difference(all.begin(), all.end(), cal_indices.begin(), cal_indices.end(),
+                      std::back_inserter(rest));
 
   const StopPoint stop_point;
   DescriptorPipeline pipeline(m.net, pipelineSettings(o.model));
@@ -87,11 +91,13 @@ void runCalibrate(const CalibrateOptions& o) {
   const std::size_t used = cal.size() - cal_set.failures.size();
   if (used == 0) throw Error::at(o.splits, "none of the calibration frames could be read");
 
-  // Held-out frames: halfway between the calibration frames, prepared once for every precision.
+  // The held-out frames, prepared once for every precision.
   std::vector<PreparedFrame> held;
-  for (const std::size_t i : spread(n, held_count, 0.5)) {
+  std::vector<std::string> held_tokens;
+  for (const std::size_t i : spread(rest, held_count)) {
     try {
       held.push_back(pipeline.preparer().prepare(pipeline.preparer().loader().load(role.samples[i])));
+      held_tokens.push_back(role.samples[i].token);
     } catch (const Error& e) {
       if (o.model.strict) throw;
       std::cerr << "lcpr: skipped " << role.samples[i].token << ": " << e.what() << "\n";
@@ -106,6 +112,9 @@ void runCalibrate(const CalibrateOptions& o) {
   c.image_size = o.model.image_size;
   c.range_size = o.model.range_size;
   c.frames = static_cast<int>(used);
+  for (std::size_t k = 0; k < cal.size(); ++k)
+    if (cal_set.valid[k]) c.frame_tokens.push_back(cal[k]->token);
+  c.held_out_tokens = held_tokens;
   c.ranges = net->activationRanges();
   c.cpu = cpuModelName();
   const auto [fp32, fp32_ms] = describeTimed(pipeline, held);

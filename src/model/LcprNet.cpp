@@ -246,9 +246,8 @@ void LcprNetImpl::train(bool on) {
 bool LcprNetImpl::runsStageInInt8(const std::string& block) {
   // The LiDAR branch's first stage stays float32: its input is the range image in metres through
   // one 1x1 convolution (conv_l), and 256 steps over its span of about +-80 m lose the fine range
-  // differences that tell places apart. Measured with trained LCPR on the benchmark world (docs/INT8.md):
-  // every stage in int8 gave top-1 agreement with float32 of 94.4 %, this stage in float32 97.1 %,
-  // any other stage in float32 at most 94.9 %, for about 7 % of the network's arithmetic.
+  // differences that tell places apart. It is the stage whose int8 costs the most agreement with
+  // float32, for about 7.5 % of the arithmetic (docs/INT8.md has the measurements).
   return block.rfind("layer2_l.", 0) != 0;
 }
 

@@ -17,6 +17,8 @@ constexpr int kVersion = 1;
 /// Far more than any variant's quantised points (LCPR has 14 blocks x 5): a bound on hostile files.
 constexpr std::size_t kMaxRanges = 1000;
 constexpr std::uintmax_t kMaxFileBytes = 1 << 20;
+/// The most frames `lcpr calibrate` takes (--frames, --held-out).
+constexpr std::size_t kMaxTokens = 100000;
 
 template <class T>
 T field(const nlohmann::json& j, const char* key, const std::string& source) {
@@ -50,6 +52,8 @@ std::string Int8Calibration::toJsonText() const {
       {"image_size", image_size},
       {"range_size", range_size},
       {"frames", frames},
+      {"frame_tokens", frame_tokens},
+      {"held_out_tokens", held_out_tokens},
       {"ranges", ranges_json},
       {"accuracy", {{"frames", accuracy_frames}, {"min_cosine", min_cosine}, {"mean_cosine", mean_cosine}}},
       {"timing", {{"cpu", cpu}, {"ms_per_frame", ms_per_frame}}}};
@@ -71,6 +75,18 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
   c.image_size = field<std::string>(j, "image_size", source);
   c.range_size = field<std::string>(j, "range_size", source);
   c.frames = field<int>(j, "frames", source);
+  for (const auto& [key, tokens] :
+       {std::pair{"frame_tokens", &c.frame_tokens}, std::pair{"held_out_tokens", &c.held_out_tokens}}) {
+    const nlohmann::json list = field<nlohmann::json>(j, key, source);
+    if (!list.is_array() || list.size() > kMaxTokens)
+      throw Error::at(source, std::string("\"") + key + "\" is not a list of at most " +
+                                  std::to_string(kMaxTokens) + " tokens");
+    for (const nlohmann::json& t : list) {
+      if (!t.is_string())
+        throw Error::at(source, std::string("\"") + key + "\" holds a value that is not a token");
+      tokens->push_back(t.get<std::string>());
+    }
+  }
   const nlohmann::json ranges = field<nlohmann::json>(j, "ranges", source);
   if (!ranges.is_object()) throw Error::at(source, "\"ranges\" is not an object");
   if (ranges.size() > kMaxRanges)

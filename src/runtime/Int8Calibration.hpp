@@ -5,6 +5,7 @@
 // FILE reads it (docs/INT8.md).
 #include <map>
 #include <string>
+#include <vector>
 
 #include "model/ActivationRange.hpp"
 
@@ -14,8 +15,9 @@ struct Int8Calibration {
   std::string weights_digest;  ///< weightsDigest() of the network calibrated (runtime/ModelLoader.hpp)
   std::string variant;         ///< lcpr, lcpr-i or lcpr-l
   bool circular_padding = false;
-  std::string image_size, range_size;  ///< the input sizes calibrated at (HxW)
-  int frames = 0;                      ///< frames the ranges were recorded on
+  std::string image_size, range_size;                      ///< the input sizes calibrated at (HxW)
+  int frames = 0;                                          ///< frames the ranges were recorded on
+  std::vector<std::string> frame_tokens, held_out_tokens;  ///< their sample tokens, and the held-out ones
   ActivationRanges ranges;
   /// Descriptors of held-out frames, int8 against float32.
   int accuracy_frames = 0;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "data/NpyArray.hpp"
 #include "eval/EvalTestData.hpp"
@@ -52,6 +53,12 @@ TEST(Int8Commands, CalibrateThenDescribeInInt8WithinCosine0995OfFp32) {
   EXPECT_EQ(c["variant"], "lcpr");
   EXPECT_EQ(c["image_size"], test::kTestImageSize);
   EXPECT_EQ(c["frames"], 6);
+  // The held-out frames calibrate nothing.
+  std::set<std::string> calibrating;
+  for (const auto& t : c["frame_tokens"]) calibrating.insert(t.get<std::string>());
+  EXPECT_EQ(calibrating.size(), 6u);
+  ASSERT_EQ(c["held_out_tokens"].size(), 4u);
+  for (const auto& t : c["held_out_tokens"]) EXPECT_EQ(calibrating.count(t.get<std::string>()), 0u) << t;
   EXPECT_EQ(c["ranges"].size(), 14u * 4 + 6);  // per block input, conv1, conv2, output; 6 downsamples
   for (const auto& [name, range] : c["ranges"].items()) {
     ASSERT_EQ(range.size(), 2u) << name;
