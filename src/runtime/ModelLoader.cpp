@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "checkpoint/CheckpointReader.hpp"
@@ -82,15 +83,23 @@ Precision autoPrecision(const Int8Calibration& c, std::string& reason) {
   return best;
 }
 
-/// Sets the network's precision; with a calibration file its ranges first (checked against the
-/// weights), and an int8 network quantised at once, so that a bad calibration fails before any
-/// frame is read.
-void applyPrecision(LoadedModel& m, Precision arithmetic, const std::string& calibration) {
+/// The calibration file, read (and checked as a file) before the checkpoint, so that a bad one
+/// fails before a large checkpoint is read; none for "".
+std::optional<Int8Calibration> readCalibration(Precision arithmetic, const std::string& calibration) {
   if (arithmetic == Precision::Int8 && calibration.empty())
     throw Error::at("precision int8", "needs --calibration FILE (made by lcpr calibrate for these weights)");
+  if (calibration.empty()) return std::nullopt;
+  return Int8Calibration::read(calibration);
+}
+
+/// Sets the network's precision; with a calibration its ranges first (checked against the
+/// weights), and an int8 network quantised at once, so that a bad calibration fails before any
+/// frame is read.
+void applyPrecision(LoadedModel& m, Precision arithmetic, const std::optional<Int8Calibration>& cal,
+                    const std::string& calibration) {
   Precision chosen = arithmetic;
-  if (!calibration.empty()) {
-    const Int8Calibration c = Int8Calibration::read(calibration);
+  if (cal) {
+    const Int8Calibration& c = *cal;
     applyCalibration(c, m.net, calibration);
     m.info["calibration"] = calibration;
     m.info["calibration_min_cosine"] = c.min_cosine;
@@ -114,6 +123,7 @@ Variant detectVariant(const std::string& checkpoint) {
 LoadedModel loadModel(const std::string& checkpoint, const std::string& variant, bool circular_padding,
                       const std::string& precision, const std::string& calibration) {
   const Precision arithmetic = parsePrecision(precision);  // a bad name before reading the file
+  const std::optional<Int8Calibration> cal = readCalibration(arithmetic, calibration);
   const CheckpointReader::Result ck = CheckpointReader::read(checkpoint);
   ModelConfig config;
   config.variant = variant.empty() ? variantOf(ck.root, checkpoint) : parseVariant(variant);
@@ -133,7 +143,7 @@ LoadedModel loadModel(const std::string& checkpoint, const std::string& variant,
     m.info["epoch"] = epoch->asInt();
   }
   m.net->eval();
-  applyPrecision(m, arithmetic, calibration);
+  applyPrecision(m, arithmetic, cal, calibration);
   return m;
 }
 
