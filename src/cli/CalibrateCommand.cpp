@@ -88,16 +88,17 @@ void runCalibrate(const CalibrateOptions& o) {
   if (!o.quiet) std::cerr << "\n";
   for (const FrameFailure& f : cal_set.failures)
     std::cerr << "lcpr: skipped " << f.token << ": " << f.message << "\n";
-  const std::size_t used = cal.size() - cal_set.failures.size();
-  if (used == 0) throw Error::at(o.splits, "none of the calibration frames could be read");
+  Int8Calibration c;
+  for (std::size_t k = 0; k < cal.size(); ++k)
+    if (cal_set.valid[k]) c.frame_tokens.push_back(cal[k]->token);
+  if (c.frame_tokens.empty()) throw Error::at(o.splits, "none of the calibration frames could be read");
 
   // The held-out frames, prepared once for every precision.
   std::vector<PreparedFrame> held;
-  std::vector<std::string> held_tokens;
   for (const std::size_t i : spread(rest, held_count)) {
     try {
       held.push_back(pipeline.preparer().prepare(pipeline.preparer().loader().load(role.samples[i])));
-      held_tokens.push_back(role.samples[i].token);
+      c.held_out_tokens.push_back(role.samples[i].token);
     } catch (const Error& e) {
       if (o.model.strict) throw;
       std::cerr << "lcpr: skipped " << role.samples[i].token << ": " << e.what() << "\n";
@@ -105,21 +106,16 @@ void runCalibrate(const CalibrateOptions& o) {
   }
   if (held.empty()) throw Error::at(o.splits, "no held-out frame could be read to measure int8 against fp32");
 
-  Int8Calibration c;
   c.weights_digest = weightsDigest(net);
   c.variant = variantName(net->config().variant);
   c.circular_padding = o.model.circular_padding;
   c.image_size = o.model.image_size;
   c.range_size = o.model.range_size;
-  c.frames = static_cast<int>(used);
-  for (std::size_t k = 0; k < cal.size(); ++k)
-    if (cal_set.valid[k]) c.frame_tokens.push_back(cal[k]->token);
-  c.held_out_tokens = held_tokens;
-  c.ranges = net->activationRanges();
+  c.frames = static_cast<int>(c.frame_tokens.size());
+  c.ranges = net->activationRanges();  // recorded in the blocks, where int8 quantises with them
   c.cpu = cpuModelName();
   const auto [fp32, fp32_ms] = describeTimed(pipeline, held);
   c.ms_per_frame["fp32"] = fp32_ms;
-  net->setActivationRanges(c.ranges);
   net->setPrecision(Precision::Int8);
   const auto [int8, int8_ms] = describeTimed(pipeline, held);
   c.ms_per_frame["int8"] = int8_ms;
@@ -132,9 +128,9 @@ void runCalibrate(const CalibrateOptions& o) {
   c.min_cosine = cosine.min().item<double>();
   c.mean_cosine = cosine.mean().item<double>();
   writeFileAtomic(o.out, c.toJsonText());
-  std::cout << "lcpr calibrate: " << c.ranges.size() << " activation ranges from " << used << " frames of "
-            << o.role << "; int8 against fp32 on " << held.size() << " other frames: cosine min "
-            << c.min_cosine << ", mean " << c.mean_cosine
+  std::cout << "lcpr calibrate: " << c.ranges.size() << " activation ranges from " << c.frames
+            << " frames of " << o.role << "; int8 against fp32 on " << held.size()
+            << " other frames: cosine min " << c.min_cosine << ", mean " << c.mean_cosine
             << (c.min_cosine >= Int8Calibration::kAutoMinCosine
                     ? ""
                     : " (below 0.995: --precision auto keeps away from int8)")

@@ -13,6 +13,7 @@
 #include "data/NuScenesDataset.hpp"
 #include "data/SplitsFile.hpp"
 #include "model/LcprNet.hpp"
+#include "support/TestEnv.hpp"
 #include "synth/SynthGenerator.hpp"
 
 namespace lcpr::test {
@@ -88,5 +89,24 @@ inline void writeRandomCheckpoint(const std::filesystem::path& path, Variant var
   ck.net = StateDict::of(*net);
   ck.write(path);
 }
+
+/// A synthetic world (SynthEvalData) in a temporary folder with a random LCPR checkpoint of
+/// `seed`, and the command-line options that run the CLI on them at the tests' resolution.
+struct SynthModelFixture {
+  TempDir dir;
+  SynthEvalData data = SynthEvalData::make(dir.path());
+  std::filesystem::path checkpoint = dir / "lcpr.pth";
+  explicit SynthModelFixture(std::uint64_t seed) { writeRandomCheckpoint(checkpoint, Variant::Lcpr, seed); }
+  /// --checkpoint, the sizes, one thread, --quiet.
+  std::string model() const {
+    return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + kTestImageSize +
+           " --range-size " + kTestRangeSize + " --threads 1 --quiet";
+  }
+  /// --dataroot and --splits of the world.
+  std::string split() const {
+    return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " +
+           shellQuote(data.splits.string());
+  }
+};
 
 }  // namespace lcpr::test

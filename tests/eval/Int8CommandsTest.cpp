@@ -18,19 +18,9 @@ namespace {
 using nlohmann::json;
 using test::shellQuote;
 
-struct Int8Fixture {
-  test::TempDir dir;
-  test::SynthEvalData data = test::SynthEvalData::make(dir.path());
-  std::filesystem::path checkpoint = dir / "lcpr.pth", calibration = dir / "calibration.json";
-  Int8Fixture() { test::writeRandomCheckpoint(checkpoint, Variant::Lcpr, 41); }
-  std::string model() const {
-    return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + test::kTestImageSize +
-           " --range-size " + test::kTestRangeSize + " --threads 1 --quiet";
-  }
-  std::string split() const {
-    return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " +
-           shellQuote(data.splits.string());
-  }
+struct Int8Fixture : test::SynthModelFixture {
+  std::filesystem::path calibration = dir / "calibration.json";
+  Int8Fixture() : SynthModelFixture(41) {}
   /// describe --splits of the test role at `precision` (with the calibration) into NAME.npy.
   std::vector<float> describeTest(const std::string& precision, const std::string& name) const {
     const auto npy = dir / (name + ".npy");

@@ -114,19 +114,9 @@ TEST(ModelCommands, BadInputsAreOneLineErrors) {
   }
 }
 
-struct SynthFixture {
-  test::TempDir dir;
-  test::SynthEvalData data = test::SynthEvalData::make(dir.path());
-  std::filesystem::path checkpoint = dir / "lcpr.pth";
-  SynthFixture() { test::writeRandomCheckpoint(checkpoint, Variant::Lcpr, 31); }
-  std::string model() const {
-    return " --checkpoint " + shellQuote(checkpoint.string()) + " --image-size " + test::kTestImageSize +
-           " --range-size " + test::kTestRangeSize + " --threads 1 --quiet";
-  }
-  std::string split() const {
-    return " --dataroot " + shellQuote(data.dataroot.string()) + " --splits " +
-           shellQuote(data.splits.string());
-  }
+/// The world and checkpoint of these tests.
+struct SynthFixture : test::SynthModelFixture {
+  SynthFixture() : SynthModelFixture(31) {}
 };
 
 TEST(ModelCommands, DescribeIndexAndQueryASplitWithTheModel) {

@@ -64,10 +64,7 @@ TEST(Int8, WithinCosine0995OnEveryParityCase) {
     ASSERT_EQ(d.scalar_type(), torch::kFloat32);
     ASSERT_EQ(d.sizes(), c.descriptor.sizes());
     EXPECT_LT((d.norm(2, 1) - 1).abs().max().item<float>(), 1e-5f);
-    const double cosine = test::minRowCosine(d, c.descriptor);
-    std::printf("[int8] case %s: min cosine to the float32 reference %.6f, max abs difference %.3g\n",
-                c.name.c_str(), cosine, test::maxAbsDiff(d, c.descriptor));
-    EXPECT_GE(cosine, kInt8MinCosine) << c.name;
+    test::expectCosineToReference("int8", "case " + c.name, d, c.descriptor, kInt8MinCosine);
     EXPECT_GT(test::maxAbsDiff(d, c.descriptor), 1e-6f) << c.name << ": int8 changed nothing (not running?)";
   }
 }
@@ -82,10 +79,7 @@ TEST(Int8, WithinCosine0995OnTheRealKeyframe) {
   calibrateAndQuantise(net, cal_images, cal_lidar);
   torch::InferenceMode guard;
   const torch::Tensor d = net->forward(batch.images, batch.lidar);
-  const double cosine = test::minRowCosine(d, s.descriptor);
-  std::printf("[int8] real keyframe: cosine to the float32 reference %.6f, max abs difference %.3g\n", cosine,
-              test::maxAbsDiff(d, s.descriptor));
-  EXPECT_GE(cosine, kInt8MinCosine);
+  test::expectCosineToReference("int8", "real keyframe", d, s.descriptor, kInt8MinCosine);
 }
 
 TEST(Int8, EveryVariantAndPaddingCloseToFp32) {

@@ -43,10 +43,7 @@ TEST(ReducedPrecision, Bf16WithinCosine0999OnEveryParityCase) {
     ASSERT_EQ(d.scalar_type(), torch::kFloat32);
     ASSERT_EQ(d.sizes(), c.descriptor.sizes());
     EXPECT_LT((d.norm(2, 1) - 1).abs().max().item<float>(), 1e-5f);
-    const double cosine = test::minRowCosine(d, c.descriptor);
-    std::printf("[bf16] case %s: min cosine to the float32 reference %.6f, max abs difference %.3g\n",
-                c.name.c_str(), cosine, test::maxAbsDiff(d, c.descriptor));
-    EXPECT_GE(cosine, kMinCosine) << c.name;
+    test::expectCosineToReference("bf16", "case " + c.name, d, c.descriptor, kMinCosine);
     EXPECT_GT(test::maxAbsDiff(d, c.descriptor), 0.0f) << c.name << ": bf16 changed nothing (not running?)";
   }
 }
@@ -64,10 +61,7 @@ TEST(ReducedPrecision, Bf16WithinCosine0999OnTheRealKeyframe) {
   net->optimiseForInference(Precision::Bf16);
   torch::InferenceMode guard;
   const torch::Tensor d = net->forward(batch.images, batch.lidar);
-  const double cosine = test::minRowCosine(d, s.descriptor);
-  std::printf("[bf16] real keyframe: cosine to the float32 reference %.6f, max abs difference %.3g\n", cosine,
-              test::maxAbsDiff(d, s.descriptor));
-  EXPECT_GE(cosine, kMinCosine);
+  test::expectCosineToReference("bf16", "real keyframe", d, s.descriptor, kMinCosine);
 }
 
 TEST(ReducedPrecision, BackToFp32AndUnfoldedPathsStayWithinParity) {

@@ -1,6 +1,9 @@
 #include "support/ParityFixtures.hpp"
 
+#include <gtest/gtest.h>
+
 #include <array>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -141,6 +144,15 @@ float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {
 double minRowCosine(const torch::Tensor& a, const torch::Tensor& b) {
   const torch::Tensor a64 = a.to(torch::kFloat64), b64 = b.to(torch::kFloat64);
   return ((a64 * b64).sum(1) / (a64.norm(2, 1) * b64.norm(2, 1))).min().item<double>();
+}
+
+double expectCosineToReference(const char* label, const std::string& what, const torch::Tensor& d,
+                               const torch::Tensor& reference, double min_cosine) {
+  const double cosine = minRowCosine(d, reference);
+  std::printf("[%s] %s: min cosine to the float32 reference %.6f, max abs difference %.3g\n", label,
+              what.c_str(), cosine, maxAbsDiff(d, reference));
+  EXPECT_GE(cosine, min_cosine) << what;
+  return cosine;
 }
 
 }  // namespace lcpr::test

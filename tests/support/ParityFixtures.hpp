@@ -55,6 +55,12 @@ InputBatch paritySampleBatch(const ParitySampleFiles& s);
 /// The smallest row-wise cosine of two B x D matrices (in float64).
 double minRowCosine(const torch::Tensor& a, const torch::Tensor& b);
 
+/// A reduced-precision descriptor `d` against the float32 `reference`: prints "[label] what: min
+/// cosine to the float32 reference ..., max abs difference ...", expects the smallest row cosine
+/// to be at least `min_cosine`, and returns it.
+double expectCosineToReference(const char* label, const std::string& what, const torch::Tensor& d,
+                               const torch::Tensor& reference, double min_cosine);
+
 /// The largest |a - b| over the elements of two tensors of one shape.
 float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b);
 
