@@ -52,3 +52,8 @@ add_executable(bench_descriptor_quality descriptor_quality.cpp)
 target_compile_options(bench_descriptor_quality PRIVATE ${LCPR_WARNINGS})
 target_link_libraries(bench_descriptor_quality PRIVATE lcpr_pipeline lcpr_data lcpr_model lcpr_core CLI11::CLI11)
 lcpr_torch_sources(bench_descriptor_quality)
+# The training step, configurations alternated (BENCHMARKS.md "Training step").
+add_executable(bench_train_step train_step.cpp)
+target_compile_options(bench_train_step PRIVATE ${LCPR_WARNINGS})
+target_link_libraries(bench_train_step PRIVATE lcpr_train lcpr_model CLI11::CLI11)
+lcpr_torch_sources(bench_train_step)

@@ -26,6 +26,10 @@ lcpr_add_layer(NAME runtime DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint 
 # c10d: ProcessGroupGloo's header is guarded by USE_C10D_GLOO (libtorch itself has Gloo; the headers
 # need libgloo-dev). NCCL only with a LibTorch built with CUDA (Debian's is CPU-only): -DLCPR_WITH_NCCL=ON.
 target_compile_definitions(lcpr_train PRIVATE USE_C10D_GLOO)
+# The one-pass Adam: sqrt vectorises without errno; no contraction into FMA, so that each CPU's
+# compiled version rounds alike (src/train/AdamKernel.cpp).
+set_source_files_properties(train/AdamKernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off"
+                            SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
 if(LCPR_WITH_NCCL)
   target_compile_definitions(lcpr_train PRIVATE USE_C10D_NCCL LCPR_WITH_NCCL)
 endif()

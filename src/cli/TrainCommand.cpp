@@ -24,7 +24,7 @@ namespace {
 /// config file.
 struct TrainArgs {
   std::string config, dataroot, splits, out, image_size, range_size, variant, pretrained, init, master_addr,
-      backend;
+      backend, layout, train_precision;
   int epochs = 0, threads = 0, loader_threads = 0, checkpoint_every = 0, keep = 0, accumulate = 0,
       max_steps = 0;
   double checkpoint_minutes = 0;
@@ -32,7 +32,7 @@ struct TrainArgs {
   double lr = 0, margin = 0;
   std::uint64_t seed = 0;
   bool circular = false, init_scheduler = false, resume = false, strict = false, no_validate = false,
-       validate_initial = false, channels_last = false, freeze_batchnorm = false;
+       validate_initial = false, channels_last = false, freeze_batchnorm = false, torch_adam = false;
   std::map<std::string, CLI::Option*> given;  ///< option name -> option (count() > 0 when given)
 
   bool has(const std::string& name) const { return given.at(name)->count() > 0; }
@@ -131,6 +131,13 @@ ResolvedSettings settingsOf(const TrainArgs& a) {
   if (a.has("--keep-checkpoints")) s.keep_checkpoints = a.keep;
   if (a.has("--accumulate")) s.accumulate = a.accumulate;
   if (a.has("--channels-last")) s.channels_last = true;
+  if (a.has("--layout")) {
+    if (a.layout != "auto" && a.layout != "nchw" && a.layout != "channels-last")
+      throw Error("--layout: expected auto, nchw or channels-last, got '" + a.layout.substr(0, 40) + "'");
+    s.channels_last = a.layout == "auto" ? std::nullopt : std::optional<bool>(a.layout == "channels-last");
+  }
+  if (a.has("--train-precision")) s.precision = parseTrainPrecision(a.train_precision);
+  if (a.has("--torch-adam")) s.fused_adam = false;
   if (a.has("--freeze-batchnorm")) s.freeze_batchnorm = true;
   if (a.has("--no-validate")) s.validate = false;
   if (a.has("--strict")) s.strict = true;
@@ -253,7 +260,15 @@ void addTrainCommand(CLI::App& app) {
       "stop after this many optimiser steps, writing last.pth.tar (--resume goes on)");
   opt("--keep-checkpoints", a->keep, "epoch checkpoints to keep (default 0: all)");
   opt("--accumulate", a->accumulate, "queries per optimiser step on each process (default 1)");
-  flag("--channels-last", a->channels_last, "channels-last feature maps in training");
+  flag("--channels-last", a->channels_last, "the same as --layout channels-last");
+  opt("--layout", a->layout,
+      "maps and convolution weights in training: auto (this CPU's faster one: channels-last with AVX-512), "
+      "nchw or channels-last");
+  opt("--train-precision", a->train_precision,
+      "fp32 (the reference's arithmetic, default), bf16 (autocast; needs AVX-512, fast with AVX512_BF16) or "
+      "auto (bf16 where the CPU has AVX512_BF16)");
+  flag("--torch-adam", a->torch_adam,
+       "LibTorch's Adam instead of the one-pass Adam (same state, rounding only)");
   flag("--freeze-batchnorm", a->freeze_batchnorm,
        "BatchNorm in eval mode while training (running statistics fixed; the reference updates them)");
   flag("--no-validate", a->no_validate, "skip the validation after each epoch");

@@ -118,6 +118,15 @@ const std::map<std::string, Setter>& setters() {
       {"cache_batch", [](const Key& k, S& s, const P&) { s.cache_batch = k.integer(); }},
       {"optimise_cache", [](const Key& k, S& s, const P&) { s.optimise_cache = k.flag(); }},
       {"channels_last", [](const Key& k, S& s, const P&) { s.channels_last = k.flag(); }},
+      {"train_precision",
+       [](const Key& k, S& s, const P&) {
+         try {
+           s.precision = parseTrainPrecision(k.text());
+         } catch (const Error& e) {
+           throw Error(k.where + ": " + e.what());
+         }
+       }},
+      {"fused_adam", [](const Key& k, S& s, const P&) { s.fused_adam = k.flag(); }},
       {"freeze_batchnorm", [](const Key& k, S& s, const P&) { s.freeze_batchnorm = k.flag(); }},
       {"shuffled_positives", [](const Key& k, S& s, const P&) { s.shuffled_positives = k.flag(); }},
       {"shuffled_places", [](const Key& k, S& s, const P&) { s.shuffled_places = k.flag(); }},

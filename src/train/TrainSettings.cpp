@@ -119,4 +119,17 @@ std::uint64_t TrainSettings::memoryBytes() const {
   return std::max(step, inferenceMemoryBytes(resolution, cache_batch));
 }
 
+TrainingSpeedups TrainSettings::speedups() const {
+  TrainingSpeedups s = TrainingSpeedups::forThisCpu(precision);
+  if (channels_last && *channels_last != s.channels_last) {
+    s.channels_last = *channels_last;
+    s.reason += *channels_last ? "; channels-last asked for" : "; default layout asked for";
+  }
+  if (!fused_adam) {
+    s.fused_adam = false;
+    s.reason += "; LibTorch's Adam asked for";
+  }
+  return s;
+}
+
 }  // namespace lcpr

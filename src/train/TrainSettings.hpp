@@ -2,11 +2,13 @@
 // Torch-free, so that the CLI and the config reader build without LibTorch.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "model/InputResolution.hpp"
 #include "model/ModelConfig.hpp"
 #include "train/DistributedSettings.hpp"
+#include "train/TrainingSpeedups.hpp"
 #include "train/TripletMiner.hpp"
 
 namespace lcpr {
@@ -54,7 +56,15 @@ struct TrainSettings {
   int prefetch_steps = 2;      ///< training steps prepared ahead (bounds memory: 8 frames each)
   int cache_batch = 4;         ///< frames per forward pass in the descriptor cache and validation
   bool optimise_cache = true;  ///< cache and validation with folded BatchNorm (within 1e-4; faster)
-  bool channels_last = false;  ///< channels-last feature maps in the training forward/backward
+  /// Channels-last maps and convolution weights in the training forward/backward; unset: this
+  /// CPU's choice (TrainingSpeedups::forCpu). Changes rounding only.
+  std::optional<bool> channels_last;
+  /// bf16 autocast of the training forward (TrainPrecision); fp32 is the reference's arithmetic.
+  TrainPrecision precision = TrainPrecision::Fp32;
+  bool fused_adam = true;  ///< FusedAdam (one pass over memory) instead of LibTorch's Adam; rounding only
+  /// The speed-ups these settings take on this CPU (channels_last, precision, fused_adam);
+  /// lcpr::Error where the precision cannot run here.
+  TrainingSpeedups speedups() const;
   /// BatchNorm in training: false (the reference) normalises each step's batch (query, positive,
   /// negatives) with its own statistics and updates the running ones; true keeps every BatchNorm
   /// in eval mode (running statistics fixed, scale and shift still learnt), so that training

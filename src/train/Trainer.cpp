@@ -23,9 +23,11 @@
 #include "data/FileBytes.hpp"
 #include "retrieval/PlaceIndex.hpp"
 #include "train/AdamStateDict.hpp"
+#include "train/Bf16Autocast.hpp"
 #include "train/EpochPlan.hpp"
 #include "train/FrameFailureText.hpp"
 #include "train/ProgressBar.hpp"
+#include "train/TrainingNetwork.hpp"
 #include "train/TripletLoss.hpp"
 
 namespace lcpr {
@@ -66,8 +68,9 @@ std::string recallText(const RecallAtN& r) {
 }
 
 /// Which settings a resumed run must share with the run it continues (everything that changes
-/// what is computed; threads, loader and checkpoint settings and the epoch count may differ).
-nlohmann::json protocolOf(const TrainSettings& s, int world_size) {
+/// what is computed; threads, loader and checkpoint settings, the epoch count and the speed-ups
+/// that change rounding only (layout, FusedAdam) may differ).
+nlohmann::json protocolOf(const TrainSettings& s, const TrainingSpeedups& speedups, int world_size) {
   nlohmann::json p = {{"variant", variantName(s.model.variant)},
                       {"circular_padding", s.model.circular_padding},
                       {"image_size", {s.resolution.image_height, s.resolution.image_width}},
@@ -79,11 +82,11 @@ nlohmann::json protocolOf(const TrainSettings& s, int world_size) {
                       {"max_negatives", s.mining.max_negatives},
                       {"margin", s.mining.margin},
                       {"adam", {s.adam_beta1, s.adam_beta2, s.adam_eps}},
-                      {"channels_last", s.channels_last},
                       {"optimise_cache", s.optimise_cache},
                       {"cache_batch", s.cache_batch},
                       {"queries_per_step", s.accumulate * world_size},
                       {"seed", s.seed}};
+  if (speedups.bf16_autocast) p["train_precision"] = "bf16";  // absent for fp32 (older runs resume)
   if (s.freeze_batchnorm) p["batchnorm"] = "frozen";  // absent for the reference's (older runs resume)
   if (s.shuffled_positives) p["shuffled_positives"] = true;
   if (s.shuffled_places) p["shuffled_places"] = true;
@@ -103,6 +106,7 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
                  std::ostream& warnings)
     : settings_(settings), dist_(dist), out_(out), warnings_(warnings), rng_(settings.seed) {
   settings_.check();
+  speedups_ = settings_.speedups();
   tty_ = ProgressBar::stdoutIsTty();
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   at::set_num_threads(settings_.threads > 0 ? settings_.threads : std::max(1, cores / dist_.worldSize()));
@@ -160,7 +164,7 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
 Trainer::~Trainer() = default;
 
 std::string Trainer::fingerprint() const {
-  return protocolOf(settings_, dist_.worldSize()).dump();
+  return protocolOf(settings_, speedups_, dist_.worldSize()).dump();
 }
 
 void Trainer::buildNetwork() {
@@ -172,11 +176,12 @@ void Trainer::buildNetwork() {
       out_ << "initialised " << r.image_keys << " image-branch and " << r.lidar_keys
            << " LiDAR-branch entries from " << settings_.pretrained.string() << "\n";
   }
+  prepareForTraining(*net_, speedups_);  // before the first step: Adam's moments take the layout
   params_ = net_->parameters();
-  optimizer_ =
-      std::make_unique<torch::optim::Adam>(params_, torch::optim::AdamOptions(settings_.lr)
-                                                        .betas({settings_.adam_beta1, settings_.adam_beta2})
-                                                        .eps(settings_.adam_eps));
+  optimizer_ = makeAdam(speedups_, params_,
+                        torch::optim::AdamOptions(settings_.lr)
+                            .betas({settings_.adam_beta1, settings_.adam_beta2})
+                            .eps(settings_.adam_eps));
   schedule_ = std::make_unique<StepLrSchedule>(settings_.lr, settings_.lr_step_size, settings_.lr_gamma);
   if (settings_.init.empty()) return;
   const CheckpointReader::Result file = CheckpointReader::read(settings_.init);
@@ -210,14 +215,19 @@ void Trainer::restore() {
                     "has no 'optimizer' / 'lcpr_train' state, so it cannot be resumed exactly "
                     "(--init starts from its weights)");
   TrainState state = TrainState::fromValue(*train, src, data_.train.size(), data_.database.size());
-  if (state.fingerprint != state_.fingerprint) {
-    const nlohmann::json was = nlohmann::json::parse(state.fingerprint, nullptr, false);
-    const nlohmann::json now = nlohmann::json::parse(state_.fingerprint);
+  nlohmann::json was = nlohmann::json::parse(state.fingerprint, nullptr, false);
+  const nlohmann::json now = nlohmann::json::parse(state_.fingerprint);
+  if (was.is_object()) was.erase("channels_last");  // older runs recorded the layout (rounding only)
+  if (was != now) {
     std::string diff;
-    for (const auto& [k, v] : now.items())
-      if (!was.is_object() || !was.contains(k) || was[k] != v)
-        diff += (diff.empty() ? "" : ", ") + k + " (was " +
-                (was.is_object() && was.contains(k) ? was[k].dump() : "?") + ", now " + v.dump() + ")";
+    const auto text = [](const nlohmann::json& j, const std::string& k) {
+      return j.is_object() && j.contains(k) ? j[k].dump() : std::string("?");
+    };
+    nlohmann::json keys = now;
+    if (was.is_object()) keys.update(was);
+    for (const auto& [k, v] : keys.items())
+      if (text(was, k) != text(now, k))
+        diff += (diff.empty() ? "" : ", ") + k + " (was " + text(was, k) + ", now " + text(now, k) + ")";
     throw Error::at(src, "was written with other settings: " + diff);
   }
   if (state.splits_digest != state_.splits_digest)
@@ -406,7 +416,7 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
                                static_cast<std::size_t>(settings_.prefetch_steps) * per_rank);
   net_->train();
   if (settings_.freeze_batchnorm) freezeBatchNorm(*net_);
-  net_->setChannelsLast(settings_.channels_last);
+  net_->setChannelsLast(speedups_.channels_last);
   std::unique_ptr<ProgressBar> bar;
   if (dist_.isMain())
     bar = std::make_unique<ProgressBar>(
@@ -465,8 +475,12 @@ void Trainer::trainStep(std::int64_t epoch, std::int64_t step, std::int64_t step
       continue;
     }
     // One batch: negatives, positive, query (the reference's layout), in train mode.
-    const torch::Tensor loss =
-        tripletLoss(net_->forward(in.batch->images, in.batch->lidar), settings_.mining.margin);
+    torch::Tensor descriptors;
+    {
+      const Bf16Autocast autocast(speedups_.bf16_autocast);
+      descriptors = net_->forward(in.batch->images, in.batch->lidar).to(torch::kFloat32);
+    }
+    const torch::Tensor loss = tripletLoss(descriptors, settings_.mining.margin);
     const double value = loss.item<double>();
     if (std::isnan(value)) {  // the reference's "something wrong!!!": skipped before backward
       ++local.nan;
@@ -606,11 +620,14 @@ void Trainer::writeCheckpoint(bool epoch_end) {
 
 TrainResult Trainer::run(bool validate_initial) {
   TrainResult result;
+  if (dist_.isMain()) out_ << "training step: " << speedups_.name() << " (" << speedups_.reason << ")\n";
   if (dist_.isMain())
     logLine({{"kind", "run"},
              {"resumed", settings_.resume},
              {"world_size", dist_.worldSize()},
              {"threads", at::get_num_threads()},
+             {"speedups", speedups_.name()},
+             {"speedups_reason", speedups_.reason},
              {"protocol", nlohmann::json::parse(state_.fingerprint)},
              {"epochs", settings_.epochs},
              {"lr", settings_.lr},

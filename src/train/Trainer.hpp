@@ -95,7 +95,8 @@ class Trainer {
   QueryNeighbourhoods hoods_;
   LcprNet net_{nullptr};
   std::vector<torch::Tensor> params_;
-  std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<torch::optim::Adam> optimizer_;  ///< FusedAdam or LibTorch's (speedups_)
+  TrainingSpeedups speedups_;                      ///< of the training step, on this CPU
   std::unique_ptr<StepLrSchedule> schedule_;
   std::unique_ptr<DescriptorPipeline> pipeline_;
   std::unique_ptr<ShardedDescriber> describer_;
