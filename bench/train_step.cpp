@@ -6,9 +6,8 @@
 // step; bench/reference_vs_lcpr_training.sh runs both in one run (BENCHMARKS.md "Training step").
 //
 // A configuration is a '+'-joined set of: fp32 (the reference's step: NCHW maps, LibTorch's Adam),
-// channels-last (TrainingSpeedups::channels_last), bf16 (bfloat16 autocast), fused-adam, or auto
-// (the speed-ups lcpr's trainer takes on this CPU with --train-precision auto,
-// TrainingSpeedups::forThisCpu).
+// channels-last (TrainingSpeedups::channels_last), bf16 (bfloat16 autocast), fused-adam, default
+// (what lcpr train takes on this CPU by default, float32) or auto (with --train-precision auto).
 #include <ATen/Parallel.h>
 #include <malloc.h>
 
@@ -57,11 +56,13 @@ lcpr::TrainingSpeedups parseConfig(const std::string& text) {
       s.bf16_autocast = true;
     else if (part == "fused-adam")
       s.fused_adam = true;
+    else if (part == "default")
+      s = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Fp32);
     else if (part == "auto")
       s = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Auto);
     else
-      throw lcpr::Error::at("--configs",
-                            "unknown part '" + part + "' (fp32, channels-last, bf16, fused-adam, auto)");
+      throw lcpr::Error::at(
+          "--configs", "unknown part '" + part + "' (fp32, channels-last, bf16, fused-adam, default, auto)");
   }
   return s;
 }

@@ -36,6 +36,24 @@ TEST(TrainLearns, ValidationRecallRisesWellAboveTheUntrainedNetwork) {
   EXPECT_GE(after, before + 15.0) << r.output;
 }
 
+// The fastest training mode learns as float32 does: the same epoch with --train-precision auto
+// (bfloat16 autocast where the CPU has AVX512_BF16, float32 elsewhere; the test says which it
+// ran) raises validation Recall@1 by as much as the float32 floor above.
+TEST(TrainLearns, TheFastestTrainingModeLearnsToo) {
+  const TrainWorld w = learningWorld();
+  TempDir dir;
+  const CommandResult r = runLcpr(
+      trainArgs(w, dir / "run", "--epochs 1 --lr 3e-4 --seed 1 --validate-initial --train-precision auto"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::smatch mode;
+  ASSERT_TRUE(std::regex_search(r.output, mode, std::regex("training step: ([^\n]*)"))) << r.output;
+  const double before = recallAfter(r.output, "validation Recall@1 before training");
+  const double after = recallAfter(r.output, "validation Recall@1 after epoch 1");
+  std::printf("training step %s: validation Recall@1 (18 queries) untrained %.2f %%, after 1 epoch %.2f %%\n",
+              mode[1].str().c_str(), before, after);
+  EXPECT_GE(after, before + 15.0) << r.output;
+}
+
 // The negative control, so that the learning tests can fail: Recall@1 on the training queries
 // themselves (are the places trained on recognised?) after three epochs of the reference recipe,
 // against the same training with the positions permuted before mining (shuffled_places: triplets

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# lcpr's training step against the reference's (bench/reference_train_step.py, PyTorch, after
+# reproducing a parity fixture), on this machine, in one run, alternated ROUNDS times: lcpr with
+# the reference's arithmetic and layout (fp32), with its default speed-ups on this CPU (default)
+# and with --train-precision auto (auto: bf16 autocast where the CPU has AVX512_BF16), at each of
+# SIZES, THREADS threads, with the same allocator settings. Prints the CPU and one line per
+# measurement. BENCHMARKS.md "Training step" holds the results.
+#
+# Usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR
+# Environment: THREADS [2]  ROUNDS [2]  ITERATIONS [5]  SIZES ["64x192/8x288 256x704/32x1056"]
+set -euo pipefail
+build=${1:?usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR}
+parity=${2:?usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR}
+root="$(cd "$(dirname "$0")/.." && pwd)"
+threads=${THREADS:-2}
+iterations=${ITERATIONS:-5}
+export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824
+echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
+  "$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512_bf16|avx512_vnni|avx_vnni)$' | tr '\n' ' ')"
+for size in ${SIZES:-64x192/8x288 256x704/32x1056}; do
+  image=${size%/*}
+  range=${size#*/}
+  for round in $(seq "${ROUNDS:-2}"); do
+    echo "== $image / $range, round $round, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+    /usr/bin/python3 "$root/bench/reference_train_step.py" --parity "$parity" --threads "$threads" \
+      --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range"
+    "$build/bench/bench_train_step" --configs fp32,default,auto --threads "$threads" \
+      --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
+  done
+done
