@@ -80,6 +80,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)            # synth: the map table's drivable-area mask
+find_package(Open3D REQUIRED)         # loop: LiDAR registration (Generalized ICP), pose graphs
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 

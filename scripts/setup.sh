@@ -14,6 +14,8 @@ PACKAGES=(
   libturbojpeg0-dev nlohmann-json3-dev libyaml-cpp-dev
   # synthetic world (map mask PNG)
   libpng-dev
+  # loop closure: LiDAR registration and pose-graph optimisation
+  libopen3d-dev
   # CLI and logging
   libcli11-dev libspdlog-dev libfmt-dev
   # tests, benchmarks, fuzzing and sanitizers

@@ -8,6 +8,7 @@
 #   synth       the synthetic nuScenes-format world
 #   eval        evaluation protocol, robustness experiments, reports
 #   train       the triplet training protocol, distributed training
+#   loop        loop closure: LiDAR registration of candidates (Open3D), loop edges and their files
 #   runtime     the front door for users of the library: the public API of include/lcpr/ (a checkpoint
 #               in, descriptors of frames out; the place database)
 #   cli         the lcpr executable (python/: the Python module)
@@ -21,6 +22,7 @@ lcpr_add_layer(NAME pipeline DEPS lcpr_core lcpr_data lcpr_model TORCH)
 lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval TORCH)
 lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval
                yaml-cpp nlohmann_json::nlohmann_json TORCH)
+lcpr_add_layer(NAME loop DEPS lcpr_core lcpr_data Open3D::Open3D nlohmann_json::nlohmann_json)
 lcpr_add_layer(NAME runtime DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint lcpr_pipeline lcpr_retrieval
                nlohmann_json::nlohmann_json TORCH)
 # c10d: ProcessGroupGloo's header is guarded by USE_C10D_GLOO (libtorch itself has Gloo; the headers

@@ -1,0 +1,107 @@
+#include "loop/SweepRegistration.hpp"
+
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/pipelines/registration/GeneralizedICP.h>
+#include <open3d/pipelines/registration/Registration.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+namespace lcpr {
+namespace {
+
+namespace reg = open3d::pipelines::registration;
+
+/// The sweep's x, y, z within [min_range, max_range] of the sensor, voxel-downsampled.
+std::shared_ptr<open3d::geometry::PointCloud> cropped(const PointCloud& sweep,
+                                                      const RegistrationSettings& s) {
+  auto cloud = std::make_shared<open3d::geometry::PointCloud>();
+  cloud->points_.reserve(sweep.size());
+  const double lo2 = s.min_range_m * s.min_range_m, hi2 = s.max_range_m * s.max_range_m;
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    const float* p = sweep.point(i);
+    const double x = p[0], y = p[1], z = p[2];
+    const double r2 = x * x + y * y + z * z;
+    if (!std::isfinite(r2) || r2 < lo2 || r2 > hi2) continue;
+    cloud->points_.emplace_back(x, y, z);
+  }
+  return s.voxel_m > 0 ? cloud->VoxelDownSample(s.voxel_m) : cloud;
+}
+
+Eigen::Matrix4d toMatrix(const Pose& p) {
+  const auto m = p.matrix();
+  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) t(r, c) = m[3 * r + c];
+    t(r, 3) = p.translation[r];
+  }
+  return t;
+}
+
+Pose fromMatrix(const Eigen::Matrix4d& t) {
+  std::array<double, 9> m{};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[3 * r + c] = t(r, c);
+  return Pose::fromMatrix(m, {t(0, 3), t(1, 3), t(2, 3)});
+}
+
+}  // namespace
+
+SweepRegistration::SweepRegistration(RegistrationSettings settings) : settings_(settings) {}
+
+RegistrationResult SweepRegistration::align(const PointCloud& source, const PointCloud& target,
+                                            const Pose& initial) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  RegistrationResult out;
+  const auto src = cropped(source, settings_);
+  const auto dst = cropped(target, settings_);
+  out.source_points = src->points_.size();
+  out.target_points = dst->points_.size();
+  const auto finish = [&] {
+    out.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  };
+  if (out.source_points < 20 || out.target_points < 20) return finish();
+  // Generalized ICP needs each point's covariance (of its neighbourhood): estimated once per
+  // sweep here rather than once per hypothesis inside the registration.
+  src->EstimateCovariances();
+  dst->EstimateCovariances();
+  const reg::TransformationEstimationForGeneralizedICP gicp;
+  const int hypotheses = std::max(1, settings_.yaw_hypotheses);
+  reg::RegistrationResult best;
+  best.fitness_ = -1.0;
+  double best_yaw = 0.0;
+  for (int h = 0; h < hypotheses; ++h) {
+    const double yaw = 6.283185307179586 * h / hypotheses;
+    const Eigen::Matrix4d guess = toMatrix(initial * Pose::fromYaw(yaw));
+    const reg::RegistrationResult r =
+        reg::RegistrationGeneralizedICP(*src, *dst, settings_.coarse_correspondence_m, guess, gicp,
+                                        reg::ICPConvergenceCriteria(1e-6, 1e-6, settings_.coarse_iterations));
+    // The most pairs, then the tighter fit.
+    if (r.fitness_ > best.fitness_ || (r.fitness_ == best.fitness_ && r.inlier_rmse_ < best.inlier_rmse_)) {
+      best = r;
+      best_yaw = yaw;
+    }
+  }
+  const reg::RegistrationResult fine =
+      reg::RegistrationGeneralizedICP(*src, *dst, settings_.max_correspondence_m, best.transformation_, gicp,
+                                      reg::ICPConvergenceCriteria(1e-6, 1e-6, settings_.max_iterations));
+  out.relative = fromMatrix(fine.transformation_);
+  out.fitness = fine.fitness_;
+  out.rmse_m = fine.inlier_rmse_;
+  out.correspondences = fine.correspondence_set_.size();
+  out.best_yaw_hypothesis_rad = best_yaw;
+  // Open3D orders the information (rx, ry, rz, tx, ty, tz); ours is (tx, ty, tz, rx, ry, rz).
+  const Eigen::Matrix<double, 6, 6> info = reg::GetInformationMatrixFromPointClouds(
+      *src, *dst, settings_.max_correspondence_m, fine.transformation_);
+  const int order[6] = {3, 4, 5, 0, 1, 2};
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) out.information[6 * r + c] = info(order[r], order[c]);
+  out.accepted = out.fitness >= settings_.min_fitness && out.rmse_m <= settings_.max_rmse_m;
+  return finish();
+}
+
+}  // namespace lcpr
