@@ -19,10 +19,10 @@ lcpr_add_layer(NAME checkpoint DEPS lcpr_core lcpr_data ZLIB::ZLIB TORCH)
 lcpr_add_layer(NAME retrieval DEPS lcpr_core lcpr_data faiss OpenMP::OpenMP_CXX ZLIB::ZLIB nlohmann_json::nlohmann_json)
 lcpr_add_layer(NAME synth DEPS lcpr_core lcpr_data nlohmann_json::nlohmann_json PNG::PNG Threads::Threads)
 lcpr_add_layer(NAME pipeline DEPS lcpr_core lcpr_data lcpr_model TORCH)
-lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval TORCH)
+lcpr_add_layer(NAME loop DEPS lcpr_core lcpr_data Open3D::Open3D nlohmann_json::nlohmann_json)
+lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval lcpr_loop TORCH)
 lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval
                yaml-cpp nlohmann_json::nlohmann_json TORCH)
-lcpr_add_layer(NAME loop DEPS lcpr_core lcpr_data Open3D::Open3D nlohmann_json::nlohmann_json)
 lcpr_add_layer(NAME runtime DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint lcpr_pipeline lcpr_retrieval
                nlohmann_json::nlohmann_json TORCH)
 # c10d: ProcessGroupGloo's header is guarded by USE_C10D_GLOO (libtorch itself has Gloo; the headers

@@ -20,6 +20,9 @@ LoopClosureDetector::LoopClosureDetector(PlaceRecognizer& recognizer, LoopClosur
     throw Error("loop closure: the excluded recent time must be >= 0 seconds");
   }
   if (!(settings_.positive_radius_m > 0.0)) throw Error("loop closure: the positive radius must be > 0 m");
+  if (settings_.target_precision > 1.0)
+    throw Error("loop closure: the target precision must be in (0, 1], got " +
+                std::to_string(settings_.target_precision));
 }
 
 void LoopClosureDetector::admitUpTo(std::int64_t t) {
@@ -71,7 +74,8 @@ LoopClosureSummary LoopClosureDetector::count(double threshold) const {
   s.threshold = threshold;
   s.frames = candidates_.size();
   for (const LoopCandidate& c : candidates_) {
-    const bool accepted = c.has_candidate && c.match.distance <= threshold;
+    const bool accepted =
+        c.has_candidate && c.match.distance <= threshold && c.verification != LoopVerification::Failed;
     s.frames_with_candidate += c.has_candidate ? 1 : 0;
     s.frames_with_revisit += c.revisit ? 1 : 0;
     if (accepted && c.true_match) {
@@ -91,9 +95,27 @@ LoopClosureSummary LoopClosureDetector::count(double threshold) const {
   return s;
 }
 
+void LoopClosureDetector::setVerification(std::size_t frame, const RegistrationResult& registration) {
+  LoopCandidate& c = candidates_.at(frame);
+  c.registration = registration;
+  c.verification = registration.accepted ? LoopVerification::Passed : LoopVerification::Failed;
+}
+
 LoopClosureSummary LoopClosureDetector::summary() {
   LoopClosureSummary best = count(settings_.threshold >= 0.0 ? settings_.threshold : -1.0);
-  if (settings_.threshold < 0.0) {
+  if (settings_.threshold < 0.0 && settings_.target_precision > 0.0) {
+    // The most recall at or above the target precision (the lowest threshold among ties).
+    std::vector<float> distances;
+    for (const LoopCandidate& c : candidates_)
+      if (c.has_candidate) distances.push_back(c.match.distance);
+    std::sort(distances.begin(), distances.end());
+    distances.erase(std::unique(distances.begin(), distances.end()), distances.end());
+    for (float d : distances) {
+      const LoopClosureSummary s = count(d);
+      if (s.tp > 0 && s.precision >= settings_.target_precision - 1e-12 && s.recall > best.recall) best = s;
+    }
+    best.threshold_from_target_precision = true;
+  } else if (settings_.threshold < 0.0) {
     // Every distinct candidate distance is a possible threshold; keep the best F1 (the lowest
     // threshold among ties).
     std::vector<float> distances;
@@ -107,7 +129,9 @@ LoopClosureSummary LoopClosureDetector::summary() {
     }
     best.threshold_from_max_f1 = true;
   }
-  for (LoopCandidate& c : candidates_) c.accepted = c.has_candidate && c.match.distance <= best.threshold;
+  for (LoopCandidate& c : candidates_)
+    c.accepted =
+        c.has_candidate && c.match.distance <= best.threshold && c.verification != LoopVerification::Failed;
   return best;
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/PlaceXY.hpp"
 #include "eval/PlaceRecognizer.hpp"
+#include "loop/RegistrationResult.hpp"
 #include "retrieval/PlaceMatch.hpp"
 
 namespace lcpr {
@@ -16,9 +17,19 @@ struct LoopClosureSettings {
   /// before); a frame becomes searchable once the drive is this much past it.
   double exclude_recent_s = 30.0;
   double positive_radius_m = 9.0;  ///< a candidate within this distance of the frame is a true loop
-  /// Accept a candidate when its squared L2 descriptor distance is <= this; < 0: use the threshold
-  /// that maximises F1 over the drive (chosen afterwards, for reporting the detector's best).
+  /// Accept a candidate when its squared L2 descriptor distance is <= this (a frozen threshold,
+  /// chosen on other drives); < 0: chosen afterwards with this drive's ground truth, for reporting
+  /// (an oracle figure): the one that reaches target_precision with the most recall, or without
+  /// a target the one that maximises F1.
   double threshold = -1.0;
+  double target_precision = -1.0;  ///< in (0, 1]; < 0: maximise F1 instead
+};
+
+/// Whether a candidate's LiDAR sweeps were registered (SweepRegistration) and agreed.
+enum class LoopVerification {
+  NotRun,  ///< no geometric check (the candidate counts on its descriptor distance alone)
+  Passed,
+  Failed,  ///< registration rejected it: never accepted, whatever its descriptor distance
 };
 
 /// One frame of the drive and its best loop-closure candidate.
@@ -31,7 +42,9 @@ struct LoopCandidate {
   bool true_match = false;        ///< match_distance_m <= positive radius
   bool revisit = false;           ///< some searchable place lies within the radius (ground truth)
   double nearest_place_m = -1.0;  ///< metres to the nearest searchable place (-1: none)
-  bool accepted = false;          ///< distance passes the threshold (set by summary())
+  LoopVerification verification = LoopVerification::NotRun;
+  RegistrationResult registration;  ///< when verification != NotRun
+  bool accepted = false;            ///< distance passes the threshold and no check failed (set by summary())
 };
 
 /// Precision and recall of the detector over the drive. TP: accepted and true; FP: accepted and
@@ -39,6 +52,7 @@ struct LoopCandidate {
 struct LoopClosureSummary {
   double threshold = 0.0;  ///< squared L2 threshold applied
   bool threshold_from_max_f1 = false;
+  bool threshold_from_target_precision = false;  ///< chosen for LoopClosureSettings::target_precision
   std::size_t frames = 0, frames_with_candidate = 0, frames_with_revisit = 0;
   std::size_t tp = 0, fp = 0, fn = 0, tn = 0;
   double precision = 0.0, recall = 0.0, f1 = 0.0;
@@ -56,7 +70,12 @@ class LoopClosureDetector {
   /// The next frame: described by the recognizer; its record from the frame (token, ego x/y, time).
   const LoopCandidate& step(const Frame& frame);
 
-  /// Applies the threshold (fixed, or the max-F1 one) to every frame so far and counts.
+  /// Records the geometric check of frame `frame`'s candidate.
+  void setVerification(std::size_t frame, const RegistrationResult& registration);
+
+  /// Applies the threshold (fixed, or chosen: see LoopClosureSettings::threshold) to every frame
+  /// so far and counts. With a target precision no threshold may reach, the result has
+  /// threshold -1 and accepts nothing.
   LoopClosureSummary summary();
   const std::vector<LoopCandidate>& candidates() const { return candidates_; }
   const LoopClosureSettings& settings() const { return settings_; }

@@ -90,13 +90,19 @@ void writeJsonEdges(const std::filesystem::path& path, const std::vector<LoopEdg
   writeFileAtomic(path, doc.dump(1) + "\n");
 }
 
+void checkLoopEdgesPath(const std::filesystem::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext != ".g2o" && ext != ".tum" && ext != ".txt" && ext != ".json")
+    throw Error::at(path.string(), "unknown loop-edge format '" + ext + "' (use .g2o, .tum, .txt or .json)");
+}
+
 void writeLoopEdges(const std::filesystem::path& path, const std::vector<Pose>& poses,
                     const std::array<double, 36>& odometry_information, const std::vector<LoopEdge>& loops) {
   const std::string ext = path.extension().string();
   if (ext == ".g2o") return writeG2o(path, poses, odometry_information, loops);
   if (ext == ".tum" || ext == ".txt") return writeTumEdges(path, loops);
-  if (ext == ".json") return writeJsonEdges(path, loops);
-  throw Error::at(path.string(), "unknown loop-edge format '" + ext + "' (use .g2o, .tum, .txt or .json)");
+  checkLoopEdgesPath(path);
+  writeJsonEdges(path, loops);
 }
 
 }  // namespace lcpr

@@ -27,6 +27,9 @@ void writeTumEdges(const std::filesystem::path& path, const std::vector<LoopEdge
 /// descriptor_distance}]}.
 void writeJsonEdges(const std::filesystem::path& path, const std::vector<LoopEdge>& loops);
 
+/// lcpr::Error naming the path unless its extension is one writeLoopEdges knows.
+void checkLoopEdgesPath(const std::filesystem::path& path);
+
 /// By the path's extension: .g2o, .tum / .txt, .json; anything else is an lcpr::Error naming it.
 void writeLoopEdges(const std::filesystem::path& path, const std::vector<Pose>& poses,
                     const std::array<double, 36>& odometry_information, const std::vector<LoopEdge>& loops);
