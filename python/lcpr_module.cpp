@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,7 @@ class Model {
 
   std::string variant() const { return model_.variant(); }
   py::object info() const { return fromJsonText(model_.loadInfoJson()); }
+  const lcpr::Model& model() const { return model_; }
 
  private:
   static lcpr::ModelOptions options(std::pair<int, int> image_size, std::pair<int, int> range_size,
@@ -122,6 +124,87 @@ class Model {
   }
 
   lcpr::Model model_;
+};
+
+/// A loop closure as a dict (translation and rotation as lists, information as a 6 x 6 array).
+py::object closureDict(const lcpr::LoopClosure& c) {
+  py::dict d;
+  d["frame"] = c.frame;
+  d["matched_frame"] = c.matched_frame;
+  d["id"] = c.id;
+  d["matched_id"] = c.matched_id;
+  d["timestamp_us"] = c.timestamp_us;
+  d["matched_timestamp_us"] = c.matched_timestamp_us;
+  d["descriptor_distance"] = c.descriptor_distance;
+  d["verified"] = c.verified;
+  d["fitness"] = c.fitness;
+  d["rmse_m"] = c.rmse_m;
+  d["translation"] = std::vector<double>(c.translation.begin(), c.translation.end());
+  d["rotation_wxyz"] = std::vector<double>(c.rotation_wxyz.begin(), c.rotation_wxyz.end());
+  d["information"] = owningArray(std::vector<double>(c.information.begin(), c.information.end()), {6, 6});
+  d["verify_ms"] = c.verify_ms;
+  return std::move(d);
+}
+
+/// The public API's online loop closer (include/lcpr/LoopCloser.hpp); keeps its Model alive.
+class LoopCloser {
+ public:
+  LoopCloser(std::shared_ptr<Model> model, const std::string& thresholds, double threshold, bool verify,
+             double exclude_recent, double radius, double min_fitness,
+             const std::vector<double>& lidar_to_vehicle)
+      : model_(std::move(model)),
+        closer_(model_->model(), options(thresholds, threshold, verify, exclude_recent, radius, min_fitness,
+                                         lidar_to_vehicle)) {}
+
+  py::object addDescriptor(const Floats& descriptor, const Floats& points, std::int64_t timestamp_us,
+                           const std::string& id) {
+    if (descriptor.ndim() != 1) throw Error("descriptor: expected a 1-D float32 array");
+    const std::vector<float> d(descriptor.data(), descriptor.data() + descriptor.shape(0));
+    const lcpr::SweepView sweep = sweepFrom(points);
+    std::optional<lcpr::LoopClosure> c;
+    {
+      py::gil_scoped_release unlocked;
+      c = closer_.addDescriptor(d, sweep, timestamp_us, id);
+    }
+    return c ? closureDict(*c) : py::none();
+  }
+
+  py::object addFrame(const std::vector<Bytes>& images, const Floats& points, std::int64_t timestamp_us,
+                      const std::string& id) {
+    const py::array_t<float> d = model_->describeArrays(images, points);
+    return addDescriptor(d, points, timestamp_us, id);
+  }
+
+  py::list closures() const {
+    py::list out;
+    for (const lcpr::LoopClosure& c : closer_.closures()) out.append(closureDict(c));
+    return out;
+  }
+  std::size_t frames() const { return closer_.frames(); }
+  double threshold() const { return closer_.threshold(); }
+
+ private:
+  static lcpr::LoopCloserOptions options(const std::string& thresholds, double threshold, bool verify,
+                                         double exclude_recent, double radius, double min_fitness,
+                                         const std::vector<double>& lidar_to_vehicle) {
+    lcpr::LoopCloserOptions o;
+    if (!lidar_to_vehicle.empty()) {
+      if (lidar_to_vehicle.size() != 7)
+        throw Error("lidar_to_vehicle: expected 7 numbers (tx, ty, tz, qw, qx, qy, qz), got " +
+                    std::to_string(lidar_to_vehicle.size()));
+      for (int i = 0; i < 3; ++i) o.lidar_translation[i] = lidar_to_vehicle[i];
+      for (int i = 0; i < 4; ++i) o.lidar_rotation_wxyz[i] = lidar_to_vehicle[3 + i];
+    }
+    o.thresholds_file = thresholds;
+    o.threshold = threshold;
+    o.verify = verify;
+    o.exclude_recent_s = exclude_recent;
+    o.radius_m = radius;
+    o.min_fitness = min_fitness;
+    return o;
+  }
+  std::shared_ptr<Model> model_;
+  lcpr::LoopCloser closer_;
 };
 
 py::array_t<float> rangeImage(const Floats& points, int height, int width) {
@@ -270,7 +353,7 @@ PYBIND11_MODULE(lcpr, m) {
       "set_threads", [](int n) { lcpr::setThreads(n); }, py::arg("threads"),
       "LibTorch's intra-op threads for the network (the whole process; 0 leaves the default)");
 
-  py::class_<Model>(m, "Model", "A checkpoint's network at one input resolution")
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model", "A checkpoint's network at one input resolution")
       .def(py::init<const std::string&, std::pair<int, int>, std::pair<int, int>, const std::string&,
                     const std::string&, bool, const std::string&>(),
            py::arg("checkpoint"), py::arg("image_size") = std::make_pair(256, 704),
@@ -292,6 +375,23 @@ PYBIND11_MODULE(lcpr, m) {
       "The reference's range image of an N x 5 float32 sweep: height x width float32 metres, -1 where empty");
   m.def("camera_images", &cameraImages, py::arg("files"), py::arg("height") = 256, py::arg("width") = 704,
         "Six camera JPEGs decoded and resized as the reference does: 6 x height x width x 3 uint8");
+
+  py::class_<LoopCloser>(m, "LoopCloser",
+                         "Online loop closure: frames in time order, verified loop closures (relative pose, "
+                         "information matrix) out")
+      .def(py::init<std::shared_ptr<Model>, const std::string&, double, bool, double, double, double,
+                    const std::vector<double>&>(),
+           py::arg("model"), py::arg("thresholds") = "", py::arg("threshold") = -1.0,
+           py::arg("verify") = true, py::arg("exclude_recent") = 30.0, py::arg("radius") = 9.0,
+           py::arg("min_fitness") = 0.7, py::arg("lidar_to_vehicle") = std::vector<double>{},
+           "A frozen operating point (lcpr loops --save-thresholds) or a descriptor threshold")
+      .def("add_frame", &LoopCloser::addFrame, py::arg("images"), py::arg("points"), py::arg("timestamp_us"),
+           py::arg("id") = "", "Describes the frame; a verified loop closure as a dict, or None")
+      .def("add_descriptor", &LoopCloser::addDescriptor, py::arg("descriptor"), py::arg("points"),
+           py::arg("timestamp_us"), py::arg("id") = "", "As add_frame for a frame already described")
+      .def_property_readonly("closures", &LoopCloser::closures)
+      .def_property_readonly("threshold", &LoopCloser::threshold)
+      .def("__len__", &LoopCloser::frames);
 
   py::class_<Database>(m, "PlaceDatabase", "Descriptors of places with their tokens, positions and times")
       .def(py::init<int>(), py::arg("dim") = 256)

@@ -23,7 +23,7 @@ lcpr_add_layer(NAME loop DEPS lcpr_core lcpr_data Open3D::Open3D nlohmann_json::
 lcpr_add_layer(NAME eval DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_retrieval lcpr_loop TORCH)
 lcpr_add_layer(NAME train DEPS lcpr_core lcpr_data lcpr_model lcpr_pipeline lcpr_checkpoint lcpr_retrieval
                yaml-cpp nlohmann_json::nlohmann_json TORCH)
-lcpr_add_layer(NAME runtime DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint lcpr_pipeline lcpr_retrieval
+lcpr_add_layer(NAME runtime DEPS lcpr_core lcpr_data lcpr_model lcpr_checkpoint lcpr_pipeline lcpr_retrieval lcpr_loop
                nlohmann_json::nlohmann_json TORCH)
 # c10d: ProcessGroupGloo's header is guarded by USE_C10D_GLOO (libtorch itself has Gloo; the headers
 # need libgloo-dev). NCCL only with a LibTorch built with CUDA (Debian's is CPU-only): -DLCPR_WITH_NCCL=ON.

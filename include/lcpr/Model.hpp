@@ -48,6 +48,9 @@ class Model {
   /// The length of a descriptor (256).
   int descriptorSize() const;
   const ModelOptions& options() const;
+  /// A digest of every weight and buffer (16 hex digits): which weights a calibration or a loop
+  /// threshold file was made for.
+  std::string weightsDigest() const;
   /// What loading said, as a JSON object: the checkpoint's layout and format, its epoch if it
   /// has one, whether a DataParallel "module." prefix was stripped.
   std::string loadInfoJson() const;

@@ -4,6 +4,7 @@
 // (find_package(lcpr CONFIG REQUIRED)); the headers are torch-free.
 #include "lcpr/Database.hpp"
 #include "lcpr/Error.hpp"
+#include "lcpr/LoopCloser.hpp"
 #include "lcpr/Model.hpp"
 #include "lcpr/Preprocessing.hpp"
 #include "lcpr/Sensors.hpp"

@@ -51,6 +51,16 @@ Pose fromMatrix(const Eigen::Matrix4d& t) {
 
 SweepRegistration::SweepRegistration(RegistrationSettings settings) : settings_(settings) {}
 
+PointCloud SweepRegistration::downsample(const PointCloud& sweep) const {
+  const auto cloud = cropped(sweep, settings_);
+  PointCloud out;
+  out.data.reserve(cloud->points_.size() * PointCloud::kFieldsPerPoint);
+  for (const Eigen::Vector3d& p : cloud->points_)
+    out.data.insert(out.data.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                     static_cast<float>(p.z()), 0.0f, 0.0f});
+  return out;
+}
+
 RegistrationResult SweepRegistration::align(const PointCloud& source, const PointCloud& target,
                                             const Pose& initial) const {
   const auto t0 = std::chrono::steady_clock::now();

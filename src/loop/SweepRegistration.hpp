@@ -18,6 +18,11 @@ class SweepRegistration {
   RegistrationResult align(const PointCloud& source, const PointCloud& target,
                            const Pose& initial = {}) const;
 
+  /// The sweep as align uses it: cropped to the ranges and voxel-downsampled (x, y, z kept;
+  /// intensity and ring 0). Aligning a downsampled sweep again gives the same result within the
+  /// voxel size: a sweep kept for later verifications can be kept this way, at about 8,000 points.
+  PointCloud downsample(const PointCloud& sweep) const;
+
   const RegistrationSettings& settings() const { return settings_; }
 
  private:

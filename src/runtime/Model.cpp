@@ -114,6 +114,10 @@ const ModelOptions& Model::options() const {
   return impl_->options;
 }
 
+std::string Model::weightsDigest() const {
+  return lcpr::weightsDigest(impl_->loaded.net);
+}
+
 std::string Model::loadInfoJson() const {
   return impl_->loaded.info.dump();
 }

@@ -6,6 +6,8 @@
 // CLI's message. Runs /usr/bin/python3 with the module built into <build>/python.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -216,6 +218,89 @@ TEST(PythonModule, EqualsTheCommandLineOnTheRealKeyframeAndRaisesItsErrors) {
   for (const std::string& f : frame.paths()) args.push_back(f);
   const CommandResult r = runPython(kCompare, args);
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  std::printf("%s", r.output.c_str());
+}
+
+// Online loop closure from Python (lcpr.LoopCloser): the frames of a drive there and back, fed in
+// time order, give the loop closures `lcpr loops --verify` gives at the same threshold, with the
+// same relative poses.
+const char* kLoops = R"PY(
+import json, sys
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+import lcpr
+d, ck = sys.argv[2], sys.argv[3]
+lines = [l.split() for l in open(d + '/frames.txt') if l.strip()]
+mount = [float(x) for x in open(d + '/mount.txt').read().split()]
+m = lcpr.Model(ck, image_size=(64, 192), range_size=(8, 288))
+lc = lcpr.LoopCloser(m, threshold=10.0, exclude_recent=10.0, lidar_to_vehicle=mount)
+got = {}
+for token, t, lidar, *cams in lines:
+    images = lcpr.camera_images(cams, 64, 192)
+    c = lc.add_frame(list(images), np.fromfile(lidar, dtype=np.float32).reshape(-1, 5), int(t), token)
+    if c is not None:
+        assert c['information'].shape == (6, 6) and c['verified']
+        got[(c['id'], c['matched_id'])] = c
+assert len(lc) == len(lines) and len(lc.closures) == len(got)
+edges = json.load(open(d + '/edges.json'))['edges']
+want = {(e['from_token'], e['to_token']): e for e in edges}
+print('python loop closures %d, lcpr loops %d' % (len(got), len(want)))
+assert set(got) == set(want), (sorted(got), sorted(want))
+for k, e in want.items():
+    assert np.allclose(got[k]['translation'], e['translation'], atol=1e-3), (got[k]['translation'], e['translation'])
+    assert abs(got[k]['fitness'] - e['fitness']) < 1e-3
+try:
+    lcpr.LoopCloser(m)
+    raise SystemExit('a LoopCloser without a threshold was accepted')
+except lcpr.Error as e:
+    assert 'threshold' in str(e), str(e)
+try:
+    lcpr.LoopCloser(m, thresholds=d + '/missing.json')
+    raise SystemExit('a missing thresholds file was accepted')
+except lcpr.Error as e:
+    assert 'missing.json' in str(e), str(e)
+print('ok')
+)PY";
+
+TEST(PythonModule, LoopCloserGivesTheLoopsOfTheCommandLine) {
+  TempDir dir;
+  const SynthEvalData world = SynthEvalData::make(dir.path(), 8);
+  const std::filesystem::path ck = dir / "lcpr.pth";
+  writeRandomCheckpoint(ck, Variant::Lcpr, 3);
+  const CommandResult cli =
+      runLcpr("loops --checkpoint" + shellArg(ck) +
+              " --image-size 64x192 --range-size 8x288 --threads 1 --quiet "
+              "--batch-size 1 --dataroot" +
+              shellArg(world.dataroot) +
+              " --scene scene-0001,scene-0002 --exclude-recent 10 --threshold 10 --verify --edges" +
+              shellArg(dir / "edges.json"));
+  ASSERT_EQ(cli.exit_code, 0) << cli.output;
+  NuScenesOptions opts;
+  opts.dataroot = world.dataroot;
+  const NuScenesDataset dataset = NuScenesDataset::load(opts);
+  std::vector<SampleRecord> drive;
+  for (const SampleRecord& s : dataset.samples)
+    if (s.scene_name == "scene-0001" || s.scene_name == "scene-0002") drive.push_back(s);
+  std::stable_sort(drive.begin(), drive.end(),
+                   [](const SampleRecord& a, const SampleRecord& b) { return a.timestamp < b.timestamp; });
+  ASSERT_EQ(drive.size(), 16u);
+  std::string lines;
+  for (const SampleRecord& s : drive) {
+    lines += s.token + " " + std::to_string(s.timestamp) + " " + s.lidar.path;
+    for (const SensorRecord& c : s.cameras) lines += " " + c.path;
+    lines += "\n";
+  }
+  writeText(dir / "frames.txt", lines);
+  const Pose& mount = drive.front().lidar.calibration.sensor_to_ego;
+  char text[256];
+  std::snprintf(text, sizeof text, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", mount.translation[0],
+                mount.translation[1], mount.translation[2], mount.rotation[0], mount.rotation[1],
+                mount.rotation[2], mount.rotation[3]);
+  writeText(dir / "mount.txt", text);
+  const CommandResult r =
+      runPython(kLoops, {(binaryDir() / "python").string(), dir.path().string(), ck.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ok"), std::string::npos) << r.output;
   std::printf("%s", r.output.c_str());
 }
 
