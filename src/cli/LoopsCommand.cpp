@@ -19,6 +19,7 @@
 #include "cli/ModelLoading.hpp"
 #include "cli/ProgressPrinter.hpp"
 #include "core/Error.hpp"
+#include "core/MachineLimits.hpp"
 #include "data/FileBytes.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "data/PcdBin.hpp"
@@ -161,6 +162,13 @@ void runLoops(LoopsOptions o) {
   opts.dataroot = o.dataroot;
   const NuScenesDataset dataset = NuScenesDataset::load(opts);
   const std::vector<SampleRecord> drive = driveSamples(dataset, o);
+  if (o.optimise) {
+    // Open3D's GlobalOptimization solves a dense system of 6 unknowns a frame (a few copies of it).
+    const auto unknowns = static_cast<std::uint64_t>(6 * drive.size());
+    checkMemoryFits("--optimise", 4 * sizeof(double) * unknowns * unknowns,
+                    "the pose graph of " + std::to_string(drive.size()) + " frames (a dense " +
+                        std::to_string(unknowns) + " x " + std::to_string(unknowns) + " system)");
+  }
   const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
                                   o.model.circular_padding, o.model.precision, o.model.calibration);
   const std::string digest = weightsDigest(m.net);
