@@ -15,6 +15,10 @@ target_link_libraries(describe_frame PRIVATE lcpr::lcpr)
 add_executable(place_search place_search.cpp)
 target_link_libraries(place_search PRIVATE lcpr::lcpr)
 
-foreach(t describe_frame place_search)
+# loop_closer: frames fed one by one to an online loop closer; verified loop closures out.
+add_executable(loop_closer loop_closer.cpp)
+target_link_libraries(loop_closer PRIVATE lcpr::lcpr)
+
+foreach(t describe_frame place_search loop_closer)
   target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic)
 endforeach()

@@ -1,5 +1,9 @@
 #pragma once
-// What both examples parse: "--image-size HxW" and "--range-size HxW" into lcpr::ModelOptions.
+// What the examples share: "--image-size HxW" and "--range-size HxW" into lcpr::ModelOptions, and
+// reading a .pcd.bin sweep.
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <lcpr/lcpr.hpp>
 #include <stdexcept>
 #include <string>
@@ -39,6 +43,18 @@ inline lcpr::ModelOptions modelOptions(std::vector<std::string>& args) {
   }
   args = rest;
   return options;
+}
+
+/// A .pcd.bin sweep's floats (5 a point).
+inline std::vector<float> readSweep(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw lcpr::Error(path + ": cannot be opened");
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() % (5 * sizeof(float)) != 0)
+    throw lcpr::Error(path + ": not a whole number of 5-float points");
+  std::vector<float> points(bytes.size() / sizeof(float));
+  std::memcpy(points.data(), bytes.data(), bytes.size());
+  return points;
 }
 
 }  // namespace example

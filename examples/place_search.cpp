@@ -5,9 +5,7 @@
 // frame: prints, as JSON, each frame's three nearest places.
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
-#include <iterator>
 #include <lcpr/lcpr.hpp>
 #include <sstream>
 #include <string>
@@ -42,18 +40,6 @@ std::vector<FrameFiles> readFrames(const std::string& path) {
   return frames;
 }
 
-/// A .pcd.bin sweep's floats (5 a point).
-std::vector<float> readSweep(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw lcpr::Error(path + ": cannot be opened");
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() % (5 * sizeof(float)) != 0)
-    throw lcpr::Error(path + ": not a whole number of 5-float points");
-  std::vector<float> points(bytes.size() / sizeof(float));
-  std::memcpy(points.data(), bytes.data(), bytes.size());
-  return points;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -72,7 +58,7 @@ int main(int argc, char** argv) try {
   lcpr::Database built(model.descriptorSize());
   std::vector<float> queries;
   for (const FrameFiles& f : frames) {
-    const std::vector<float> points = readSweep(f.lidar);
+    const std::vector<float> points = example::readSweep(f.lidar);
     // Decoded at the model's size here; images of any size may be given (they are resized).
     const std::vector<std::uint8_t> pixels =
         lcpr::cameraImages(f.cameras, options.image_height, options.image_width);

@@ -219,7 +219,14 @@ void runLoops(LoopsOptions o) {
       const SampleRecord& now = drive[drive_index[k]];
       const SampleRecord& then = drive[index_of.at(c.match.record.token)];
       // The earlier sweep onto the later: p_now = T p_then.
-      RegistrationResult r = registration.align(PcdBin::read(then.lidar.path), PcdBin::read(now.lidar.path));
+      RegistrationResult r;
+      try {
+        r = registration.align(PcdBin::read(then.lidar.path), PcdBin::read(now.lidar.path));
+      } catch (const Error& e) {  // a sweep the describing substituted (missing or unreadable)
+        std::cerr << "lcpr: warning: frame " << now.token << ": not verified: " << e.what() << "\n";
+        detector.setVerification(k, r);  // a failed check: not accepted
+        continue;
+      }
       // Two sweeps 10 or 16 m apart along one street register well (and their relative pose is
       // right), but are not the same place by the radius: the vehicles' offset that the
       // registration gives, in the plane, must be within it too.

@@ -23,7 +23,9 @@ torch::Tensor momentOf(const PyValue& entry, const char* name, const torch::Tens
   if (!t.sizes().equals(param.sizes()))
     throw Error("state " + std::to_string(index) + " '" + name + "' has shape " + shapeText(t) +
                 ", its parameter " + shapeText(param));
-  return t.to(param.options()).clone();
+  // In the parameter's memory layout (a run resumed on a CPU whose training layout differs from
+  // the one it was saved on), so that FusedAdam streams parameter and moments alike.
+  return torch::empty_like(param, torch::MemoryFormat::Preserve).copy_(t);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // errors carry the CLI's message. The installed Python module imports from the prefix.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -177,6 +178,50 @@ TEST(InstalledLibrary, ExamplesBuiltAgainstTheInstalledTreeAnswerAsTheCommandLin
     values += (i ? " " : "") + std::string(v);
   }
   EXPECT_NE(py.output.find(values), std::string::npos) << py.output;
+
+  // loop_closer (frames one by one into lcpr::LoopCloser) on a drive there and back = lcpr loops
+  // --verify at the same threshold: the same loop closures and relative poses.
+  const SynthEvalData drive_world = SynthEvalData::make(dir / "loops", 8);
+  NuScenesOptions opts;
+  opts.dataroot = drive_world.dataroot;
+  std::vector<SampleRecord> drive;
+  for (const SampleRecord& s : NuScenesDataset::load(opts).samples)
+    if (s.scene_name == "scene-0001" || s.scene_name == "scene-0002") drive.push_back(s);
+  std::stable_sort(drive.begin(), drive.end(),
+                   [](const SampleRecord& a, const SampleRecord& b) { return a.timestamp < b.timestamp; });
+  std::string lines;
+  for (const SampleRecord& s : drive) {
+    lines += s.token + " " + std::to_string(s.timestamp) + " " + s.lidar.path;
+    for (const SensorRecord& c : s.cameras) lines += " " + c.path;
+    lines += "\n";
+  }
+  writeText(dir / "drive.txt", lines);
+  const Pose& mount = drive.front().lidar.calibration.sensor_to_ego;
+  char mount_text[256];
+  std::snprintf(mount_text, sizeof mount_text, " --mount %.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                mount.translation[0], mount.translation[1], mount.translation[2], mount.rotation[0],
+                mount.rotation[1], mount.rotation[2], mount.rotation[3]);
+  const CommandResult closer = run((ex / "loop_closer").string() + shellArg(ck) +
+                                   shellArg(dir / "drive.txt") + " 10" + mount_text + kSizes + " 2>&1");
+  ASSERT_EQ(closer.exit_code, 0) << closer.output;
+  const CommandResult cli_loops = runLcpr(
+      "loops --checkpoint" + shellArg(ck) + kSizes + " --threads 1 --quiet --batch-size 1 --dataroot" +
+      shellArg(drive_world.dataroot) + " --scene scene-0001,scene-0002 --exclude-recent 10 --threshold 10 " +
+      "--verify --edges" + shellArg(dir / "edges.json"));
+  ASSERT_EQ(cli_loops.exit_code, 0) << cli_loops.output;
+  const nlohmann::json closures = nlohmann::json::parse(closer.output)["closures"];
+  const nlohmann::json edges = nlohmann::json::parse(readText(dir / "edges.json"))["edges"];
+  std::printf("loop_closer: %zu closures, lcpr loops: %zu\n", closures.size(), edges.size());
+  ASSERT_GT(edges.size(), 0u);
+  ASSERT_EQ(closures.size(), edges.size()) << closer.output;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const nlohmann::json& c = closures[k];
+    const nlohmann::json& e = edges[k];
+    EXPECT_EQ(c["id"], e["from_token"]);
+    EXPECT_EQ(c["matched_id"], e["to_token"]);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(c["translation"][i].get<double>(), e["translation"][i].get<double>(), 1e-3);
+  }
 }
 
 }  // namespace
