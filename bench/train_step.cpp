@@ -22,6 +22,7 @@
 
 #include "GuardedMain.hpp"
 #include "LoadAverage.hpp"
+#include "OpProfile.hpp"
 #include "cli/ImageSizeOption.hpp"
 #include "core/Error.hpp"
 #include "model/InputResolution.hpp"
@@ -84,6 +85,9 @@ int run(int argc, char** argv) {
   app.add_option("--image-size", image_size, "camera image HxW");
   app.add_option("--range-size", range_size, "range image HxW");
   app.add_option("--configs", configs, "comma-separated configurations (see the program's header)");
+  int profile = 0;
+  app.add_option("--profile", profile, "then profile this many steps of each configuration by operator")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   at::set_num_threads(threads);
   lcpr::InputResolution res;
@@ -113,17 +117,21 @@ int run(int argc, char** argv) {
   const torch::Tensor images = torch::randn({8, 6, 3, res.image_height, res.image_width});
   const torch::Tensor lidar = torch::randn({8, 1, res.range_height, res.range_width});
   const std::string load_before = lcpr::bench::loadText();
+  // As lcpr::Trainer's step: the descriptors in float32 for the loss.
+  const auto step = [&](Config& c) {
+    c.optimizer->zero_grad();
+    torch::Tensor d;
+    {
+      const lcpr::Bf16Autocast autocast(c.speedups.bf16_autocast);
+      d = c.net->forward(images, lidar).to(torch::kFloat32);
+    }
+    lcpr::tripletLoss(d, 1.0).backward();
+    c.optimizer->step();
+  };
   for (int i = 0; i < warmup + iterations; ++i)
     for (Config& c : runs) {
       const auto t0 = Clock::now();
-      c.optimizer->zero_grad();
-      torch::Tensor d;
-      {
-        const lcpr::Bf16Autocast autocast(c.speedups.bf16_autocast);
-        d = c.net->forward(images, lidar);
-      }
-      lcpr::tripletLoss(d, 1.0).backward();
-      c.optimizer->step();
+      step(c);
       if (i >= warmup) c.seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     }
   std::printf(
@@ -136,6 +144,11 @@ int run(int argc, char** argv) {
                 *std::min_element(c.seconds.begin(), c.seconds.end()), median(c.seconds),
                 c.speedups.name().c_str());
   std::printf("  load average before: %s, after: %s\n", load_before.c_str(), lcpr::bench::loadText().c_str());
+  for (Config& c : runs)
+    if (profile > 0) {
+      std::printf("lcpr %s [%s]: ", c.name.c_str(), c.speedups.name().c_str());
+      lcpr::bench::profileOps([&] { step(c); }, profile, 25, "training steps");
+    }
   return 0;
 }
 
