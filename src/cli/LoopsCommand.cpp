@@ -31,6 +31,7 @@
 #include "loop/SweepRegistration.hpp"
 #include "loop/TrajectoryError.hpp"
 #include "loop/TrajectoryPlot.hpp"
+#include "loop/VehicleOffset.hpp"
 #include "runtime/ModelLoader.hpp"
 
 namespace lcpr::cli {
@@ -227,12 +228,9 @@ void runLoops(LoopsOptions o) {
         detector.setVerification(k, r);  // a failed check: not accepted
         continue;
       }
-      // Two sweeps 10 or 16 m apart along one street register well (and their relative pose is
-      // right), but are not the same place by the radius: the vehicles' offset that the
-      // registration gives, in the plane, must be within it too.
-      const Pose ego =
-          now.lidar.calibration.sensor_to_ego * r.relative * then.lidar.calibration.sensor_to_ego.inverse();
-      if (std::hypot(ego.translation[0], ego.translation[1]) > o.loops.positive_radius_m) r.accepted = false;
+      if (vehicleOffsetM(r.relative, now.lidar.calibration.sensor_to_ego,
+                         then.lidar.calibration.sensor_to_ego) > o.loops.positive_radius_m)
+        r.accepted = false;
       detector.setVerification(k, r);
       verify_ms += r.milliseconds;
       ++verified;

@@ -103,8 +103,11 @@ void LoopClosureDetector::setVerification(std::size_t frame, const RegistrationR
 
 LoopClosureSummary LoopClosureDetector::summary() {
   LoopClosureSummary best = count(settings_.threshold >= 0.0 ? settings_.threshold : -1.0);
-  if (settings_.threshold < 0.0 && settings_.target_precision > 0.0) {
-    // The most recall at or above the target precision (the lowest threshold among ties).
+  if (settings_.threshold < 0.0) {
+    // Every distinct candidate distance is a possible threshold; keep the one with the most recall
+    // at or above the target precision, or without a target the best F1 (the lowest threshold
+    // among ties).
+    const bool for_precision = settings_.target_precision > 0.0;
     std::vector<float> distances;
     for (const LoopCandidate& c : candidates_)
       if (c.has_candidate) distances.push_back(c.match.distance);
@@ -112,22 +115,13 @@ LoopClosureSummary LoopClosureDetector::summary() {
     distances.erase(std::unique(distances.begin(), distances.end()), distances.end());
     for (float d : distances) {
       const LoopClosureSummary s = count(d);
-      if (s.tp > 0 && s.precision >= settings_.target_precision - 1e-12 && s.recall > best.recall) best = s;
+      const bool better = for_precision ? s.tp > 0 && s.precision >= settings_.target_precision - 1e-12 &&
+                                              s.recall > best.recall
+                                        : s.f1 > best.f1;
+      if (better) best = s;
     }
-    best.threshold_from_target_precision = true;
-  } else if (settings_.threshold < 0.0) {
-    // Every distinct candidate distance is a possible threshold; keep the best F1 (the lowest
-    // threshold among ties).
-    std::vector<float> distances;
-    for (const LoopCandidate& c : candidates_)
-      if (c.has_candidate) distances.push_back(c.match.distance);
-    std::sort(distances.begin(), distances.end());
-    distances.erase(std::unique(distances.begin(), distances.end()), distances.end());
-    for (float d : distances) {
-      const LoopClosureSummary s = count(d);
-      if (s.f1 > best.f1) best = s;
-    }
-    best.threshold_from_max_f1 = true;
+    best.threshold_from_target_precision = for_precision;
+    best.threshold_from_max_f1 = !for_precision;
   }
   for (LoopCandidate& c : candidates_)
     c.accepted =

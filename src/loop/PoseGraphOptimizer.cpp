@@ -8,37 +8,15 @@
 #include <chrono>
 
 #include "core/Error.hpp"
+#include "loop/Open3dPose.hpp"
 
 namespace lcpr {
 namespace {
 
 namespace reg = open3d::pipelines::registration;
-
-Eigen::Matrix4d matrixOf(const Pose& p) {
-  const auto m = p.matrix();
-  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) t(r, c) = m[3 * r + c];
-    t(r, 3) = p.translation[r];
-  }
-  return t;
-}
-
-Pose poseOf(const Eigen::Matrix4d& t) {
-  std::array<double, 9> m{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[3 * r + c] = t(r, c);
-  return Pose::fromMatrix(m, {t(0, 3), t(1, 3), t(2, 3)});
-}
-
-/// Ours (tx, ty, tz, rx, ry, rz) -> Open3D's (rx, ry, rz, tx, ty, tz).
-Eigen::Matrix6d open3dInformation(const std::array<double, 36>& info) {
-  const int order[6] = {3, 4, 5, 0, 1, 2};  // Open3D index -> ours
-  Eigen::Matrix6d m;
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) m(r, c) = info[6 * order[r] + order[c]];
-  return m;
-}
+using open3d_pose::matrixOf;
+using open3d_pose::open3dInformation;
+using open3d_pose::poseOf;
 
 }  // namespace
 

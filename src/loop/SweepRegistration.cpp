@@ -9,10 +9,14 @@
 #include <cmath>
 #include <memory>
 
+#include "loop/Open3dPose.hpp"
+
 namespace lcpr {
 namespace {
 
 namespace reg = open3d::pipelines::registration;
+using open3d_pose::matrixOf;
+using open3d_pose::poseOf;
 
 /// The sweep's x, y, z within [min_range, max_range] of the sensor, voxel-downsampled.
 std::shared_ptr<open3d::geometry::PointCloud> cropped(const PointCloud& sweep,
@@ -28,23 +32,6 @@ std::shared_ptr<open3d::geometry::PointCloud> cropped(const PointCloud& sweep,
     cloud->points_.emplace_back(x, y, z);
   }
   return s.voxel_m > 0 ? cloud->VoxelDownSample(s.voxel_m) : cloud;
-}
-
-Eigen::Matrix4d toMatrix(const Pose& p) {
-  const auto m = p.matrix();
-  Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) t(r, c) = m[3 * r + c];
-    t(r, 3) = p.translation[r];
-  }
-  return t;
-}
-
-Pose fromMatrix(const Eigen::Matrix4d& t) {
-  std::array<double, 9> m{};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[3 * r + c] = t(r, c);
-  return Pose::fromMatrix(m, {t(0, 3), t(1, 3), t(2, 3)});
 }
 
 }  // namespace
@@ -86,7 +73,7 @@ RegistrationResult SweepRegistration::align(const PointCloud& source, const Poin
   double best_yaw = 0.0;
   for (int h = 0; h < hypotheses; ++h) {
     const double yaw = 6.283185307179586 * h / hypotheses;
-    const Eigen::Matrix4d guess = toMatrix(initial * Pose::fromYaw(yaw));
+    const Eigen::Matrix4d guess = matrixOf(initial * Pose::fromYaw(yaw));
     const reg::RegistrationResult r =
         reg::RegistrationGeneralizedICP(*src, *dst, settings_.coarse_correspondence_m, guess, gicp,
                                         reg::ICPConvergenceCriteria(1e-6, 1e-6, settings_.coarse_iterations));
@@ -99,17 +86,13 @@ RegistrationResult SweepRegistration::align(const PointCloud& source, const Poin
   const reg::RegistrationResult fine =
       reg::RegistrationGeneralizedICP(*src, *dst, settings_.max_correspondence_m, best.transformation_, gicp,
                                       reg::ICPConvergenceCriteria(1e-6, 1e-6, settings_.max_iterations));
-  out.relative = fromMatrix(fine.transformation_);
+  out.relative = poseOf(fine.transformation_);
   out.fitness = fine.fitness_;
   out.rmse_m = fine.inlier_rmse_;
   out.correspondences = fine.correspondence_set_.size();
   out.best_yaw_hypothesis_rad = best_yaw;
-  // Open3D orders the information (rx, ry, rz, tx, ty, tz); ours is (tx, ty, tz, rx, ry, rz).
-  const Eigen::Matrix<double, 6, 6> info = reg::GetInformationMatrixFromPointClouds(
-      *src, *dst, settings_.max_correspondence_m, fine.transformation_);
-  const int order[6] = {3, 4, 5, 0, 1, 2};
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) out.information[6 * r + c] = info(order[r], order[c]);
+  out.information = open3d_pose::ourInformation(reg::GetInformationMatrixFromPointClouds(
+      *src, *dst, settings_.max_correspondence_m, fine.transformation_));
   out.accepted = out.fitness >= settings_.min_fitness && out.rmse_m <= settings_.max_rmse_m;
   return finish();
 }

@@ -10,6 +10,7 @@
 #include "core/Error.hpp"
 #include "loop/LoopThresholds.hpp"
 #include "loop/SweepRegistration.hpp"
+#include "loop/VehicleOffset.hpp"
 #include "runtime/SensorViews.hpp"
 
 namespace lcpr {
@@ -115,8 +116,7 @@ std::optional<LoopClosure> LoopCloser::addDescriptor(const std::vector<float>& d
     bool accept = true;
     if (m.verify) {
       const RegistrationResult r = m.registration.align(then.sweep, now);  // p_now = T p_then
-      const Pose vehicles = m.lidar_to_vehicle * r.relative * m.lidar_to_vehicle.inverse();
-      accept = r.accepted && std::hypot(vehicles.translation[0], vehicles.translation[1]) <= m.radius_m;
+      accept = r.accepted && vehicleOffsetM(r.relative, m.lidar_to_vehicle, m.lidar_to_vehicle) <= m.radius_m;
       c.verified = true;
       c.fitness = r.fitness;
       c.rmse_m = r.rmse_m;

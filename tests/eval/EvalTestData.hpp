@@ -4,6 +4,8 @@
 // initialised networks written with our CheckpointWriter.
 #include <torch/torch.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -60,6 +62,42 @@ struct SynthEvalData {
     std::vector<SampleRecord> out;
     for (const auto& s : SplitsFile::read(splits).samples)
       if (s.role == role) out.push_back(dataset.samples.at(by_token.at(s.token)));
+    return out;
+  }
+
+  /// The samples of the first drive there and back (scene-0001, scene-0002), in time order.
+  std::vector<SampleRecord> driveThereAndBack() const {
+    NuScenesOptions opts;
+    opts.dataroot = dataroot;
+    std::vector<SampleRecord> drive;
+    for (const SampleRecord& s : NuScenesDataset::load(opts).samples)
+      if (s.scene_name == "scene-0001" || s.scene_name == "scene-0002") drive.push_back(s);
+    std::stable_sort(drive.begin(), drive.end(),
+                     [](const SampleRecord& a, const SampleRecord& b) { return a.timestamp < b.timestamp; });
+    return drive;
+  }
+
+  /// One line a sample of `drive`: "<token> <timestamp us> <lidar> <six cameras>".
+  static std::string timedFrameList(const std::vector<SampleRecord>& drive) {
+    std::string lines;
+    for (const SampleRecord& s : drive) {
+      lines += s.token + " " + std::to_string(s.timestamp) + " " + s.lidar.path;
+      for (const SensorRecord& c : s.cameras) lines += " " + c.path;
+      lines += "\n";
+    }
+    return lines;
+  }
+
+  /// The LiDAR's mounting of a sample as seven numbers "tx ty tz qw qx qy qz" joined by `sep`.
+  static std::string mountText(const SampleRecord& s, char sep) {
+    const Pose& m = s.lidar.calibration.sensor_to_ego;
+    std::string out;
+    for (double v : {m.translation[0], m.translation[1], m.translation[2], m.rotation[0], m.rotation[1],
+                     m.rotation[2], m.rotation[3]}) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      out += (out.empty() ? "" : std::string(1, sep)) + buf;
+    }
     return out;
   }
 

@@ -5,7 +5,6 @@
 // errors carry the CLI's message. The installed Python module imports from the prefix.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -182,25 +181,9 @@ TEST(InstalledLibrary, ExamplesBuiltAgainstTheInstalledTreeAnswerAsTheCommandLin
   // loop_closer (frames one by one into lcpr::LoopCloser) on a drive there and back = lcpr loops
   // --verify at the same threshold: the same loop closures and relative poses.
   const SynthEvalData drive_world = SynthEvalData::make(dir / "loops", 8);
-  NuScenesOptions opts;
-  opts.dataroot = drive_world.dataroot;
-  std::vector<SampleRecord> drive;
-  for (const SampleRecord& s : NuScenesDataset::load(opts).samples)
-    if (s.scene_name == "scene-0001" || s.scene_name == "scene-0002") drive.push_back(s);
-  std::stable_sort(drive.begin(), drive.end(),
-                   [](const SampleRecord& a, const SampleRecord& b) { return a.timestamp < b.timestamp; });
-  std::string lines;
-  for (const SampleRecord& s : drive) {
-    lines += s.token + " " + std::to_string(s.timestamp) + " " + s.lidar.path;
-    for (const SensorRecord& c : s.cameras) lines += " " + c.path;
-    lines += "\n";
-  }
-  writeText(dir / "drive.txt", lines);
-  const Pose& mount = drive.front().lidar.calibration.sensor_to_ego;
-  char mount_text[256];
-  std::snprintf(mount_text, sizeof mount_text, " --mount %.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
-                mount.translation[0], mount.translation[1], mount.translation[2], mount.rotation[0],
-                mount.rotation[1], mount.rotation[2], mount.rotation[3]);
+  const std::vector<SampleRecord> drive = drive_world.driveThereAndBack();
+  writeText(dir / "drive.txt", SynthEvalData::timedFrameList(drive));
+  const std::string mount_text = " --mount " + SynthEvalData::mountText(drive.front(), ',');
   const CommandResult closer = run((ex / "loop_closer").string() + shellArg(ck) +
                                    shellArg(dir / "drive.txt") + " 10" + mount_text + kSizes + " 2>&1");
   ASSERT_EQ(closer.exit_code, 0) << closer.output;

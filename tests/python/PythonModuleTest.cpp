@@ -275,28 +275,10 @@ TEST(PythonModule, LoopCloserGivesTheLoopsOfTheCommandLine) {
               " --scene scene-0001,scene-0002 --exclude-recent 10 --threshold 10 --verify --edges" +
               shellArg(dir / "edges.json"));
   ASSERT_EQ(cli.exit_code, 0) << cli.output;
-  NuScenesOptions opts;
-  opts.dataroot = world.dataroot;
-  const NuScenesDataset dataset = NuScenesDataset::load(opts);
-  std::vector<SampleRecord> drive;
-  for (const SampleRecord& s : dataset.samples)
-    if (s.scene_name == "scene-0001" || s.scene_name == "scene-0002") drive.push_back(s);
-  std::stable_sort(drive.begin(), drive.end(),
-                   [](const SampleRecord& a, const SampleRecord& b) { return a.timestamp < b.timestamp; });
+  const std::vector<SampleRecord> drive = world.driveThereAndBack();
   ASSERT_EQ(drive.size(), 16u);
-  std::string lines;
-  for (const SampleRecord& s : drive) {
-    lines += s.token + " " + std::to_string(s.timestamp) + " " + s.lidar.path;
-    for (const SensorRecord& c : s.cameras) lines += " " + c.path;
-    lines += "\n";
-  }
-  writeText(dir / "frames.txt", lines);
-  const Pose& mount = drive.front().lidar.calibration.sensor_to_ego;
-  char text[256];
-  std::snprintf(text, sizeof text, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", mount.translation[0],
-                mount.translation[1], mount.translation[2], mount.rotation[0], mount.rotation[1],
-                mount.rotation[2], mount.rotation[3]);
-  writeText(dir / "mount.txt", text);
+  writeText(dir / "frames.txt", SynthEvalData::timedFrameList(drive));
+  writeText(dir / "mount.txt", SynthEvalData::mountText(drive.front(), ' ') + "\n");
   const CommandResult r =
       runPython(kLoops, {(binaryDir() / "python").string(), dir.path().string(), ck.string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
