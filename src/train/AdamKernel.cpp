@@ -3,23 +3,58 @@
 #include <cmath>
 
 namespace lcpr {
+namespace {
 
-// Compiled for AVX-512, AVX2 and baseline x86-64 and chosen at load time by the CPU (GCC's function
-// multi-versioning). The build compiles this file with -fno-math-errno, so that sqrt vectorises,
-// and -ffp-contract=off, so that no version contracts a multiply-add and every CPU rounds alike.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void AdamKernel::update(float* p, const float* g,
-                                                                                     float* m, float* v,
-                                                                                     std::int64_t begin,
-                                                                                     std::int64_t end) const {
+// The loop itself, inlined into each CPU's version below, which the compiler vectorises for that
+// version's instruction set.
+inline __attribute__((always_inline)) void adamLoop(const AdamKernel& k, float* p, const float* g, float* m,
+                                                    float* v, std::int64_t begin, std::int64_t end) {
   for (std::int64_t i = begin; i < end; ++i) {
     const float gi = g[i];
-    const float mi = m[i] * beta1 + one_minus_beta1 * gi;             // mul_(beta1).add_(g, 1 - beta1)
-    const float vi = v[i] * beta2 + one_minus_beta2 * gi * gi;        // mul_(beta2).addcmul_(g, g, 1 - beta2)
-    const float denom = std::sqrt(vi) / bias_correction2_sqrt + eps;  // (sqrt / sqrt(bc2)).add_(eps)
-    p[i] = p[i] + neg_step_size * (mi / denom);                       // addcdiv_(m, denom, -step_size)
+    const float mi = m[i] * k.beta1 + k.one_minus_beta1 * gi;       // mul_(beta1).add_(g, 1 - beta1)
+    const float vi = v[i] * k.beta2 + k.one_minus_beta2 * gi * gi;  // mul_(beta2).addcmul_(g, g, 1 - beta2)
+    const float denom = std::sqrt(vi) / k.bias_correction2_sqrt + k.eps;  // (sqrt / sqrt(bc2)).add_(eps)
+    p[i] = p[i] + k.neg_step_size * (mi / denom);                         // addcdiv_(m, denom, -step_size)
     m[i] = mi;
     v[i] = vi;
   }
+}
+
+using UpdateFunction = void (*)(const AdamKernel&, float*, const float*, float*, float*, std::int64_t,
+                                std::int64_t);
+
+__attribute__((target("avx512f"))) void updateAvx512(const AdamKernel& k, float* p, const float* g, float* m,
+                                                     float* v, std::int64_t begin, std::int64_t end) {
+  adamLoop(k, p, g, m, v, begin, end);
+}
+
+__attribute__((target("avx2"))) void updateAvx2(const AdamKernel& k, float* p, const float* g, float* m,
+                                                float* v, std::int64_t begin, std::int64_t end) {
+  adamLoop(k, p, g, m, v, begin, end);
+}
+
+void updateBaseline(const AdamKernel& k, float* p, const float* g, float* m, float* v, std::int64_t begin,
+                    std::int64_t end) {
+  adamLoop(k, p, g, m, v, begin, end);
+}
+
+UpdateFunction updateForThisCpu() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return updateAvx512;
+  if (__builtin_cpu_supports("avx2")) return updateAvx2;
+  return updateBaseline;
+}
+
+}  // namespace
+
+// Compiled for AVX-512, AVX2 and baseline x86-64 and chosen once by the CPU it runs on (an explicit
+// dispatch rather than GCC's target_clones, which Clang 14 does not emit for member functions). The
+// build compiles this file with -fno-math-errno, so that sqrt vectorises, and -ffp-contract=off, so
+// that no version contracts a multiply-add and every CPU rounds alike.
+void AdamKernel::update(float* p, const float* g, float* m, float* v, std::int64_t begin,
+                        std::int64_t end) const {
+  static const UpdateFunction kUpdate = updateForThisCpu();
+  kUpdate(*this, p, g, m, v, begin, end);
 }
 
 }  // namespace lcpr
