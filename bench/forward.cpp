@@ -24,6 +24,7 @@
 #include "GuardedMain.hpp"
 #include "LoadAverage.hpp"
 #include "OpProfile.hpp"
+#include "core/CpuFeatures.hpp"
 #include "model/LcprNet.hpp"
 
 namespace {
@@ -171,6 +172,7 @@ int run(int argc, char** argv) {
   app.add_flag("--compare-fp32", compare_fp32,
                "also time the same options in fp32, alternating (with --precision bf16 or int8)");
   CLI11_PARSE(app, argc, argv);
+  std::printf("CPU: %s\n", lcpr::CpuFeatures::current().describe().c_str());
   if (all) o.fold = o.channels_last = o.fast_attention = true;
   if (cpu_layout) {
     const lcpr::InferenceLayout layout = lcpr::InferenceLayout::forThisCpu();

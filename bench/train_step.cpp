@@ -24,6 +24,7 @@
 #include "LoadAverage.hpp"
 #include "OpProfile.hpp"
 #include "cli/ImageSizeOption.hpp"
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 #include "model/InputResolution.hpp"
 #include "model/LcprNet.hpp"
@@ -53,8 +54,8 @@ lcpr::TrainingSpeedups parseConfig(const std::string& text) {
     if (part == "fp32") continue;
     if (part == "channels-last")
       s.channels_last = true;
-    else if (part == "bf16")
-      s.bf16_autocast = true;
+    else if (part == "bf16")  // refused in one line where oneDNN cannot run it
+      s.bf16_autocast = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Bf16).bf16_autocast;
     else if (part == "fused-adam")
       s.fused_adam = true;
     else if (part == "default")
@@ -89,6 +90,7 @@ int run(int argc, char** argv) {
   app.add_option("--profile", profile, "then profile this many steps of each configuration by operator")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
+  std::printf("CPU: %s\n", lcpr::CpuFeatures::current().describe().c_str());
   at::set_num_threads(threads);
   lcpr::InputResolution res;
   const auto [ih, iw] = lcpr::cli::parseImageSize(image_size, "--image-size");

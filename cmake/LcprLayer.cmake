@@ -60,6 +60,11 @@ function(lcpr_add_layer)
   endif()
 endfunction()
 
+# The environment every test runs in: where ../shared, the build and the sources are.
+function(lcpr_test_env out)
+  set(${out} "LCPR_SHARED_DIR=${LCPR_SHARED_DIR};LCPR_BINARY_DIR=${CMAKE_BINARY_DIR};LCPR_SOURCE_DIR=${CMAKE_SOURCE_DIR}" PARENT_SCOPE)
+endfunction()
+
 # lcpr_add_test(<name> SOURCES... DEPS ...): one GoogleTest executable, its tests registered with CTest.
 function(lcpr_add_test)
   cmake_parse_arguments(T "TORCH" "NAME" "DEPS;SOURCES;LABELS" ${ARGN})
@@ -67,6 +72,7 @@ function(lcpr_add_test)
     list(APPEND T_SOURCES "${CMAKE_SOURCE_DIR}/tests/support/AsanTensorCacheInit.cpp")
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
+  set_target_properties(${T_NAME} PROPERTIES LCPR_LABELS "${T_LABELS}")
   target_compile_options(${T_NAME} PRIVATE ${LCPR_WARNINGS})
   target_include_directories(${T_NAME} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} lcpr_testsupport GTest::gtest GTest::gmock)
@@ -74,7 +80,7 @@ function(lcpr_add_test)
     target_link_libraries(${T_NAME} PRIVATE lcpr_model)  # AsanTensorCacheInit.cpp
     lcpr_torch_sources(${T_NAME})
   endif()
-  set(_env "LCPR_SHARED_DIR=${LCPR_SHARED_DIR};LCPR_BINARY_DIR=${CMAKE_BINARY_DIR};LCPR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  lcpr_test_env(_env)
   set(_discovery 120)
   if(LCPR_SANITIZE)
     list(APPEND _env ${LCPR_SANITIZER_ENV})
@@ -121,4 +127,26 @@ function(lcpr_add_test)
   add_test(NAME "${T_NAME}.EveryTestInARegisteredSuite" COMMAND ${T_NAME} --gtest_list_tests "--gtest_filter=-${_all}")
   set_tests_properties("${T_NAME}.EveryTestInARegisteredSuite" PROPERTIES LABELS "${T_LABELS}"
     ENVIRONMENT "${_env}" FAIL_REGULAR_EXPRESSION "[A-Za-z0-9_]\\.")
+endfunction()
+
+# lcpr_add_capped_cpu_tests(<executable> ISA <oneDNN ISA> SUITES...): those suites of a test
+# executable run once more with ONEDNN_MAX_CPU_ISA=<ISA>, as CTest entries "<suite>.On<ISA>".
+# oneDNN then runs that ISA's kernels and lcpr chooses as on such a CPU (src/core/CpuFeatures.hpp),
+# so that the CPU-dependent paths of a machine kind we do not have are tested on every machine.
+# Not in the sanitizer build: the same code under the same sanitizers, twice.
+function(lcpr_add_capped_cpu_tests executable)
+  cmake_parse_arguments(C "" "ISA" "SUITES" ${ARGN})
+  if(LCPR_SANITIZE OR NOT TARGET ${executable})
+    return()
+  endif()
+  get_target_property(_labels ${executable} LCPR_LABELS)
+  lcpr_test_env(_env)
+  foreach(_suite IN LISTS C_SUITES)
+    set(_name "${_suite}.On${C_ISA}")
+    add_test(NAME "${_name}" COMMAND ${executable} "--gtest_filter=${_suite}.*:*/${_suite}.*")
+    set_tests_properties("${_name}" PROPERTIES LABELS "${_labels};cpu-cap" COST 10
+      ENVIRONMENT "${_env};ONEDNN_MAX_CPU_ISA=${C_ISA}"
+      # A filter that matches nothing runs nothing and passes: the suite must have run.
+      FAIL_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
+  endforeach()
 endfunction()

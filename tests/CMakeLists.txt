@@ -47,6 +47,11 @@ lcpr_layer_tests(train DEPS lcpr_train lcpr_eval TORCH)
 lcpr_layer_tests(loop DEPS lcpr_loop lcpr_synth lcpr_data)
 lcpr_layer_tests(cli DEPS lcpr_core)
 lcpr_layer_tests(layout DEPS lcpr_core)
+# The benchmark programs' error policy (not in builds without them, e.g. the sanitizer build).
+if(LCPR_BUILD_BENCHMARKS)
+  lcpr_layer_tests(bench DEPS lcpr_core)
+  add_dependencies(test_bench bench_forward bench_train_step)
+endif()
 # The Python module against the CLI (not in builds without the module, e.g. the sanitizer build).
 if(LCPR_BUILD_PYTHON)
   lcpr_layer_tests(python DEPS lcpr_checkpoint lcpr_synth lcpr_data TORCH)
@@ -58,3 +63,11 @@ if(LCPR_BUILD_LIBRARY AND LCPR_BUILD_PYTHON)
   lcpr_layer_tests(install DEPS lcpr_checkpoint lcpr_synth lcpr_retrieval lcpr_data TORCH)
   add_dependencies(test_install lcpr_library lcpr_python)
 endif()
+
+# The suites whose paths depend on the CPU's instruction sets (inference layout, bf16 refusal, int8,
+# training speed-ups, lcpr's own AVX2 kernels), once more as on an AVX2-only CPU.
+lcpr_add_capped_cpu_tests(test_core ISA AVX2 SUITES CpuFeatures PilResize RangeProjection)
+lcpr_add_capped_cpu_tests(test_retrieval ISA AVX2 SUITES ExactScan)
+lcpr_add_capped_cpu_tests(test_model ISA AVX2 SUITES Parity ReducedPrecision Int8 TrainMode)
+lcpr_add_capped_cpu_tests(test_pipeline ISA AVX2 SUITES DescriptorPipeline)
+lcpr_add_capped_cpu_tests(test_train ISA AVX2 SUITES TrainingSpeedups)

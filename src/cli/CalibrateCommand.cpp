@@ -12,6 +12,7 @@
 #include "cli/ModelLoading.hpp"
 #include "cli/SignalHandling.hpp"
 #include "cli/SplitDescriptors.hpp"
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 #include "core/StopRequest.hpp"
 #include "data/FileBytes.hpp"
@@ -113,7 +114,7 @@ void runCalibrate(const CalibrateOptions& o) {
   c.range_size = o.model.range_size;
   c.frames = static_cast<int>(c.frame_tokens.size());
   c.ranges = net->activationRanges();  // recorded in the blocks, where int8 quantises with them
-  c.cpu = cpuModelName();
+  c.cpu = CpuFeatures::current().identity();
   const auto [fp32, fp32_ms] = describeTimed(pipeline, held);
   c.ms_per_frame["fp32"] = fp32_ms;
   net->setPrecision(Precision::Int8);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -254,7 +255,7 @@ __attribute__((target("avx2"))) void verticalAvx2(const std::uint8_t* src, std::
 }
 
 bool haveAvx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = CpuFeatures::current().avx2;
   return avx2;
 }
 

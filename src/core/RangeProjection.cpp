@@ -10,6 +10,7 @@
 #include <immintrin.h>
 #endif
 
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 #include "core/FastAtan2.hpp"
 
@@ -200,7 +201,7 @@ __attribute__((target("avx2"))) void classifyAvx2(const float* pts, std::size_t 
 void classify(const float* pts, std::size_t n, const Constants& k, std::int32_t* pixel, float* range,
               std::uint8_t* status) {
 #ifdef LCPR_RANGE_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx2 = CpuFeatures::current().avx2;
   if (avx2) return classifyAvx2(pts, n, k, pixel, range, status);
 #endif
   classifyScalar(pts, n, k, pixel, range, status);

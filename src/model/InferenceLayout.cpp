@@ -1,6 +1,6 @@
 #include "model/InferenceLayout.hpp"
 
-#include "model/Precision.hpp"
+#include "core/CpuFeatures.hpp"
 
 namespace lcpr {
 
@@ -11,9 +11,9 @@ InferenceLayout InferenceLayout::forCpu(bool has_avx512) {
 }
 
 InferenceLayout InferenceLayout::forThisCpu() {
-  // cpuRunsBf16's condition: AVX-512 F/BW/VL/DQ with the OS saving the registers, i.e. oneDNN
+  // AVX-512 F/BW/VL/DQ with the OS saving the registers, and oneDNN not capped below them: oneDNN
   // runs its AVX-512 kernels here.
-  return forCpu(cpuRunsBf16());
+  return forCpu(CpuFeatures::current().avx512);
 }
 
 std::string InferenceLayout::name() const {

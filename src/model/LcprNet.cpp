@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/CameraOrder.hpp"
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 #include "model/BasicBlock.hpp"
 #include "model/Panorama.hpp"
@@ -188,7 +189,8 @@ namespace {
 Precision runnablePrecision(Precision precision) {
   const Precision resolved = resolvePrecision(precision);
   if (resolved == Precision::Bf16 && !cpuRunsBf16())
-    throw Error::at("precision bf16", "this CPU lacks AVX-512 (BW, VL, DQ), which bfloat16 inference needs");
+    throw Error::at("precision bf16", "this CPU lacks AVX-512 (BW, VL, DQ), which bfloat16 inference needs" +
+                                          CpuFeatures::current().capNote());
   return resolved;
 }
 

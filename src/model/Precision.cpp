@@ -1,27 +1,9 @@
 #include "model/Precision.hpp"
 
-#include <cpuid.h>
-
-#include <cstdint>
-#include <fstream>
-
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 
 namespace lcpr {
-
-namespace {
-
-/// XCR0 bits 1, 2 (SSE, AVX) and 5-7 (opmask, ZMM0-15 upper halves, ZMM16-31): the OS saves the
-/// AVX-512 registers on context switches.
-bool osSavesAvx512() {
-  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
-  if (!__get_cpuid(1, &eax, &ebx, &ecx, &edx) || !(ecx & bit_OSXSAVE)) return false;
-  std::uint32_t lo = 0, hi = 0;
-  __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
-  return (lo & 0xE6u) == 0xE6u;
-}
-
-}  // namespace
 
 std::string precisionName(Precision precision) {
   switch (precision) {
@@ -47,26 +29,15 @@ Precision parsePrecision(const std::string& name) {
 }
 
 bool cpuHasAvx512Bf16() {
-  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
-  if (__get_cpuid_max(0, nullptr) < 7) return false;
-  __cpuid_count(7, 1, eax, ebx, ecx, edx);
-  return (eax & (1u << 5)) != 0 && osSavesAvx512();
+  return CpuFeatures::current().avx512_bf16;
 }
 
 bool cpuRunsBf16() {
-  return __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
-         __builtin_cpu_supports("avx512dq") && osSavesAvx512();
+  return CpuFeatures::current().avx512;
 }
 
 std::string cpuModelName() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) != 0) continue;
-    const auto colon = line.find(':');
-    if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
-  }
-  return "unknown CPU";
+  return CpuFeatures::current().model;
 }
 
 Precision resolvePrecision(Precision precision) {

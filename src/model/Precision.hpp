@@ -26,12 +26,12 @@ std::string precisionName(Precision precision);
 /// Parses "fp32", "bf16", "int8" or "auto" (case-sensitive); anything else is an lcpr::Error naming the
 /// value and the choices.
 Precision parsePrecision(const std::string& name);
-/// True when this CPU executes AVX512_BF16 instructions (CPUID leaf 7, sub-leaf 1, EAX bit 5)
-/// and the OS saves the AVX-512 state.
+/// True when this CPU executes AVX512_BF16 instructions and the OS saves the AVX-512 state
+/// (CpuFeatures::current(): capped by ONEDNN_MAX_CPU_ISA where that is set).
 bool cpuHasAvx512Bf16();
 /// True when oneDNN can run bfloat16 convolutions here at all (AVX-512 BW, VL and DQ; without
 /// AVX512_BF16 it emulates the bf16 instructions, slower than float32). LibTorch 1.13 refuses
-/// bf16 convolutions otherwise.
+/// bf16 convolutions otherwise. CpuFeatures::current().avx512.
 bool cpuRunsBf16();
 /// This CPU's model name (/proc/cpuinfo "model name"), "unknown CPU" where it cannot be read.
 std::string cpuModelName();

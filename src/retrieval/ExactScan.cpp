@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/CpuFeatures.hpp"
+
 namespace lcpr {
 namespace {
 
@@ -63,8 +65,7 @@ __attribute__((target("avx2,fma"))) float l2Avx2(const float* a, const float* b,
 }
 
 Kernel chooseKernel() {
-  __builtin_cpu_init();
-  return (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) ? l2Avx2 : l2Generic;
+  return CpuFeatures::current().avx2 ? l2Avx2 : l2Generic;
 }
 
 const Kernel kKernel = chooseKernel();

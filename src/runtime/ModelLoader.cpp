@@ -7,6 +7,7 @@
 
 #include "checkpoint/CheckpointReader.hpp"
 #include "checkpoint/StateDict.hpp"
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 #include "model/Precision.hpp"
 #include "runtime/Int8Calibration.hpp"
@@ -70,7 +71,7 @@ Precision autoPrecision(const Int8Calibration& c, std::string& reason) {
   std::vector<Precision> candidates = {Precision::Fp32};
   if (cpuHasAvx512Bf16()) candidates.push_back(Precision::Bf16);
   if (c.min_cosine >= Int8Calibration::kAutoMinCosine) candidates.push_back(Precision::Int8);
-  bool timed = c.cpu == cpuModelName();
+  bool timed = c.cpu == CpuFeatures::current().identity();
   for (const Precision p : candidates) timed = timed && c.ms_per_frame.count(precisionName(p)) > 0;
   if (!timed) {
     reason = "int8 before bf16 before fp32 (no timing of this CPU model in the calibration)";

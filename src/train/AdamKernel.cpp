@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/CpuFeatures.hpp"
+
 namespace lcpr {
 namespace {
 
@@ -39,16 +41,16 @@ void updateBaseline(const AdamKernel& k, float* p, const float* g, float* m, flo
 }
 
 UpdateFunction updateForThisCpu() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return updateAvx512;
-  if (__builtin_cpu_supports("avx2")) return updateAvx2;
+  const CpuFeatures& cpu = CpuFeatures::current();
+  if (cpu.avx512) return updateAvx512;
+  if (cpu.avx2) return updateAvx2;
   return updateBaseline;
 }
 
 }  // namespace
 
-// Compiled for AVX-512, AVX2 and baseline x86-64 and chosen once by the CPU it runs on (an explicit
-// dispatch rather than GCC's target_clones, which Clang 14 does not emit for member functions). The
+// Compiled for AVX-512, AVX2 and baseline x86-64 and chosen once by the CPU it runs on (CpuFeatures, an
+// explicit dispatch rather than GCC's target_clones, which Clang 14 does not emit for member functions). The
 // build compiles this file with -fno-math-errno, so that sqrt vectorises, and -ffp-contract=off, so
 // that no version contracts a multiply-add and every CPU rounds alike.
 void AdamKernel::update(float* p, const float* g, float* m, float* v, std::int64_t begin,

@@ -2,8 +2,8 @@
 
 #include <utility>
 
+#include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
-#include "model/Precision.hpp"
 
 namespace lcpr {
 
@@ -43,7 +43,13 @@ TrainingSpeedups TrainingSpeedups::forCpu(bool has_avx512, bool has_avx512_bf16,
 }
 
 TrainingSpeedups TrainingSpeedups::forThisCpu(TrainPrecision precision) {
-  return forCpu(cpuRunsBf16(), cpuHasAvx512Bf16(), precision);
+  const CpuFeatures& cpu = CpuFeatures::current();
+  try {
+    return forCpu(cpu.avx512, cpu.avx512_bf16, precision);
+  } catch (const Error& e) {
+    if (cpu.cap.empty()) throw;
+    throw Error(e.what() + cpu.capNote());
+  }
 }
 
 std::string TrainingSpeedups::name() const {
