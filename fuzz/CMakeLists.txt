@@ -41,6 +41,7 @@ target_sources(fuzz_place_inputs PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/PlaceInpu
 lcpr_add_fuzzer(train_config lcpr_model lcpr_core lcpr_data yaml-cpp)
 target_sources(fuzz_train_config PRIVATE ${PROJECT_SOURCE_DIR}/src/train/TrainConfigFile.cpp
                                          ${PROJECT_SOURCE_DIR}/src/train/TrainSettings.cpp
+                                         ${PROJECT_SOURCE_DIR}/src/train/TrainingSpeedups.cpp
                                          ${PROJECT_SOURCE_DIR}/src/train/TripletMiner.cpp)
 # --calibration's int8 calibration file: the torch-free reader of the runtime layer, compiled in.
 lcpr_add_fuzzer(int8_calibration lcpr_data lcpr_core)
