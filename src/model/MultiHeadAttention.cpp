@@ -1,10 +1,23 @@
 #include "model/MultiHeadAttention.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace lcpr {
 
 namespace {
+
+/// 1 / sqrt(d_head) where sqrt(d_head) is a power of two (d_head 4, 16, 64, 256, ...), else none.
+/// Scaling by a power of two is exact in binary floating point, so (q / s) k^T and (q k^T) / s
+/// are the same bits (short of subnormals): the queries (L x d_head) can be scaled instead of the
+/// scores (L x L, the reference's order) at 1 / L of the memory traffic, in the forward and in
+/// the backward pass.
+std::optional<double> exactQueryScale(int64_t d_head) {
+  int exponent = 0;
+  const double scale = std::sqrt(static_cast<double>(d_head));
+  if (std::frexp(scale, &exponent) != 0.5) return std::nullopt;
+  return 1.0 / scale;
+}
 
 /// y = W x + b per column: x N x in x 1 x L (any layout oneDNN takes), weight out x in x 1 x 1.
 torch::Tensor conv1x1(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias) {
@@ -31,9 +44,12 @@ torch::Tensor MultiHeadAttentionImpl::forward(const torch::Tensor& x) {
   const torch::Tensor q = splitHeads(w_q->forward(x));
   const torch::Tensor k = splitHeads(w_k->forward(x));
   const torch::Tensor v = splitHeads(w_v->forward(x));
-  const double scale = std::sqrt(static_cast<double>(d_model / num_heads_));
-  // The reference divides the scores after the product (not q before it): same rounding here.
-  torch::Tensor score = torch::matmul(q, k.transpose(2, 3)).div_(scale);
+  const int64_t d_head = d_model / num_heads_;
+  // The reference divides the scores after the product; the same bits where that scale is exact.
+  const std::optional<double> query_scale = exactQueryScale(d_head);
+  torch::Tensor score =
+      query_scale ? torch::matmul(q * *query_scale, k.transpose(2, 3))
+                  : torch::matmul(q, k.transpose(2, 3)).div_(std::sqrt(static_cast<double>(d_head)));
   score = torch::softmax(score, -1);
   torch::Tensor out = torch::matmul(score, v);                            // B x heads x L x d_head
   out = out.transpose(1, 2).contiguous().view({batch, length, d_model});  // concat the heads
@@ -69,6 +85,7 @@ torch::Tensor MultiHeadAttentionImpl::forwardChannelMajor(const torch::Tensor& x
   const torch::Tensor v = conv1x1(x4, weight(2), bias(2));
   torch::Tensor heads = torch::empty({batch, d_model, 1, length}, x.options());
   const double scale = std::sqrt(static_cast<double>(d_head));
+  const std::optional<double> query_scale = exactQueryScale(d_head);
   for (int64_t b = 0; b < batch; ++b) {
     for (int64_t h = 0; h < num_heads_; ++h) {
       const auto rows = [&](const torch::Tensor& t) {
@@ -76,10 +93,12 @@ torch::Tensor MultiHeadAttentionImpl::forwardChannelMajor(const torch::Tensor& x
       };
       // Queries as a channels-last 1 x d x 1 x L map (memory L x d), keys as L output channels:
       // the product is channels-last 1 x L_k x 1 x L_q, i.e. the score matrix L_q x L_k in memory.
-      const torch::Tensor q_map = rows(q).t().contiguous().view({1, 1, length, d_head}).permute({0, 3, 1, 2});
+      torch::Tensor q_rows = rows(q).t().contiguous();  // L x d_head
+      if (query_scale) q_rows.mul_(*query_scale);
+      const torch::Tensor q_map = q_rows.view({1, 1, length, d_head}).permute({0, 3, 1, 2});
       const torch::Tensor k_weight = rows(k).t().contiguous().view({length, d_head, 1, 1});
       torch::Tensor score = conv1x1(q_map, k_weight, {}).permute({0, 2, 3, 1});  // 1 x 1 x L_q x L_k
-      score = torch::softmax(score.div_(scale), -1);
+      score = torch::softmax(query_scale ? score : score.div_(scale), -1);
       // Values as d output channels over the L_k channels of the (channels-last) probabilities.
       const torch::Tensor v_weight = rows(v).view({d_head, length, 1, 1});
       heads[b].narrow(0, h * d_head, d_head).copy_(conv1x1(score.permute({0, 3, 1, 2}), v_weight, {})[0]);
