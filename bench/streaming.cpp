@@ -97,7 +97,7 @@ int run(int argc, char** argv) {
   const auto tp = Clock::now();
   for (const auto* s : samples) {
     const lcpr::PreparedFrame f = pipeline.preparer().prepare(*s);
-    inputs.push_back(lcpr::InputBatch::fromFrame(f.cameras, f.range));
+    inputs.push_back(lcpr::InputBatch::fromFrame(f.cameras, f.range, net->channelsLast()));
   }
   const double prepare_s = secondsSince(tp);
   torch::Tensor alone;

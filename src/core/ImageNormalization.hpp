@@ -20,5 +20,8 @@ struct ImageNormalization {
 /// Normalize (true divisions, no reciprocals), so the floats equal the reference's bit for bit.
 /// out: 3 * H * W floats (CHW), written, never read. Throws lcpr::Error unless channels == 3.
 void normalizeImage(const ImageU8& image, float* out, const ImageNormalization& norm = {});
+/// The same values in the image's own order: out[(y * W + x) * 3 + c] (HWC, i.e. a channels-last
+/// map), 3 * H * W floats. Sequential in both arrays, so cheaper than the planar write.
+void normalizeImageInterleaved(const ImageU8& image, float* out, const ImageNormalization& norm = {});
 
 }  // namespace lcpr

@@ -18,11 +18,14 @@ void checkIndex(int64_t index, int64_t batch) {
 
 }  // namespace
 
-InputBatch::InputBatch(int64_t batch, const InputResolution& r) {
+InputBatch::InputBatch(int64_t batch, const InputResolution& r, bool channels_last) {
   if (batch < 1)
     throw Error::at("input batch", "batch size " + std::to_string(batch) + " must be at least 1");
   const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
-  images = torch::empty({batch, static_cast<int64_t>(kNumCameras), 3, r.image_height, r.image_width}, opts);
+  const int64_t cams = static_cast<int64_t>(kNumCameras), h = r.image_height, w = r.image_width;
+  images = channels_last ? torch::empty_strided({batch, cams, 3, h, w},
+                                                {cams * h * w * 3, h * w * 3, 1, w * 3, 3}, opts)
+                         : torch::empty({batch, cams, 3, h, w}, opts);
   lidar = torch::empty({batch, 1, r.range_height, r.range_width}, opts);
 }
 
@@ -39,8 +42,12 @@ void InputBatch::setCameras(int64_t index, const std::array<ImageU8, kNumCameras
       throw Error::at(name + " image", "size " + sizeText(img.height, img.width) +
                                            " (HxW), the network input is " + sizeText(height, width) +
                                            "; resize it first");
-    // HWC u8 -> CHW float32, the reference's ToTensor + Normalize (core/ImageNormalization).
-    normalizeImage(img, images[index][static_cast<int64_t>(cam)].data_ptr<float>());
+    // HWC u8 -> CHW (or HWC) float32, the reference's ToTensor + Normalize (core/ImageNormalization).
+    float* out = images[index][static_cast<int64_t>(cam)].data_ptr<float>();
+    if (channelsLast())
+      normalizeImageInterleaved(img, out);
+    else
+      normalizeImage(img, out);
   }
 }
 
@@ -61,7 +68,8 @@ void InputBatch::setRange(int64_t index, const RangeImage& range) {
   }
 }
 
-InputBatch InputBatch::fromFrame(const std::array<ImageU8, kNumCameras>& cameras, const RangeImage& range) {
+InputBatch InputBatch::fromFrame(const std::array<ImageU8, kNumCameras>& cameras, const RangeImage& range,
+                                 bool channels_last) {
   InputResolution r;
   r.image_height = cameras[0].height;
   r.image_width = cameras[0].width;
@@ -69,7 +77,7 @@ InputBatch InputBatch::fromFrame(const std::array<ImageU8, kNumCameras>& cameras
   r.range_width = range.width;
   if (r.image_height < 1 || r.image_width < 1 || r.range_height < 1 || r.range_width < 1)
     throw Error::at("input frame", "empty camera image or range image");
-  InputBatch batch(1, r);
+  InputBatch batch(1, r, channels_last);
   batch.setCameras(0, cameras);
   batch.setRange(0, range);
   return batch;

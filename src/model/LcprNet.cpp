@@ -280,7 +280,7 @@ torch::Tensor LcprNetImpl::imageStem(const torch::Tensor& images) {
   // One pass: the compute type and the map layout together.
   const torch::Tensor x =
       cams.to(computeType(), /*non_blocking=*/false, /*copy=*/false,
-              channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Preserve);
+              channels_last_ ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Contiguous);
   const bool folded = folded_stem_.defined() && !is_training() && !torch::GradMode::is_enabled();
   torch::Tensor y = (folded ? folded_stem_.forward(x) : bn1_i->forward(conv1_i->forward(x))).relu_();
   y = F::max_pool2d(y, F::MaxPool2dFuncOptions(3).stride(2).padding(1));

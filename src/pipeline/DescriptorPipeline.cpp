@@ -51,7 +51,7 @@ void DescriptorPipeline::prepareNetwork() {
 }
 
 torch::Tensor DescriptorPipeline::forward(const std::vector<PreparedFrame>& batch) {
-  InputBatch input(static_cast<int64_t>(batch.size()), resolution_);
+  InputBatch input(static_cast<int64_t>(batch.size()), resolution_, net_->channelsLast());
   for (std::size_t i = 0; i < batch.size(); ++i) {
     input.setCameras(static_cast<int64_t>(i), batch[i].cameras);
     input.setRange(static_cast<int64_t>(i), batch[i].range);

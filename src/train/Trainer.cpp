@@ -411,8 +411,8 @@ bool Trainer::trainEpoch(std::int64_t epoch) {
       f.samples.push_back(data_.train[t.query]);
       mine.push_back(std::move(f));
     }
-  TripletPrefetcher prefetcher(pipeline_->preparer(), settings_.resolution, std::move(mine),
-                               settings_.loader_threads,
+  TripletPrefetcher prefetcher(pipeline_->preparer(), settings_.resolution, speedups_.channels_last,
+                               std::move(mine), settings_.loader_threads,
                                static_cast<std::size_t>(settings_.prefetch_steps) * per_rank);
   net_->train();
   if (settings_.freeze_batchnorm) freezeBatchNorm(*net_);

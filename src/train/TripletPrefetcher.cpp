@@ -6,9 +6,11 @@
 namespace lcpr {
 
 TripletPrefetcher::TripletPrefetcher(const FramePreparer& preparer, const InputResolution& resolution,
-                                     std::vector<TripletFrames> triplets, int threads, std::size_t ahead)
+                                     bool channels_last, std::vector<TripletFrames> triplets, int threads,
+                                     std::size_t ahead)
     : preparer_(preparer),
       resolution_(resolution),
+      channels_last_(channels_last),
       triplets_(std::move(triplets)),
       queue_(triplets_.size(), std::max<std::size_t>(ahead, 1)) {
   for (int t = 0; t < std::max(threads, 1); ++t)
@@ -40,7 +42,7 @@ TripletInput TripletPrefetcher::prepare(const TripletFrames& t) const {
     }
   }
   if (out.failures.empty()) {
-    InputBatch batch(static_cast<int64_t>(frames.size()), resolution_);
+    InputBatch batch(static_cast<int64_t>(frames.size()), resolution_, channels_last_);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       try {
         batch.setCameras(static_cast<int64_t>(i), frames[i].cameras);

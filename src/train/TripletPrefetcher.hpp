@@ -37,8 +37,9 @@ struct TripletInput {
 /// the input tensors (no autograd).
 class TripletPrefetcher {
  public:
-  /// Starts `threads` loader threads over `triplets` (consumed in this order by next()).
-  TripletPrefetcher(const FramePreparer& preparer, const InputResolution& resolution,
+  /// Starts `threads` loader threads over `triplets` (consumed in this order by next()); the
+  /// batches' images channels-last when the network is (InputBatch).
+  TripletPrefetcher(const FramePreparer& preparer, const InputResolution& resolution, bool channels_last,
                     std::vector<TripletFrames> triplets, int threads, std::size_t ahead);
   ~TripletPrefetcher();
   TripletPrefetcher(const TripletPrefetcher&) = delete;
@@ -53,6 +54,7 @@ class TripletPrefetcher {
 
   const FramePreparer& preparer_;
   InputResolution resolution_;
+  bool channels_last_ = false;
   std::vector<TripletFrames> triplets_;
   ReorderQueue<TripletInput> queue_;
   std::vector<std::thread> workers_;

@@ -77,6 +77,15 @@ TEST(Inputs, CamerasAreNormalisedExactlyAsTorchvision) {
   RangeImage range(2, 48);
   for (std::size_t i = 0; i < range.data.size(); ++i) range.data[i] = i % 5 == 0 ? -1.0f : 0.25f * i;
   const InputBatch batch = InputBatch::fromFrame(cams, range);
+  const InputBatch interleaved = InputBatch::fromFrame(cams, range, /*channels_last=*/true);
+  EXPECT_FALSE(batch.channelsLast());
+  EXPECT_TRUE(batch.images.is_contiguous());
+  ASSERT_TRUE(interleaved.channelsLast());
+  // The network's 6B x 3 x H x W view is channels-last without a copy.
+  const torch::Tensor cams_view = interleaved.images.reshape({-1, 3, 2, 32});
+  EXPECT_TRUE(cams_view.is_contiguous(at::MemoryFormat::ChannelsLast));
+  EXPECT_EQ(cams_view.data_ptr(), interleaved.images.data_ptr());
+  EXPECT_TRUE(torch::equal(batch.images, interleaved.images)) << "the same values in either layout";
   ASSERT_EQ(batch.images.sizes(), (std::vector<int64_t>{1, 6, 3, 2, 32}));
   ASSERT_EQ(batch.lidar.sizes(), (std::vector<int64_t>{1, 1, 2, 48}));
   // ToTensor (HWC u8 -> CHW float / 255) then Normalize (sub_ mean, div_ std), in torch.

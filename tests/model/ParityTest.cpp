@@ -115,5 +115,26 @@ TEST(Parity, RealKeyframeFromTheShippedPreprocessedInputs) {
   EXPECT_LT(diff, 1e-5f);
 }
 
+TEST(Parity, ChannelsLastInputBatchesGiveTheSameBitsInEitherNetworkLayout) {
+  // The input pipeline writes the images in the network's layout (InputBatch channels_last): for a
+  // channels-last network that replaces the network's own reorder, for a contiguous one the
+  // network reorders them; the descriptors must not change by a bit either way.
+  const auto s = test::loadParitySample();
+  const InputBatch planar = test::paritySampleBatch(s), interleaved = test::paritySampleBatch(s, true);
+  ASSERT_TRUE(interleaved.channelsLast());
+  LcprNet net;
+  test::makeParityWeights(*net, s.weight_seed);
+  net->eval();
+  torch::InferenceMode guard;
+  for (const bool channels_last : {false, true}) {
+    net->setChannelsLast(channels_last);
+    const torch::Tensor a = net->forward(planar.images, planar.lidar);
+    const torch::Tensor b = net->forward(interleaved.images, interleaved.lidar);
+    EXPECT_TRUE(torch::equal(a, b)) << "network channels-last " << channels_last << ": max difference "
+                                    << test::maxAbsDiff(a, b);
+    EXPECT_LT(test::maxAbsDiff(b, s.descriptor), 1e-5f);
+  }
+}
+
 }  // namespace
 }  // namespace lcpr

@@ -125,7 +125,7 @@ ParitySampleFiles loadParitySample() {
   return s;
 }
 
-InputBatch paritySampleBatch(const ParitySampleFiles& s) {
+InputBatch paritySampleBatch(const ParitySampleFiles& s, bool channels_last) {
   std::array<ImageU8, kNumCameras> cams;
   const std::size_t bytes = 256u * 704 * 3;
   for (std::size_t i = 0; i < kNumCameras; ++i) {
@@ -134,7 +134,7 @@ InputBatch paritySampleBatch(const ParitySampleFiles& s) {
   }
   RangeImage range(32, 1056);
   range.data = s.range;
-  return InputBatch::fromFrame(cams, range);
+  return InputBatch::fromFrame(cams, range, channels_last);
 }
 
 float maxAbsDiff(const torch::Tensor& a, const torch::Tensor& b) {

@@ -50,7 +50,7 @@ ParitySampleFiles loadParitySample();
 
 /// The sample's six images and range image as the network's input batch (batch 1, normalised as
 /// InputBatch::fromFrame does).
-InputBatch paritySampleBatch(const ParitySampleFiles& s);
+InputBatch paritySampleBatch(const ParitySampleFiles& s, bool channels_last = false);
 
 /// The smallest row-wise cosine of two B x D matrices (in float64).
 double minRowCosine(const torch::Tensor& a, const torch::Tensor& b);
