@@ -2,7 +2,8 @@
 #   make demo            installs what is missing, builds, runs the main job on the synthetic default
 #   make test            installs what is missing, builds, runs every test
 # Reliability, in a second build folder with clang, ASan + UBSan and the fuzz targets:
-#   make test-sanitize   every test under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make test-sanitize   every test under AddressSanitizer + UndefinedBehaviorSanitizer (but the two
+#                        learning tests, SANITIZE_SKIP)
 #   make fuzz            every libFuzzer target for FUZZ_SECONDS (default 60) each
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
@@ -17,12 +18,17 @@ SANITIZE_CTEST_ARGS ?=
 SANITIZE_LAYERS ?=
 empty :=
 space := $(empty) $(empty)
+# The two learning tests (each trains a network, 10 and 5 minutes under ASan on 2 cores) run in
+# the Release stage only, to keep CI within its time: what they run is sanitized by the other
+# tests (TrainRun trains and resumes; the loop layer's own tests register, optimise and write edges).
+SANITIZE_SKIP ?= TrainLearns|LoopClosure
 ifneq ($(strip $(SANITIZE_LAYERS)),)
 SANITIZE_TARGETS = --target fuzzers $(addprefix test_,$(SANITIZE_LAYERS))
 # Without the lcpr executable: the tests that run it (GoogleTest suites named *Cli) are left out.
-SANITIZE_LABELS = -L '^($(subst $(space),|,$(strip $(SANITIZE_LAYERS))))$$' -E 'Cli(\.|$$)'
+SANITIZE_LABELS = -L '^($(subst $(space),|,$(strip $(SANITIZE_LAYERS))))$$' -E 'Cli(\.|$$)|^($(SANITIZE_SKIP))$$'
 SANITIZE_CLI = OFF
 else
+SANITIZE_LABELS = -E '^($(SANITIZE_SKIP))$$'
 SANITIZE_CLI = ON
 endif
 # -O1: faster to compile than -O3 and reports stay readable; -g1: line numbers in reports.
