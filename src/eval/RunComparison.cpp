@@ -241,7 +241,7 @@ nlohmann::json compareRuns(const std::vector<RunRecord>& runs) {
   nlohmann::json rows = nlohmann::json::array();
   for (const RunRecord& run : runs) {
     const nlohmann::json& r = run.results;
-    if (!r.is_null() && (!r.is_object() || r.value("format", "") != "lcpr-eval" || !r.contains("models") ||
+    if (!r.is_null() && (!r.is_object() || !r.contains("format") || r["format"] != "lcpr-eval" || !r.contains("models") ||
                          !r["models"].is_array())) {
       throw Error::at(run.source, "not an lcpr-eval results document (results.json of lcpr eval)");
     }

@@ -63,7 +63,9 @@ std::string Int8Calibration::toJsonText() const {
 Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std::string& source) {
   const nlohmann::json j = parseBoundedJson(text.data(), text.size(), source);
   if (!j.is_object()) throw Error::at(source, "not an int8 calibration (a JSON object expected)");
-  if (j.value("format", std::string()) != kFormat)
+  // Every field is checked for its type before it is read: nlohmann's value() and get() throw
+  // their own exception on a mismatch (a "format" of 32), which callers do not expect.
+  if (const auto f = j.find("format"); f == j.end() || !f->is_string() || *f != kFormat)
     throw Error::at(source, std::string("not an int8 calibration (\"format\" is not \"") + kFormat + "\")");
   if (field<int>(j, "version", source) != kVersion)
     throw Error::at(source, "calibration version " + j["version"].dump() + " (this lcpr reads version " +
@@ -107,7 +109,7 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
   c.min_cosine = finiteNumber(field<nlohmann::json>(accuracy, "min_cosine", source), "min_cosine", source);
   c.mean_cosine = finiteNumber(field<nlohmann::json>(accuracy, "mean_cosine", source), "mean_cosine", source);
   if (const auto t = j.find("timing"); t != j.end() && t->is_object()) {
-    c.cpu = t->value("cpu", std::string());
+    if (const auto cpu = t->find("cpu"); cpu != t->end() && cpu->is_string()) c.cpu = cpu->get<std::string>();
     if (const auto ms = t->find("ms_per_frame"); ms != t->end() && ms->is_object())
       for (const auto& [name, v] : ms->items())
         c.ms_per_frame[name] = finiteNumber(v, "ms_per_frame \"" + name + "\"", source);

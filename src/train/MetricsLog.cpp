@@ -14,7 +14,7 @@ bool keepLine(const std::string& text, const MetricsLog::Position& at) {
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || !j.contains("epoch") || !j["epoch"].is_number_integer()) return true;
   const std::int64_t epoch = j["epoch"].get<std::int64_t>();
-  if (j.value("kind", "") == "epoch") return epoch <= at.completed_epochs;
+  if (j.contains("kind") && j["kind"] == "epoch") return epoch <= at.completed_epochs;
   if (epoch <= at.completed_epochs) return true;
   if (epoch > at.completed_epochs + 1) return false;
   return j.contains("step") && j["step"].is_number_integer() &&

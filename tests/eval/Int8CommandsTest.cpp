@@ -120,6 +120,10 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
   unknown["ranges"]["layer7_i.0.conv1"] = {0.0, 1.0};
   json wrong_format = good;
   wrong_format["format"] = "something-else";
+  json numeric_format = good;
+  numeric_format["format"] = 32;
+  json numeric_version = good;
+  numeric_version["version"] = "1";
   struct Case {
     std::string checkpoint, precision, calibration, expect;
   };
@@ -137,6 +141,8 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
       {ck, "int8", write("missing.json", one_missing.dump()).string(), "layer4_l.1.output"},
       {ck, "int8", write("unknown.json", unknown.dump()).string(), "layer7_i.0.conv1"},
       {ck, "int8", write("format.json", wrong_format.dump()).string(), "not an int8 calibration"},
+      {ck, "int8", write("format32.json", numeric_format.dump()).string(), "not an int8 calibration"},
+      {ck, "int8", write("version.json", numeric_version.dump()).string(), "\"version\" has the wrong type"},
       {ck, "int8", write("big.json", std::string(2 << 20, ' ')).string(), "larger than any int8 calibration"},
   };
   for (const Case& c : cases) {
