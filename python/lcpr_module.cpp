@@ -67,9 +67,9 @@ class Model {
  public:
   Model(const std::string& checkpoint, std::pair<int, int> image_size, std::pair<int, int> range_size,
         const std::string& variant, const std::string& precision, bool circular_padding,
-        const std::string& calibration)
+        const std::string& calibration, const std::string& layout)
       : model_(checkpoint,
-               options(image_size, range_size, variant, precision, circular_padding, calibration)) {}
+               options(image_size, range_size, variant, precision, circular_padding, calibration, layout)) {}
 
   py::array_t<float> describeFiles(const std::string& lidar, const std::vector<std::string>& cameras) {
     const lcpr::CameraFiles files = cameraFiles(cameras);
@@ -108,7 +108,8 @@ class Model {
  private:
   static lcpr::ModelOptions options(std::pair<int, int> image_size, std::pair<int, int> range_size,
                                     const std::string& variant, const std::string& precision,
-                                    bool circular_padding, const std::string& calibration) {
+                                    bool circular_padding, const std::string& calibration,
+                                    const std::string& layout) {
     lcpr::ModelOptions o;
     std::tie(o.image_height, o.image_width) = image_size;
     std::tie(o.range_height, o.range_width) = range_size;
@@ -116,6 +117,7 @@ class Model {
     o.precision = precision;
     o.circular_padding = circular_padding;
     o.calibration = calibration;
+    o.layout = layout;
     return o;
   }
   static py::array_t<float> descriptorArray(std::vector<float> d) {
@@ -355,13 +357,14 @@ PYBIND11_MODULE(lcpr, m) {
 
   py::class_<Model, std::shared_ptr<Model>>(m, "Model", "A checkpoint's network at one input resolution")
       .def(py::init<const std::string&, std::pair<int, int>, std::pair<int, int>, const std::string&,
-                    const std::string&, bool, const std::string&>(),
+                    const std::string&, bool, const std::string&, const std::string&>(),
            py::arg("checkpoint"), py::arg("image_size") = std::make_pair(256, 704),
            py::arg("range_size") = std::make_pair(32, 1056), py::arg("variant") = "",
            py::arg("precision") = "fp32", py::arg("circular_padding") = false, py::arg("calibration") = "",
-           py::call_guard<py::gil_scoped_release>(),
+           py::arg("layout") = "cpu", py::call_guard<py::gil_scoped_release>(),
            "Reads a PyTorch checkpoint (the reference's or lcpr train's); the variant from its keys unless "
-           "given")
+           "given; layout 'measured' times the inference layouts on this CPU once (cached) and runs the "
+           "fastest, 'cpu' chooses by the CPU's vector extensions")
       .def("describe_files", &Model::describeFiles, py::arg("lidar"), py::arg("cameras"),
            "The 256-D descriptor of a sweep (.pcd.bin) and six camera JPEGs in camera order")
       .def("describe", &Model::describeArrays, py::arg("images"), py::arg("points"),

@@ -45,6 +45,7 @@ lcpr_layer_tests(pipeline DEPS lcpr_pipeline lcpr_testsupport_model TORCH)
 lcpr_layer_tests(eval DEPS lcpr_eval lcpr_checkpoint lcpr_synth lcpr_testsupport_model TORCH)
 lcpr_layer_tests(train DEPS lcpr_train lcpr_eval TORCH)
 lcpr_layer_tests(loop DEPS lcpr_loop lcpr_synth lcpr_data)
+lcpr_layer_tests(runtime DEPS lcpr_runtime TORCH)
 lcpr_layer_tests(cli DEPS lcpr_core)
 lcpr_layer_tests(layout DEPS lcpr_core)
 # The benchmark programs' error policy (not in builds without them, e.g. the sanitizer build).

@@ -21,6 +21,11 @@ struct ModelOptions {
   std::string precision = "fp32";
   std::string calibration;        ///< int8 calibration file of the checkpoint (`lcpr calibrate`), or ""
   bool circular_padding = false;  ///< the yaw-exact padding (the published weights use zero padding)
+  /// "cpu" (the inference layout chosen by this CPU's vector extensions) or "measured" (the
+  /// fastest layout timed on this CPU for this network and size, once, then kept in
+  /// $LCPR_CACHE_DIR, $XDG_CACHE_HOME/lcpr or ~/.cache/lcpr); the same descriptors within float
+  /// rounding either way. loadInfoJson() says which layout runs.
+  std::string layout = "cpu";
 };
 
 /// A trained network with the preprocessing that feeds it. Describing is thread-compatible, not

@@ -83,11 +83,11 @@ void runRuntime(const RuntimeOptions& o) {
                     "the synthetic database");
   const int threads = applyThreads(o.model.threads);
   if (o.model.checkpoints.size() > 1) throw Error("--checkpoint: give at most one");
-  const std::string variant = o.model.variants.empty() ? "" : o.model.variants[0];
-  const LoadedModel m = o.model.checkpoints.empty()
-                            ? randomModel(variant, o.model.circular_padding, o.model.precision)
-                            : loadModel(o.model.checkpoints[0], variant, o.model.circular_padding,
-                                        o.model.precision, o.model.calibration);
+  LoadedModel m = o.model.checkpoints.empty()
+                      ? randomModel(o.model.variants.empty() ? "" : o.model.variants[0],
+                                    o.model.circular_padding, o.model.precision)
+                      : loadModelOf(o.model);
+  if (o.model.checkpoints.empty()) applyLayout(m, o.model);
   std::filesystem::path generated;
   const std::vector<SampleRecord> samples = querySamples(o, &generated);
   PlaceRecognizer recognizer(m.net, pipelineSettings(o.model),

@@ -121,8 +121,7 @@ void runDescribe(const DescribeOptions& o) {
   applyModelOptions(o.model);
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   checkInputs(o);
-  const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
-                                  o.model.circular_padding, o.model.precision, o.model.calibration);
+  const LoadedModel m = loadModelOf(o.model);
   if (!o.splits.empty()) {
     describeSplitToNpy(o, m);
   } else {

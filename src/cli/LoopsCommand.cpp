@@ -170,8 +170,7 @@ void runLoops(LoopsOptions o) {
                     "the pose graph of " + std::to_string(drive.size()) + " frames (a dense " +
                         std::to_string(unknowns) + " x " + std::to_string(unknowns) + " system)");
   }
-  const LoadedModel m = loadModel(o.model.checkpoints[0], o.model.variants.empty() ? "" : o.model.variants[0],
-                                  o.model.circular_padding, o.model.precision, o.model.calibration);
+  const LoadedModel m = loadModelOf(o.model);
   const std::string digest = weightsDigest(m.net);
   if (!o.thresholds_in.empty() && frozen.weights_digest != digest)
     throw Error::at(o.thresholds_in, "was chosen for other weights (digest " + frozen.weights_digest +

@@ -1,6 +1,8 @@
 #include "cli/ModelLoading.hpp"
 
+#include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <thread>
 
 #include "cli/ImageSizeOption.hpp"
@@ -8,8 +10,19 @@
 #include "core/MachineLimits.hpp"
 #include "model/MemoryEstimate.hpp"
 #include "model/Precision.hpp"
+#include "runtime/InferenceLayoutChoice.hpp"
+#include "runtime/LayoutCache.hpp"
 
 namespace lcpr::cli {
+namespace {
+
+std::string formatMs(double ms) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f ms", ms);
+  return text;
+}
+
+}  // namespace
 
 std::vector<LoadedModel> loadModels(const ModelOptions& o) {
   if (o.checkpoints.empty()) throw Error("--checkpoint: give a checkpoint");
@@ -24,8 +37,36 @@ std::vector<LoadedModel> loadModels(const ModelOptions& o) {
                                 : o.variants.size() == 1 ? o.variants[0]
                                                          : o.variants[i];
     out.push_back(loadModel(o.checkpoints[i], variant, o.circular_padding, o.precision, o.calibration));
+    applyLayout(out.back(), o);
   }
   return out;
+}
+
+LoadedModel loadModelOf(const ModelOptions& o) {
+  if (o.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
+  LoadedModel m = loadModel(o.checkpoints[0], o.variants.empty() ? "" : o.variants[0], o.circular_padding,
+                            o.precision, o.calibration);
+  applyLayout(m, o);
+  return m;
+}
+
+void applyLayout(LoadedModel& m, const ModelOptions& o) {
+  if (o.layout != "measured") {
+    m.info["inference_layout"] = m.net->inferenceLayout().name();
+    return;
+  }
+  const std::filesystem::path cache = LayoutCache::defaultPath();
+  const InferenceLayoutChoice c =
+      InferenceLayoutChoice::choose(m.net, pipelineSettings(o).frames.resolution(), o.batch_size, cache);
+  m.info["inference_layout"] = c.layout.name();
+  m.info["inference_layout_ms"] = c.ms;
+  if (c.from_cache) return;
+  std::string timings;
+  for (const auto& [name, ms] : c.ms) timings += (timings.empty() ? "" : ", ") + name + " " + formatMs(ms);
+  std::cerr << "lcpr: inference layout measured on this CPU: " << c.layout.name() << " (" << timings << ")"
+            << (cache.empty() ? std::string(", not cached: no LCPR_CACHE_DIR, XDG_CACHE_HOME or HOME")
+                              : "; cached in " + cache.string())
+            << "\n";
 }
 
 DescriptorPipelineSettings pipelineSettings(const ModelOptions& o) {
@@ -35,11 +76,7 @@ DescriptorPipelineSettings pipelineSettings(const ModelOptions& o) {
   std::tie(s.frames.range.height, s.frames.range.width) = parseImageSize(o.range_size, "--range-size");
   s.batch_size = o.batch_size;
   s.loader_threads = o.loader_threads;
-  InputResolution r;
-  r.image_height = s.frames.loader.cameras.height;
-  r.image_width = s.frames.loader.cameras.width;
-  r.range_height = s.frames.range.height;
-  r.range_width = s.frames.range.width;
+  const InputResolution r = s.frames.resolution();
   checkMemoryFits("--image-size " + o.image_size + " --range-size " + o.range_size + " --batch-size " +
                       std::to_string(o.batch_size),
                   inferenceMemoryBytes(r, o.batch_size), "the network's forward pass");

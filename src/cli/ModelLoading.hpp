@@ -16,6 +16,15 @@ namespace lcpr::cli {
 /// per checkpoint. Throws lcpr::Error for a count mismatch.
 std::vector<LoadedModel> loadModels(const ModelOptions& options);
 
+/// The one checkpoint of a single-model command (lcpr::Error unless exactly one is given), with
+/// --layout applied (applyLayout).
+LoadedModel loadModelOf(const ModelOptions& options);
+
+/// --layout measured: InferenceLayoutChoice::choose on `model` at the options' sizes and batch,
+/// with the cache file LayoutCache::defaultPath(); a measurement (not a cached one) is reported on
+/// stderr in one line. Records the layout in model.info["inference_layout"] either way.
+void applyLayout(LoadedModel& model, const ModelOptions& options);
+
 /// Sizes, batch, loader threads and strictness of the options (validated against the variant).
 DescriptorPipelineSettings pipelineSettings(const ModelOptions& options);
 

@@ -47,6 +47,14 @@ void addModelOptions(CLI::App* cmd, ModelOptions& o, bool several, bool required
       ->capture_default_str();
   cmd->add_option("--calibration", o.calibration,
                   "int8 calibration of the checkpoint (JSON written by lcpr calibrate)");
+  cmd->add_option(
+         "--layout", o.layout,
+         "inference layout of the network: cpu (chosen by this CPU's vector extensions) or measured "
+         "(the fastest of the candidates timed here at these sizes, batch and threads, once: kept in "
+         "$LCPR_CACHE_DIR, $XDG_CACHE_HOME/lcpr or ~/.cache/lcpr); the same descriptors within "
+         "float rounding")
+      ->check(CLI::IsMember({"cpu", "measured"}))
+      ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "stop at the first unreadable frame (default: skip it and report it)");
 }
 

@@ -23,6 +23,9 @@ struct ModelOptions {
   bool strict = false;     ///< --strict: the first unreadable frame ends the run
   std::string precision = "fp32";  ///< --precision fp32|bf16|int8|auto of the network (model/Precision.hpp)
   std::string calibration;         ///< --calibration FILE: int8's activation ranges (lcpr calibrate)
+  /// --layout cpu|measured: the inference layout by this CPU's features, or the fastest measured
+  /// here (runtime/InferenceLayoutChoice.hpp, cached in runtime/LayoutCache.hpp's file)
+  std::string layout = "cpu";
 };
 
 /// Adds the options to `cmd`. `several`: --checkpoint and --variant may repeat (eval's ablation);

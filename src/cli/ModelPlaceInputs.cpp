@@ -10,8 +10,7 @@ PlaceInputs placeInputsFromModel(const ModelOptions& model, const std::string& d
   applyModelOptions(model);
   if (model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   if (dataroot.empty() || splits.empty()) throw Error("--checkpoint needs --dataroot and --splits");
-  const LoadedModel m = loadModel(model.checkpoints[0], model.variants.empty() ? "" : model.variants[0],
-                                  model.circular_padding, model.precision, model.calibration);
+  const LoadedModel m = loadModelOf(model);
   SplitDescriptors s = describeSplit(m, model, dataroot, splits, role, quiet);
   PlaceInputs in;
   in.dim = s.dim;

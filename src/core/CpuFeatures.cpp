@@ -64,6 +64,15 @@ CpuFeatures CpuFeatures::detect() {
              __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") && osSavesAvx512();
   f.avx512_bf16 = f.avx512 && hasAvx512Bf16Instructions();
   f.model = modelName();
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  if (__get_cpuid(1, &eax, &ebx, &ecx, &edx)) {
+    // The displayed family and model, as the kernel's /proc/cpuinfo computes them.
+    const unsigned base_family = (eax >> 8) & 0xFu;
+    f.family = static_cast<int>(base_family == 0xFu ? base_family + ((eax >> 20) & 0xFFu) : base_family);
+    f.model_number = static_cast<int>((eax >> 4) & 0xFu);
+    if (base_family == 0x6u || base_family == 0xFu)
+      f.model_number += static_cast<int>(((eax >> 16) & 0xFu) << 4);
+  }
   return f;
 }
 
@@ -101,7 +110,10 @@ std::string CpuFeatures::capNote() const {
 }
 
 std::string CpuFeatures::identity() const {
-  return cap.empty() ? model : model + " [" + cap + "]";
+  const std::string cpu =
+      family > 0 ? model + ", family " + std::to_string(family) + " model " + std::to_string(model_number)
+                 : model;
+  return cap.empty() ? cpu : cpu + " [" + cap + "]";
 }
 
 }  // namespace lcpr

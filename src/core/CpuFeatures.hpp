@@ -15,6 +15,9 @@ struct CpuFeatures {
   bool avx512 = false;       ///< AVX-512 F, BW, VL and DQ, and the OS saves the AVX-512 registers
   bool avx512_bf16 = false;  ///< AVX512_BF16 too (CPUID leaf 7, sub-leaf 1, EAX bit 5)
   std::string model;         ///< /proc/cpuinfo "model name", "unknown CPU" where it cannot be read
+  /// CPUID's family and model (leaf 1, with the extended fields), 0 where unknown: they tell apart
+  /// CPUs of one model name (a virtual machine's "AMD EPYC" is a Zen 3 as well as a Zen 5).
+  int family = 0, model_number = 0;
   /// "ONEDNN_MAX_CPU_ISA=AVX2" (the variable and its value) where that cap removed a feature the
   /// CPU has, else empty.
   std::string cap;
@@ -35,8 +38,8 @@ struct CpuFeatures {
   /// "" uncapped, else " (ONEDNN_MAX_CPU_ISA=AVX2 caps what lcpr and oneDNN use)": for messages
   /// that say a feature is missing.
   std::string capNote() const;
-  /// The model name, with " [ONEDNN_MAX_CPU_ISA=AVX2]" when capped: what timings measured on this
-  /// CPU are valid for.
+  /// The model name with its CPUID family and model where known ("AMD EPYC, family 26 model 2"),
+  /// and " [ONEDNN_MAX_CPU_ISA=AVX2]" when capped: what timings measured on this CPU are valid for.
   std::string identity() const;
 };
 

@@ -16,6 +16,20 @@ InferenceLayout InferenceLayout::forThisCpu() {
   return forCpu(CpuFeatures::current().avx512);
 }
 
+std::vector<InferenceLayout> InferenceLayout::candidates() {
+  return {{false, false, false, "measured: the fastest of the candidates"},
+          {true, false, false, "measured: the fastest of the candidates"},
+          {true, true, false, "measured: the fastest of the candidates"},
+          {true, true, true, "measured: the fastest of the candidates"}};
+}
+
+const InferenceLayout* InferenceLayout::candidateNamed(const std::string& name) {
+  static const std::vector<InferenceLayout> all = candidates();
+  for (const InferenceLayout& l : all)
+    if (l.name() == name) return &l;
+  return nullptr;
+}
+
 std::string InferenceLayout::name() const {
   std::string s;
   for (const auto& [on, what] :

@@ -7,6 +7,7 @@
 // Zen 3), and only the folding of BatchNorm into the convolutions, which removes work on any CPU,
 // is kept.
 #include <string>
+#include <vector>
 
 namespace lcpr {
 
@@ -22,8 +23,15 @@ struct InferenceLayout {
   static InferenceLayout forCpu(bool has_avx512);
   /// forCpu(this CPU has AVX-512 and the OS saves its registers).
   static InferenceLayout forThisCpu();
+  /// The layouts a measured choice times (runtime/InferenceLayoutChoice.hpp): none, BN folded,
+  /// BN folded + channels-last, all three. Fast attention without channels-last is left out: its
+  /// 1x1 convolutions then run on NCHW maps, which the channels-last variants were measured
+  /// against.
+  static std::vector<InferenceLayout> candidates();
   /// "BN folded + channels-last + fast attention", "BN folded", "none".
   std::string name() const;
+  /// The candidate named `name` (as name() writes it), or nullptr.
+  static const InferenceLayout* candidateNamed(const std::string& name);
 };
 
 }  // namespace lcpr

@@ -210,7 +210,11 @@ void LcprNetImpl::setPrecision(Precision precision) {
 }
 
 void LcprNetImpl::optimiseForInference() {
-  optimiseForInference(InferenceLayout::forThisCpu());
+  optimiseForInference(inferenceLayout());
+}
+
+InferenceLayout LcprNetImpl::inferenceLayout() const {
+  return chosen_layout_ ? *chosen_layout_ : InferenceLayout::forThisCpu();
 }
 
 void LcprNetImpl::optimiseForInference(const InferenceLayout& layout) {
@@ -226,7 +230,7 @@ void LcprNetImpl::optimiseForInference(Precision precision) {
   if (folded_) foldBatchNorm(false);  // fold once, below
   precision_ = resolved;
   try {
-    optimiseForInference();  // bf16 runs only with AVX-512, where this CPU's layout is every speed-up
+    optimiseForInference();  // bf16 runs only with AVX-512
   } catch (...) {            // e.g. int8 without a calibration
     precision_ = before;
     optimiseForInference();

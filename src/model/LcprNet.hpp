@@ -1,6 +1,8 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <optional>
+
 #include "model/ActivationRange.hpp"
 #include "model/EcaLayer.hpp"
 #include "model/FusionBlock.hpp"
@@ -84,12 +86,15 @@ struct LcprNetImpl : torch::nn::Module {
   /// block of this network is an lcpr::Error naming it; missing ones are reported by setPrecision.
   void setActivationRanges(const ActivationRanges& ranges);
 
-  /// The inference speed-ups that suit this CPU (InferenceLayout::forThisCpu()), at precision().
+  /// The inference speed-ups of inferenceLayout(), at precision().
   void optimiseForInference();
+  /// The layout the argument-less optimiseForInference() applies: the one set here (a measured
+  /// choice, runtime/InferenceLayoutChoice.hpp), else InferenceLayout::forThisCpu().
+  void setInferenceLayout(const InferenceLayout& layout) { chosen_layout_ = layout; }
+  InferenceLayout inferenceLayout() const;
   /// The speed-ups of `layout`, at precision(): foldBatchNorm, setChannelsLast, setFastAttention.
   void optimiseForInference(const InferenceLayout& layout);
-  /// setPrecision(precision), then optimiseForInference(); bf16 runs every speed-up (it needs
-  /// AVX-512, where all of them pay).
+  /// setPrecision(precision), then optimiseForInference().
   void optimiseForInference(Precision precision);
 
   /// Module::train, dropping folded BatchNorms when switching to train mode.
@@ -131,6 +136,7 @@ struct LcprNetImpl : torch::nn::Module {
   /// x in channels-last layout when channels_last_ is set, else x.
   torch::Tensor toMapLayout(const torch::Tensor& x) const;
 
+  std::optional<InferenceLayout> chosen_layout_;
   bool folded_ = false;
   bool channels_last_ = false;
   bool fast_attention_ = false;

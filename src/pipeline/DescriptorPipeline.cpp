@@ -19,22 +19,13 @@ struct Slot {
   std::string error;
 };
 
-InputResolution resolutionOf(const FramePreparerSettings& s) {
-  InputResolution r;
-  r.image_height = s.loader.cameras.height;
-  r.image_width = s.loader.cameras.width;
-  r.range_height = s.range.height;
-  r.range_width = s.range.width;
-  return r;
-}
-
 }  // namespace
 
 DescriptorPipeline::DescriptorPipeline(LcprNet net, const DescriptorPipelineSettings& settings)
     : net_(std::move(net)),
       settings_(settings),
       preparer_(settings.frames),
-      resolution_(resolutionOf(settings.frames)) {
+      resolution_(settings.frames.resolution()) {
   if (settings_.batch_size < 1) throw Error("descriptor pipeline: batch size must be >= 1");
   if (settings_.loader_threads < 1) throw Error("descriptor pipeline: loader threads must be >= 1");
   if (settings_.prefetch < 1) throw Error("descriptor pipeline: prefetch must be >= 1");

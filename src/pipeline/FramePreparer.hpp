@@ -1,6 +1,7 @@
 #pragma once
 #include "core/RangeProjection.hpp"
 #include "data/FrameLoader.hpp"
+#include "model/InputResolution.hpp"
 #include "pipeline/FrameTransforms.hpp"
 #include "pipeline/PreparedFrame.hpp"
 
@@ -10,6 +11,16 @@ namespace lcpr {
 struct FramePreparerSettings {
   FrameLoaderSettings loader;     ///< camera decode/resize (image size), substitution switches
   RangeProjectionSettings range;  ///< range image size and the reference projection constants
+
+  /// The network input sizes these settings prepare frames at.
+  InputResolution resolution() const {
+    InputResolution r;
+    r.image_height = loader.cameras.height;
+    r.image_width = loader.cameras.width;
+    r.range_height = range.height;
+    r.range_width = range.width;
+    return r;
+  }
 };
 
 /// Loads a sample's files, applies the experiment transforms, projects the sweep. Torch-free and

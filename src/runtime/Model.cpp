@@ -16,6 +16,8 @@
 #include "core/PilResize.hpp"
 #include "model/InputResolution.hpp"
 #include "pipeline/DescriptorPipeline.hpp"
+#include "runtime/InferenceLayoutChoice.hpp"
+#include "runtime/LayoutCache.hpp"
 #include "runtime/ModelLoader.hpp"
 #include "runtime/SensorViews.hpp"
 
@@ -71,6 +73,8 @@ Model::Model(const std::string& checkpoint, const ModelOptions& options) : impl_
   r.range_height = options.range_height;
   r.range_width = options.range_width;
   r.validate();
+  if (options.layout != "cpu" && options.layout != "measured")
+    throw Error("layout: \"" + options.layout + "\" is neither \"cpu\" nor \"measured\"");
   impl_->options = options;
   impl_->loaded = torchGuarded(checkpoint.c_str(), [&] {
     return loadModel(checkpoint, options.variant, options.circular_padding, options.precision,
@@ -81,6 +85,15 @@ Model::Model(const std::string& checkpoint, const ModelOptions& options) : impl_
   s.frames.loader.cameras.width = r.image_width;
   s.frames.range.height = r.range_height;
   s.frames.range.width = r.range_width;
+  if (options.layout == "measured") {
+    torchGuarded("layout", [&] {
+      const InferenceLayoutChoice c =
+          InferenceLayoutChoice::choose(impl_->loaded.net, r, 1, LayoutCache::defaultPath());
+      impl_->loaded.info["inference_layout_ms"] = c.ms;
+      return 0;
+    });
+  }
+  impl_->loaded.info["inference_layout"] = impl_->loaded.net->inferenceLayout().name();
   impl_->pipeline = std::make_unique<DescriptorPipeline>(impl_->loaded.net, s);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -43,6 +44,16 @@ TEST(CpuFeatures, OneDnnIsaNamesCapWhatLcprUses) {
   EXPECT_EQ(capped.capNote(), " (DNNL_MAX_CPU_ISA=AVX2 caps what lcpr and oneDNN use)");
   EXPECT_EQ(everything().describe(), "Test CPU (AVX2+FMA, AVX-512, AVX512_BF16)");
   EXPECT_EQ(everything().capNote(), "");
+  // CPUs of one model name are told apart by their CPUID family and model.
+  CpuFeatures zen3 = everything(), zen5 = everything();
+  zen3.model = zen5.model = "AMD EPYC";
+  zen3.family = 25;
+  zen5.family = 26;
+  zen3.model_number = 1;
+  zen5.model_number = 2;
+  EXPECT_EQ(zen3.identity(), "AMD EPYC, family 25 model 1");
+  EXPECT_EQ(zen5.cappedAt("AVX2", "ONEDNN_MAX_CPU_ISA").identity(),
+            "AMD EPYC, family 26 model 2 [ONEDNN_MAX_CPU_ISA=AVX2]");
 }
 
 TEST(CpuFeatures, UnknownNamesAndCapsAboveTheHardwareChangeNothing) {
@@ -68,6 +79,19 @@ TEST(CpuFeatures, ThisProcessSeesTheHardwareCappedByItsEnvironment) {
   std::cout << "hardware: " << hardware.describe() << "\nthis process: " << here.describe() << "\n";
   EXPECT_FALSE(hardware.model.empty());
   EXPECT_TRUE(!hardware.avx512_bf16 || hardware.avx512);
+  // The family and model are the kernel's (/proc/cpuinfo "cpu family" and "model").
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  int family = -1, model = -1;
+  for (std::string line; std::getline(cpuinfo, line) && (family < 0 || model < 0);) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(0, line.find_last_not_of(" \t", colon - 1) + 1);
+    if (key == "cpu family") family = std::stoi(line.substr(colon + 1));
+    if (key == "model") model = std::stoi(line.substr(colon + 1));
+  }
+  std::cout << "identity: " << hardware.identity() << "\n";
+  EXPECT_EQ(hardware.family, family);
+  EXPECT_EQ(hardware.model_number, model);
   const char* onednn = std::getenv("ONEDNN_MAX_CPU_ISA");
   const char* dnnl = std::getenv("DNNL_MAX_CPU_ISA");
   if (onednn && *onednn) {

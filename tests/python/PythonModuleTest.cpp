@@ -125,6 +125,15 @@ cli8 = np.array(json.load(open(d + '/describe-int8.json'))['descriptor'], dtype=
 check(np.array_equal(m8.describe_files(lidar, cams), cli8), 'int8: describe_files differs from lcpr describe --precision int8')
 check(m8.info['precision'] == 'int8', 'int8: info precision %r' % m8.info['precision'])
 raises(lambda: lcpr.Model(ck, (64, 192), (8, 288), precision='int8'), cli_errors['int8'], 'int8 without a calibration')
+# layout='measured': timed once into LCPR_CACHE_DIR, the same descriptor within float rounding.
+import os
+os.environ['LCPR_CACHE_DIR'] = d + '/layout-cache'
+mm = lcpr.Model(ck, (64, 192), (8, 288), layout='measured')
+check(os.path.isfile(d + '/layout-cache/inference-layouts.json'), 'layout=measured: no cache file')
+check(mm.info['inference_layout'] in mm.info['inference_layout_ms'], 'layout=measured: info %r' % mm.info)
+check(m.info['inference_layout'] != '', 'layout=cpu: no inference_layout in info')
+check(np.abs(mm.describe_files(lidar, cams) - cli).max() < 1e-4, 'layout=measured: descriptor differs')
+raises(lambda: lcpr.Model(ck, (64, 192), (8, 288), layout='fast'), 'layout: "fast" is neither "cpu" nor "measured"', 'an unknown layout')
 print('checked %d descriptor values, %d range pixels, %d queries, %d synthetic frames' % (cli.size, r.size, len(answer), len(frames)))
 if problems:
     print('\n'.join(problems))
