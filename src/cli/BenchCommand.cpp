@@ -83,11 +83,12 @@ void runRuntime(const RuntimeOptions& o) {
                     "the synthetic database");
   const int threads = applyThreads(o.model.threads);
   if (o.model.checkpoints.size() > 1) throw Error("--checkpoint: give at most one");
+  // The protocol describes one query at a time: the layout is measured at batch 1.
   LoadedModel m = o.model.checkpoints.empty()
                       ? randomModel(o.model.variants.empty() ? "" : o.model.variants[0],
                                     o.model.circular_padding, o.model.precision)
-                      : loadModelOf(o.model);
-  if (o.model.checkpoints.empty()) applyLayout(m, o.model);
+                      : loadModelOf(o.model, 1);
+  if (o.model.checkpoints.empty()) applyLayout(m, o.model, 1);
   std::filesystem::path generated;
   const std::vector<SampleRecord> samples = querySamples(o, &generated);
   PlaceRecognizer recognizer(m.net, pipelineSettings(o.model),

@@ -42,22 +42,23 @@ std::vector<LoadedModel> loadModels(const ModelOptions& o) {
   return out;
 }
 
-LoadedModel loadModelOf(const ModelOptions& o) {
+LoadedModel loadModelOf(const ModelOptions& o, int forward_batch) {
   if (o.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   LoadedModel m = loadModel(o.checkpoints[0], o.variants.empty() ? "" : o.variants[0], o.circular_padding,
                             o.precision, o.calibration);
-  applyLayout(m, o);
+  applyLayout(m, o, forward_batch);
   return m;
 }
 
-void applyLayout(LoadedModel& m, const ModelOptions& o) {
+void applyLayout(LoadedModel& m, const ModelOptions& o, int forward_batch) {
   if (o.layout != "measured") {
     m.info["inference_layout"] = m.net->inferenceLayout().name();
     return;
   }
   const std::filesystem::path cache = LayoutCache::defaultPath();
   const InferenceLayoutChoice c =
-      InferenceLayoutChoice::choose(m.net, pipelineSettings(o).frames.resolution(), o.batch_size, cache);
+      InferenceLayoutChoice::choose(m.net, pipelineSettings(o).frames.resolution(),
+                                    forward_batch > 0 ? forward_batch : o.batch_size, cache);
   m.info["inference_layout"] = c.layout.name();
   m.info["inference_layout_ms"] = c.ms;
   if (c.from_cache) return;

@@ -18,12 +18,13 @@ std::vector<LoadedModel> loadModels(const ModelOptions& options);
 
 /// The one checkpoint of a single-model command (lcpr::Error unless exactly one is given), with
 /// --layout applied (applyLayout).
-LoadedModel loadModelOf(const ModelOptions& options);
+LoadedModel loadModelOf(const ModelOptions& options, int forward_batch = 0);
 
-/// --layout measured: InferenceLayoutChoice::choose on `model` at the options' sizes and batch,
+/// --layout measured: InferenceLayoutChoice::choose on `model` at the options' sizes and
+/// `forward_batch` frames a forward (0: --batch-size; 1 where frames are described one at a time),
 /// with the cache file LayoutCache::defaultPath(); a measurement (not a cached one) is reported on
 /// stderr in one line. Records the layout in model.info["inference_layout"] either way.
-void applyLayout(LoadedModel& model, const ModelOptions& options);
+void applyLayout(LoadedModel& model, const ModelOptions& options, int forward_batch = 0);
 
 /// Sizes, batch, loader threads and strictness of the options (validated against the variant).
 DescriptorPipelineSettings pipelineSettings(const ModelOptions& options);
