@@ -26,9 +26,10 @@ struct InferenceLayoutChoice {
   bool from_cache = false;           ///< read from the cache file rather than measured now
   std::string key;                   ///< the cache key: CPU, network, precision, input, batch, threads
 
-  /// Times every InferenceLayout::candidates() on `net` at its precision (`warmup` untimed and
-  /// `forwards` timed forwards each, alternating between the candidates, on random input of
-  /// `resolution` with `batch` frames, at LibTorch's current thread count), sets the fastest with
+  /// Times every InferenceLayout::candidates() on `net` at its precision (the unfolded one only at
+  /// Fp32; per candidate `warmup` untimed and `forwards` timed forwards, the fastest counted, on
+  /// random input of `resolution` with `batch` frames, at LibTorch's current thread count, without
+  /// gradients), sets the fastest with
   /// net->setInferenceLayout and applies it (optimiseForInference). With a non-empty
   /// `cache_file`: an entry of the same key there is used without measuring, and a new
   /// measurement is added to the file. Throws lcpr::Error naming the cache file if it is corrupt

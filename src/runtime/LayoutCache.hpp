@@ -19,7 +19,8 @@ struct LayoutCache {
   /// By key: the CPU (CpuFeatures::identity()), the network and the input (InferenceLayoutChoice).
   std::map<std::string, Entry> entries;
 
-  /// The most entries a file may hold (a bound on hostile files; a machine needs a handful).
+  /// The most entries a file may hold (a bound on hostile files; a machine needs a handful). A
+  /// new measurement in a full file replaces its first entry (in key order).
   static constexpr std::size_t kMaxEntries = 1000;
 
   /// The file: $LCPR_CACHE_DIR/inference-layouts.json, else $XDG_CACHE_HOME/lcpr/..., else
