@@ -106,17 +106,20 @@ LoopThresholds LoopThresholds::read(const std::filesystem::path& path) {
   s.min_fitness = number(r, "min_fitness", 0.0, 1.0, rw);
   s.max_rmse_m = number(r, "max_rmse_m", 0.0, 100.0, rw);
   if (j.contains("chosen") && j["chosen"].is_object()) {
+    // What the thresholds were chosen on (informational, each field optional), read through the
+    // checked readers: nlohmann's value() would throw its own exception for a field of another
+    // type, and convert an out-of-range number to an integer with undefined behaviour.
     const nlohmann::json& c = j["chosen"];
-    try {
-      t.chosen_on = c.value("on", std::string());
-      t.target_precision = c.value("target_precision", 1.0);
-      t.precision = c.value("precision", 0.0);
-      t.recall = c.value("recall", 0.0);
-      t.true_loops = c.value("true_loops", std::uint64_t{0});
-      t.false_loops = c.value("false_loops", std::uint64_t{0});
-    } catch (const nlohmann::json::exception&) {
-      throw Error::at(where, "'chosen' has a field of the wrong type");
-    }
+    const std::string cw = where + ": chosen";
+    const auto optional = [&](const char* key, double lo, double hi, double fallback) {
+      return c.contains(key) ? number(c, key, lo, hi, cw) : fallback;
+    };
+    if (c.contains("on")) t.chosen_on = text(c, "on", cw);
+    t.target_precision = optional("target_precision", 0.0, 1.0, 1.0);
+    t.precision = optional("precision", 0.0, 1.0, 0.0);
+    t.recall = optional("recall", 0.0, 1.0, 0.0);
+    t.true_loops = static_cast<std::uint64_t>(optional("true_loops", 0.0, 1e15, 0.0));
+    t.false_loops = static_cast<std::uint64_t>(optional("false_loops", 0.0, 1e15, 0.0));
   }
   return t;
 }

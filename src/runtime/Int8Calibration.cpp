@@ -1,8 +1,10 @@
 #include "runtime/Int8Calibration.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "core/Error.hpp"
 #include "data/BoundedJson.hpp"
@@ -29,6 +31,19 @@ T field(const nlohmann::json& j, const char* key, const std::string& source) {
   } catch (const nlohmann::json::exception&) {
     throw Error::at(source, std::string("\"") + key + "\" has the wrong type");
   }
+}
+
+/// An integer field within [lo, hi]. Not field<int>: nlohmann converts a float such as 1e98 to
+/// int with undefined behaviour.
+int integerField(const nlohmann::json& j, const char* key, int lo, int hi, const std::string& source) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw Error::at(source, std::string("no \"") + key + "\" field");
+  if (!it->is_number_integer() ||
+      (it->is_number_unsigned() ? it->get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
+                                : it->get<std::int64_t>() < lo || it->get<std::int64_t>() > hi))
+    throw Error::at(source, std::string("\"") + key + "\" is not an integer in [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "]");
+  return static_cast<int>(it->get<std::int64_t>());
 }
 
 double finiteNumber(const nlohmann::json& v, const std::string& what, const std::string& source) {
@@ -67,7 +82,7 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
   // their own exception on a mismatch (a "format" of 32), which callers do not expect.
   if (const auto f = j.find("format"); f == j.end() || !f->is_string() || *f != kFormat)
     throw Error::at(source, std::string("not an int8 calibration (\"format\" is not \"") + kFormat + "\")");
-  if (field<int>(j, "version", source) != kVersion)
+  if (integerField(j, "version", 0, std::numeric_limits<int>::max(), source) != kVersion)
     throw Error::at(source, "calibration version " + j["version"].dump() + " (this lcpr reads version " +
                                 std::to_string(kVersion) + ")");
   Int8Calibration c;
@@ -76,7 +91,7 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
   c.circular_padding = field<bool>(j, "circular_padding", source);
   c.image_size = field<std::string>(j, "image_size", source);
   c.range_size = field<std::string>(j, "range_size", source);
-  c.frames = field<int>(j, "frames", source);
+  c.frames = integerField(j, "frames", 0, static_cast<int>(kMaxTokens), source);
   for (const auto& [key, tokens] :
        {std::pair{"frame_tokens", &c.frame_tokens}, std::pair{"held_out_tokens", &c.held_out_tokens}}) {
     const nlohmann::json list = field<nlohmann::json>(j, key, source);
@@ -105,7 +120,7 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
   }
   const nlohmann::json accuracy = field<nlohmann::json>(j, "accuracy", source);
   if (!accuracy.is_object()) throw Error::at(source, "\"accuracy\" is not an object");
-  c.accuracy_frames = field<int>(accuracy, "frames", source);
+  c.accuracy_frames = integerField(accuracy, "frames", 0, static_cast<int>(kMaxTokens), source);
   c.min_cosine = finiteNumber(field<nlohmann::json>(accuracy, "min_cosine", source), "min_cosine", source);
   c.mean_cosine = finiteNumber(field<nlohmann::json>(accuracy, "mean_cosine", source), "mean_cosine", source);
   if (const auto t = j.find("timing"); t != j.end() && t->is_object()) {

@@ -124,6 +124,8 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
   numeric_format["format"] = 32;
   json numeric_version = good;
   numeric_version["version"] = "1";
+  json huge_frames = good;  // a float far outside int: converting it would be undefined
+  huge_frames["frames"] = 8.88889e97;
   struct Case {
     std::string checkpoint, precision, calibration, expect;
   };
@@ -142,7 +144,9 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
       {ck, "int8", write("unknown.json", unknown.dump()).string(), "layer7_i.0.conv1"},
       {ck, "int8", write("format.json", wrong_format.dump()).string(), "not an int8 calibration"},
       {ck, "int8", write("format32.json", numeric_format.dump()).string(), "not an int8 calibration"},
-      {ck, "int8", write("version.json", numeric_version.dump()).string(), "\"version\" has the wrong type"},
+      {ck, "int8", write("version.json", numeric_version.dump()).string(), "\"version\" is not an integer"},
+      {ck, "int8", write("frames.json", huge_frames.dump()).string(),
+       "\"frames\" is not an integer in [0, 100000]"},
       {ck, "int8", write("big.json", std::string(2 << 20, ' ')).string(), "larger than any int8 calibration"},
   };
   for (const Case& c : cases) {
