@@ -651,7 +651,12 @@ TrainResult Trainer::run(bool validate_initial) {
     r.ns = kRecallNs;
     for (int n : kRecallNs)
       r.recall.push_back(state_.history.back()["recall@" + std::to_string(n)].get<double>() / 100.0);
-    r.num_evaluated = state_.history.back().value("validation_queries", std::size_t{0});
+    // Checked before it is read: the history may come from a resumed checkpoint, and value() would
+    // convert a float there to an integer with undefined behaviour.
+    const nlohmann::json& last = state_.history.back();
+    if (const auto q = last.find("validation_queries");
+        q != last.end() && q->is_number_integer() && (q->is_number_unsigned() || q->get<std::int64_t>() >= 0))
+      r.num_evaluated = q->get<std::size_t>();
     result.final_recall = r;
   }
   result.failed_frames = failed_frames_;
