@@ -53,6 +53,12 @@ target_sources(fuzz_layout_cache PRIVATE ${PROJECT_SOURCE_DIR}/src/runtime/Layou
                                          ${PROJECT_SOURCE_DIR}/src/model/InferenceLayout.cpp)
 # The whole `lcpr` command line (the CLI's objects, built once for the lcpr executable).
 lcpr_add_fuzzer(cli_options lcpr_cli)
+lcpr_add_fuzzer(run_comparison lcpr_data lcpr_core)
+target_sources(fuzz_run_comparison PRIVATE ${PROJECT_SOURCE_DIR}/src/eval/RunComparison.cpp
+                                           ${PROJECT_SOURCE_DIR}/src/eval/TrainingLog.cpp
+                                           ${PROJECT_SOURCE_DIR}/src/eval/ReportStyle.cpp
+                                           ${PROJECT_SOURCE_DIR}/src/eval/SvgAxis.cpp
+                                           ${PROJECT_SOURCE_DIR}/src/eval/SvgLineChart.cpp)
 
 get_property(_fuzzers GLOBAL PROPERTY LCPR_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${_fuzzers})

@@ -5,24 +5,20 @@
 #include <string>
 
 #include "core/Error.hpp"
+#include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
 
 namespace lcpr {
 
-nlohmann::json readTrainingLog(const std::filesystem::path& metrics) {
-  const std::vector<std::uint8_t> bytes = readFileBytes(metrics);
-  std::istringstream in(std::string(bytes.begin(), bytes.end()));
+nlohmann::json parseTrainingLog(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
   std::map<std::int64_t, nlohmann::json> by_epoch;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw Error::at(metrics.string() + ":" + std::to_string(number),
-                      std::string("not a JSON line: ") + e.what());
-    }
+    // Bounded: a line is copied below, and copying a value recurses once per level of nesting.
+    const nlohmann::json j =
+        parseBoundedJson(line.data(), line.size(), source + ":" + std::to_string(number));
     if (!j.is_object() || !j.contains("kind") || !j.contains("epoch") || !j["epoch"].is_number_integer())
       continue;
     const std::string kind = j["kind"].is_string() ? j["kind"].get<std::string>() : "";
@@ -35,7 +31,12 @@ nlohmann::json readTrainingLog(const std::filesystem::path& metrics) {
   }
   nlohmann::json epochs = nlohmann::json::array();
   for (auto& [epoch, e] : by_epoch) epochs.push_back(std::move(e));
-  return {{"file", metrics.string()}, {"epochs", std::move(epochs)}};
+  return {{"file", source}, {"epochs", std::move(epochs)}};
+}
+
+nlohmann::json readTrainingLog(const std::filesystem::path& metrics) {
+  const std::vector<std::uint8_t> bytes = readFileBytes(metrics);
+  return parseTrainingLog(std::string(bytes.begin(), bytes.end()), metrics.string());
 }
 
 std::optional<std::filesystem::path> trainingLogOf(const std::filesystem::path& checkpoint) {

@@ -20,6 +20,7 @@
 #include "core/Error.hpp"
 #include "core/RetrievalMatches.hpp"
 #include "core/StopRequest.hpp"
+#include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
 #include "retrieval/PlaceIndex.hpp"
 #include "train/AdamStateDict.hpp"
@@ -215,7 +216,14 @@ void Trainer::restore() {
                     "has no 'optimizer' / 'lcpr_train' state, so it cannot be resumed exactly "
                     "(--init starts from its weights)");
   TrainState state = TrainState::fromValue(*train, src, data_.train.size(), data_.database.size());
-  nlohmann::json was = nlohmann::json::parse(state.fingerprint, nullptr, false);
+  // The checkpoint's settings, bounded in depth because they are copied below (a copy recurses
+  // once per level); text that is not JSON compares as different settings.
+  nlohmann::json was;
+  try {
+    was = parseBoundedJson(state.fingerprint.data(), state.fingerprint.size(), src);
+  } catch (const Error&) {
+    was = nullptr;
+  }
   const nlohmann::json now = nlohmann::json::parse(state_.fingerprint);
   if (was.is_object()) was.erase("channels_last");  // older runs recorded the layout (rounding only)
   if (was != now) {

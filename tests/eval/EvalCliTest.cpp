@@ -335,8 +335,25 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
                                     test::shellQuote((f.dir / "metrics.jsonl").string()) + " --out " +
                                     test::shellQuote((f.dir / "curves").string()));
   EXPECT_EQ(broken.exit_code, 1) << broken.output;
-  EXPECT_NE(broken.output.find((f.dir / "metrics.jsonl").string() + ":2: not a JSON line"), std::string::npos)
+  EXPECT_NE(broken.output.find((f.dir / "metrics.jsonl").string() + ":2: not JSON"), std::string::npos)
       << broken.output;
+  // A line nested far deeper than a metrics line is (copying it would recurse once per level and
+  // overflow the stack): refused at once, by the report and by the evaluation's training curves.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  std::filesystem::create_directories(f.dir / "deep");
+  test::writeText(f.dir / "deep/metrics.jsonl",
+                  "{\"kind\":\"run\"}\n{\"kind\":\"epoch\",\"epoch\":1,\"loss\":" + deep + "}\n");
+  const std::string deep_log = (f.dir / "deep/metrics.jsonl").string();
+  for (const std::string& args :
+       {"report " + test::shellQuote(deep_log),
+        "eval --checkpoint " + test::shellQuote(f.checkpoint.string()) + f.common() +
+            " --experiments none --quiet --training-log " + test::shellQuote(deep_log) + " --out " +
+            test::shellQuote((f.dir / "deep/eval").string())}) {
+    const auto refused = test::runLcpr(args);
+    EXPECT_EQ(refused.exit_code, 1) << args << "\n" << refused.output;
+    EXPECT_NE(refused.output.find(deep_log + ":2: JSON nested deeper than 32"), std::string::npos)
+        << refused.output;
+  }
 }
 
 TEST(EvalCli, AnUnreadableFrameIsListedAndSkippedUnlessStrict) {
