@@ -7,6 +7,9 @@
 #include <chrono>
 #include <iostream>
 #include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/Commands.hpp"
 #include "cli/ModelLoading.hpp"
@@ -58,7 +61,7 @@ void runCalibrate(const CalibrateOptions& o) {
   applyModelOptions(o.model);
   if (o.model.checkpoints.size() != 1) throw Error("--checkpoint: give exactly one");
   const std::string variant = o.model.variants.empty() ? "" : o.model.variants[0];
-  const LoadedModel m = loadModel(o.model.checkpoints[0], variant, o.model.circular_padding, "fp32");
+  LoadedModel m = loadModel(o.model.checkpoints[0], variant, o.model.circular_padding, "fp32");
   const RoleSamples role = readRoleSamples(o.dataroot, o.splits, o.role);
   const std::size_t n = role.samples.size();
   if (n < 2)
@@ -115,15 +118,20 @@ void runCalibrate(const CalibrateOptions& o) {
   c.frames = static_cast<int>(c.frame_tokens.size());
   c.ranges = net->activationRanges();  // recorded in the blocks, where int8 quantises with them
   c.cpu = CpuFeatures::current().identity();
-  const auto [fp32, fp32_ms] = describeTimed(pipeline, held);
+  // Each precision is timed in the layout --layout gives it (measured: per precision, as the
+  // commands that run it will choose), so that --precision auto compares what they will run.
+  std::vector<std::pair<std::string, std::string>> layouts;  // precision, layout, in timing order
+  const auto timedAt = [&](Precision p) {
+    net->setPrecision(p);
+    applyLayout(m, o.model, /*forward_batch=*/1);
+    layouts.emplace_back(precisionName(p), m.info["inference_layout"].get<std::string>());
+    return describeTimed(pipeline, held);
+  };
+  const auto [fp32, fp32_ms] = timedAt(Precision::Fp32);
   c.ms_per_frame["fp32"] = fp32_ms;
-  net->setPrecision(Precision::Int8);
-  const auto [int8, int8_ms] = describeTimed(pipeline, held);
+  const auto [int8, int8_ms] = timedAt(Precision::Int8);
   c.ms_per_frame["int8"] = int8_ms;
-  if (cpuHasAvx512Bf16()) {
-    net->setPrecision(Precision::Bf16);
-    c.ms_per_frame["bf16"] = describeTimed(pipeline, held).second;
-  }
+  if (cpuHasAvx512Bf16()) c.ms_per_frame["bf16"] = timedAt(Precision::Bf16).second;
   const torch::Tensor cosine = (fp32.to(torch::kFloat64) * int8.to(torch::kFloat64)).sum(1);  // unit rows
   c.accuracy_frames = static_cast<int>(held.size());
   c.min_cosine = cosine.min().item<double>();
@@ -137,6 +145,12 @@ void runCalibrate(const CalibrateOptions& o) {
                     : " (below 0.995: --precision auto keeps away from int8)")
             << "; ms a frame here: fp32 " << fp32_ms << ", int8 " << int8_ms;
   if (c.ms_per_frame.count("bf16")) std::cout << ", bf16 " << c.ms_per_frame["bf16"];
+  if (o.model.layout == "measured") {
+    std::cout << " (layouts measured:";
+    for (std::size_t i = 0; i < layouts.size(); ++i)
+      std::cout << (i ? ", " : " ") << layouts[i].first << " = " << layouts[i].second;
+    std::cout << ")";
+  }
   std::cout << " -> " << o.out << "\n";
 }
 

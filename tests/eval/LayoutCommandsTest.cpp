@@ -59,6 +59,40 @@ TEST(LayoutCommands, MeasuredOnceThenReadFromTheCacheWithTheSameDescriptors) {
   EXPECT_LT(diff, 1e-4);
 }
 
+TEST(LayoutCommands, CalibrateTimesEachPrecisionInTheLayoutMeasuredForIt) {
+  LayoutFixture f;
+  const auto calibrate = [&](const std::string& layout) {
+    return test::run("LCPR_CACHE_DIR=" + shellQuote(f.cache_dir.string()) + " " +
+                     shellQuote(test::lcprBinary().string()) + " calibrate" + f.model() + f.split() +
+                     " --role all --frames 2 --held-out 2 --layout " + layout + " --out " +
+                     shellQuote((f.dir / (layout + ".json")).string()));
+  };
+  auto r = calibrate("cpu");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(f.cache_dir));
+  EXPECT_EQ(r.output.find("layouts measured"), std::string::npos) << r.output;
+
+  r = calibrate("measured");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::cout << r.output;
+  const auto timed = test::readJson(f.dir / "measured.json")["timing"]["ms_per_frame"];
+  // One measurement a precision timed (fp32, int8, and bf16 where this CPU runs it), one frame a
+  // forward as the calibration describes them, each reported and cached under its precision.
+  const auto cache = test::readJson(f.cache_dir / "inference-layouts.json")["entries"];
+  EXPECT_EQ(cache.size(), timed.size()) << cache.dump(1);
+  for (const auto& [precision, ms] : timed.items()) {
+    EXPECT_NE(r.output.find(" " + precision + " = "), std::string::npos) << precision << "\n" << r.output;
+    bool cached = false;
+    for (const auto& [key, entry] : cache.items())
+      cached = cached || (key.find(" " + precision + " | ") != std::string::npos &&
+                          key.find("| batch 1 |") != std::string::npos);
+    EXPECT_TRUE(cached) << precision << "\n" << cache.dump(1);
+  }
+  EXPECT_NE(r.output.find("(layouts measured: fp32 = "), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), static_cast<long>(timed.size()) + 1)
+      << r.output;  // a line a measurement, and the calibration's own
+}
+
 TEST(LayoutCommands, ACorruptCacheOrAnUnknownLayoutIsOneLine) {
   LayoutFixture f;
   std::filesystem::create_directories(f.cache_dir);
