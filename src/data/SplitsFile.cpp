@@ -10,6 +10,7 @@
 #include "core/SplitProtocol.hpp"
 #include "core/TokenHash.hpp"
 #include "data/FileBytes.hpp"
+#include "data/JsonFieldReader.hpp"
 #include "data/JsonTableReader.hpp"
 
 namespace lcpr {
@@ -69,61 +70,17 @@ nlohmann::ordered_json countsJson(const SplitCounts& c) {
           {"dropped_test", c.dropped_test}};
 }
 
-// Typed access to a JSON object's fields with errors naming the file and the place.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+using Reader = JsonFieldReader;
 
-  [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
-    throw Error::at(file_, (where.empty() ? "" : where + ": ") + problem);
-  }
-  const Json& field(const Json& obj, const char* key, const std::string& where) const {
-    if (!obj.is_object()) fail(where, "must be an object");
-    const auto it = obj.find(key);
-    if (it == obj.end()) fail(where, std::string("field '") + key + "' is missing");
-    return *it;
-  }
-  std::string string(const Json& obj, const char* key, const std::string& where = "") const {
-    const Json& v = field(obj, key, where);
-    if (!v.is_string()) fail(where, std::string("field '") + key + "' must be a string");
-    return v.get<std::string>();
-  }
-  double number(const Json& obj, const char* key, const std::string& where = "") const {
-    const Json& v = field(obj, key, where);
-    if (!v.is_number()) fail(where, std::string("field '") + key + "' must be a number");
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(where, std::string("field '") + key + "' is not finite");
-    return d;
-  }
-  std::int64_t integer(const Json& obj, const char* key, const std::string& where = "") const {
-    const Json& v = field(obj, key, where);
-    if (!v.is_number_integer()) fail(where, std::string("field '") + key + "' must be an integer");
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
-      fail(where, std::string("field '") + key + "' is out of range");
-    return v.get<std::int64_t>();
-  }
-  std::size_t count(const Json& obj, const char* key, const std::string& where) const {
-    const std::int64_t v = integer(obj, key, where);
-    if (v < 0) fail(where, std::string("field '") + key + "' must not be negative");
-    return static_cast<std::size_t>(v);
-  }
-  bool boolean(const Json& obj, const char* key, const std::string& where = "") const {
-    const Json& v = field(obj, key, where);
-    if (!v.is_boolean()) fail(where, std::string("field '") + key + "' must be true or false");
-    return v.get<bool>();
-  }
-  SplitRole role(const Json& obj, const char* key, const std::string& where) const {
-    const std::string name = string(obj, key, where);
-    const auto r = splitRoleFromName(name);
-    if (!r)
-      fail(where,
+/// A field naming a split role.
+SplitRole roleField(const Reader& r, const Json& obj, const char* key, const std::string& where) {
+  const std::string name = r.string(obj, key, where);
+  const auto role = splitRoleFromName(name);
+  if (!role)
+    r.fail(where,
            std::string("field '") + key + "' is '" + name + "', not database, train, val, test or dropped");
-    return *r;
-  }
-
- private:
-  std::string file_;
-};
+  return *role;
+}
 
 SplitSettings readSettings(const Reader& r, const Json& s) {
   const std::string w = "settings";
@@ -183,9 +140,9 @@ SplitsFile::Entry readEntry(const Reader& r, const Json& e, std::size_t i) {
   if (std::abs(out.x) > 1e7 || std::abs(out.y) > 1e7)
     r.fail(w, "position is more than 10 000 km from the origin");
   if (out.timestamp < 0) r.fail(w, "field 'timestamp' is negative");
-  out.role = r.role(e, "role", w);
+  out.role = roleField(r, e, "role", w);
   if (out.role == SplitRole::Dropped) {
-    out.dropped_from = r.role(e, "dropped_from", w);
+    out.dropped_from = roleField(r, e, "dropped_from", w);
     if (out.dropped_from == SplitRole::Database || out.dropped_from == SplitRole::Dropped)
       r.fail(w, "field 'dropped_from' must be train, val or test");
   }

@@ -6,6 +6,7 @@
 #include "core/Error.hpp"
 #include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
+#include "data/JsonFieldReader.hpp"
 
 namespace lcpr {
 namespace {
@@ -21,29 +22,6 @@ nlohmann::json registrationJson(const RegistrationSettings& r) {
           {"max_iterations", r.max_iterations},
           {"min_fitness", r.min_fitness},
           {"max_rmse_m", r.max_rmse_m}};
-}
-
-/// The value of `key` in `j` as a finite number within [lo, hi].
-double number(const nlohmann::json& j, const char* key, double lo, double hi, const std::string& where) {
-  if (!j.contains(key) || !j[key].is_number())
-    throw Error::at(where, std::string("'") + key + "' is missing or not a number");
-  const double v = j[key].get<double>();
-  if (!std::isfinite(v) || v < lo || v > hi)
-    throw Error::at(where, std::string("'") + key + "' is " + std::to_string(v) + ", outside [" +
-                               std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
-std::string text(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || !j[key].is_string())
-    throw Error::at(where, std::string("'") + key + "' is missing or not a string");
-  return j[key].get<std::string>();
-}
-
-bool flag(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || !j[key].is_boolean())
-    throw Error::at(where, std::string("'") + key + "' is missing or not true/false");
-  return j[key].get<bool>();
 }
 
 }  // namespace
@@ -82,44 +60,46 @@ LoopThresholds LoopThresholds::read(const std::filesystem::path& path) {
     throw Error::at(where, std::string("is not a loop-thresholds file (no \"format\": \"") + kFormat + "\")");
   if (!j.contains("version") || j["version"] != kVersion)
     throw Error::at(where, "has a loop-thresholds version other than " + std::to_string(kVersion));
+  const JsonFieldReader f(where);
   LoopThresholds t;
-  t.threshold = number(j, "threshold", 0.0, 1e6, where);
-  t.verify = flag(j, "verify", where);
-  t.exclude_recent_s = number(j, "exclude_recent_s", 0.0, 1e7, where);
-  t.positive_radius_m = number(j, "positive_radius_m", 1e-3, 1e4, where);
-  t.weights_digest = text(j, "weights_digest", where);
-  t.variant = text(j, "variant", where);
-  t.circular_padding = flag(j, "circular_padding", where);
-  if (!j.contains("registration") || !j["registration"].is_object())
-    throw Error::at(where, "'registration' is missing or not an object");
-  const nlohmann::json& r = j["registration"];
-  const std::string rw = where + ": registration";
+  t.threshold = f.number(j, "threshold", 0.0, 1e6);
+  t.verify = f.boolean(j, "verify");
+  t.exclude_recent_s = f.number(j, "exclude_recent_s", 0.0, 1e7);
+  t.positive_radius_m = f.number(j, "positive_radius_m", 1e-3, 1e4);
+  t.weights_digest = f.string(j, "weights_digest");
+  t.variant = f.string(j, "variant");
+  t.circular_padding = f.boolean(j, "circular_padding");
+  const nlohmann::json& r = f.object(j, "registration");
+  const std::string rw = "registration";
   RegistrationSettings& s = t.registration;
-  s.min_range_m = number(r, "min_range_m", 0.0, 1e3, rw);
-  s.max_range_m = number(r, "max_range_m", s.min_range_m, 1e4, rw);
-  s.voxel_m = number(r, "voxel_m", 0.0, 100.0, rw);
-  s.yaw_hypotheses = static_cast<int>(number(r, "yaw_hypotheses", 1, 360, rw));
-  s.coarse_correspondence_m = number(r, "coarse_correspondence_m", 1e-3, 100.0, rw);
-  s.max_correspondence_m = number(r, "max_correspondence_m", 1e-3, 100.0, rw);
-  s.coarse_iterations = static_cast<int>(number(r, "coarse_iterations", 0, 1000, rw));
-  s.max_iterations = static_cast<int>(number(r, "max_iterations", 1, 1000, rw));
-  s.min_fitness = number(r, "min_fitness", 0.0, 1.0, rw);
-  s.max_rmse_m = number(r, "max_rmse_m", 0.0, 100.0, rw);
+  s.min_range_m = f.number(r, "min_range_m", 0.0, 1e3, rw);
+  s.max_range_m = f.number(r, "max_range_m", s.min_range_m, 1e4, rw);
+  s.voxel_m = f.number(r, "voxel_m", 0.0, 100.0, rw);
+  s.yaw_hypotheses = static_cast<int>(f.integer(r, "yaw_hypotheses", 1, 360, rw));
+  s.coarse_correspondence_m = f.number(r, "coarse_correspondence_m", 1e-3, 100.0, rw);
+  s.max_correspondence_m = f.number(r, "max_correspondence_m", 1e-3, 100.0, rw);
+  s.coarse_iterations = static_cast<int>(f.integer(r, "coarse_iterations", 0, 1000, rw));
+  s.max_iterations = static_cast<int>(f.integer(r, "max_iterations", 1, 1000, rw));
+  s.min_fitness = f.number(r, "min_fitness", 0.0, 1.0, rw);
+  s.max_rmse_m = f.number(r, "max_rmse_m", 0.0, 100.0, rw);
   if (j.contains("chosen") && j["chosen"].is_object()) {
-    // What the thresholds were chosen on (informational, each field optional), read through the
-    // checked readers: nlohmann's value() would throw its own exception for a field of another
-    // type, and convert an out-of-range number to an integer with undefined behaviour.
+    // What the thresholds were chosen on (informational, each field optional).
     const nlohmann::json& c = j["chosen"];
-    const std::string cw = where + ": chosen";
+    const std::string cw = "chosen";
     const auto optional = [&](const char* key, double lo, double hi, double fallback) {
-      return c.contains(key) ? number(c, key, lo, hi, cw) : fallback;
+      return c.contains(key) ? f.number(c, key, lo, hi, cw) : fallback;
     };
-    if (c.contains("on")) t.chosen_on = text(c, "on", cw);
+    const auto optionalCount = [&](const char* key) {
+      return c.contains(key)
+                 ? static_cast<std::uint64_t>(f.integer(c, key, 0, std::int64_t{1000000000000000}, cw))
+                 : std::uint64_t{0};
+    };
+    if (c.contains("on")) t.chosen_on = f.string(c, "on", cw);
     t.target_precision = optional("target_precision", 0.0, 1.0, 1.0);
     t.precision = optional("precision", 0.0, 1.0, 0.0);
     t.recall = optional("recall", 0.0, 1.0, 0.0);
-    t.true_loops = static_cast<std::uint64_t>(optional("true_loops", 0.0, 1e15, 0.0));
-    t.false_loops = static_cast<std::uint64_t>(optional("false_loops", 0.0, 1e15, 0.0));
+    t.true_loops = optionalCount("true_loops");
+    t.false_loops = optionalCount("false_loops");
   }
   return t;
 }

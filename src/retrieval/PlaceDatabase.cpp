@@ -12,6 +12,7 @@
 #include "core/Utf8.hpp"
 #include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
+#include "data/JsonFieldReader.hpp"
 #include "retrieval/ByteReader.hpp"
 #include "retrieval/ByteWriter.hpp"
 #include "retrieval/PlaceIndexState.hpp"
@@ -71,27 +72,16 @@ nlohmann::json indexSettingsJson(const PlaceIndexSettings& s) {
           {"exact_blas_min_batch", s.exact_blas_min_batch}};
 }
 
-int intField(const nlohmann::json& j, const char* key, int lo, int hi, const std::string& where) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number_integer())
-    throw Error::at(where, std::string("settings: index.") + key + " missing or not an integer");
-  const auto v = it->get<std::int64_t>();
-  if (v < lo || v > hi)
-    throw Error::at(where,
-                    std::string("settings: index.") + key + " = " + std::to_string(v) + " out of range");
-  return static_cast<int>(v);
-}
-
 PlaceIndexSettings indexSettingsFrom(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_object() || !j.contains("factory") || !j["factory"].is_string()) {
-    throw Error::at(where, "settings: index.factory missing");
-  }
+  const JsonFieldReader r(where);
+  const std::string w = "settings: index";
+  const auto integer = [&](const char* key, int hi) { return static_cast<int>(r.integer(j, key, 1, hi, w)); };
   PlaceIndexSettings s;
-  s.factory = j["factory"].get<std::string>();
-  s.hnsw_ef_construction = intField(j, "hnsw_ef_construction", 1, 1 << 16, where);
-  s.hnsw_ef_search = intField(j, "hnsw_ef_search", 1, 1 << 16, where);
-  s.ivf_nprobe = intField(j, "ivf_nprobe", 1, 1 << 24, where);
-  s.exact_blas_min_batch = static_cast<std::size_t>(intField(j, "exact_blas_min_batch", 1, 1 << 30, where));
+  s.factory = r.string(j, "factory", w);
+  s.hnsw_ef_construction = integer("hnsw_ef_construction", 1 << 16);
+  s.hnsw_ef_search = integer("hnsw_ef_search", 1 << 16);
+  s.ivf_nprobe = integer("ivf_nprobe", 1 << 24);
+  s.exact_blas_min_batch = static_cast<std::size_t>(integer("exact_blas_min_batch", 1 << 30));
   return s;
 }
 
@@ -342,7 +332,8 @@ PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, 
       !settings["model"].is_object()) {
     throw Error::at(name, "settings JSON lacks format/index/model");
   }
-  const PlaceIndexSettings index_settings = indexSettingsFrom(settings["index"], name);
+  const PlaceIndexSettings index_settings =
+      indexSettingsFrom(JsonFieldReader(name).object(settings, "index", "settings"), name);
   const std::uint8_t* state = in.getBytes(state_bytes, "index state");
   in.expectEnd("payload");
   PlaceIndex index = PlaceIndexState::decode(static_cast<int>(dim), index_settings, descriptors.data(),

@@ -126,6 +126,8 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
   numeric_version["version"] = "1";
   json huge_frames = good;  // a float far outside int: converting it would be undefined
   huge_frames["frames"] = 8.88889e97;
+  json many_frames = good;
+  many_frames["frames"] = 100001;
   struct Case {
     std::string checkpoint, precision, calibration, expect;
   };
@@ -144,9 +146,11 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
       {ck, "int8", write("unknown.json", unknown.dump()).string(), "layer7_i.0.conv1"},
       {ck, "int8", write("format.json", wrong_format.dump()).string(), "not an int8 calibration"},
       {ck, "int8", write("format32.json", numeric_format.dump()).string(), "not an int8 calibration"},
-      {ck, "int8", write("version.json", numeric_version.dump()).string(), "\"version\" is not an integer"},
-      {ck, "int8", write("frames.json", huge_frames.dump()).string(),
-       "\"frames\" is not an integer in [0, 100000]"},
+      {ck, "int8", write("version.json", numeric_version.dump()).string(),
+       "field 'version' must be an integer"},
+      {ck, "int8", write("frames.json", huge_frames.dump()).string(), "field 'frames' must be an integer"},
+      {ck, "int8", write("many.json", many_frames.dump()).string(),
+       "field 'frames' is 100001, outside [0, 100000]"},
       {ck, "int8", write("big.json", std::string(2 << 20, ' ')).string(), "larger than any int8 calibration"},
   };
   for (const Case& c : cases) {

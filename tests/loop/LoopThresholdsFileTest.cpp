@@ -56,14 +56,16 @@ TEST(LoopThresholdsFile, HostileFieldsAreOneLineErrors) {
   const std::vector<Case> cases = {
       {"/format", 32, "not a loop-thresholds file"},
       {"/version", "1", "version other than 1"},
-      {"/threshold", "0.4", "'threshold' is missing or not a number"},
+      {"/threshold", "0.4", "field 'threshold' must be a number"},
       {"/threshold", -1.0, "outside"},
       {"/verify", 1, "verify"},
-      {"/registration/max_iterations", 1e98, "outside"},
+      {"/registration/max_iterations", 1e98, "registration: field 'max_iterations' must be an integer"},
+      {"/registration/max_iterations", 5000, "field 'max_iterations' is 5000, outside [1, 1000]"},
+      {"/registration", 3, "field 'registration' must be an object"},
       {"/chosen/on", 5, "on"},
       {"/chosen/true_loops", 8.9e97, "'true_loops'"},
       {"/chosen/false_loops", -3, "'false_loops'"},
-      {"/chosen/recall", "half", "'recall' is missing or not a number"},
+      {"/chosen/recall", "half", "chosen: field 'recall' must be a number"},
   };
   for (const Case& c : cases) {
     nlohmann::json doc = base;

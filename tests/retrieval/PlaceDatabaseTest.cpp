@@ -349,9 +349,9 @@ TEST(PlaceDatabaseFile, ForgedSettingsAreCaught) {
                                "}}"))
                 .find("factory"),
             std::string::npos);
-  EXPECT_NE(
-      loadError(withJson(R"({"format":"lcpr place database","model":{},"index":[1,2]})")).find("factory"),
-      std::string::npos);
+  EXPECT_NE(loadError(withJson(R"({"format":"lcpr place database","model":{},"index":[1,2]})"))
+                .find("settings: field 'index' must be an object"),
+            std::string::npos);
   // The untouched JSON loads (the helper itself is sound).
   std::vector<std::uint8_t> b = smallImage("Flat");
   EXPECT_NO_THROW(PlaceDatabase::parse(b.data(), b.size(), "good"));
