@@ -161,6 +161,12 @@ void runEval(const EvalOptions& o) {
   const EvalSettings settings = evalSettings(o);
   const std::size_t passes = settings.experiments.experiments().size();  // validates factors and angles
   const SplitRole query_role = queryRole(o.queries);
+  // The training curves of the (first) checkpoint's run, for the report: read before the
+  // evaluation, so that a broken log fails at once instead of after the work.
+  nlohmann::json training;
+  if (const auto log = o.training_log.empty() ? trainingLogOf(o.model.checkpoints.front())
+                                              : std::optional<std::filesystem::path>(o.training_log))
+    training = readTrainingLog(*log);
   std::vector<LoadedModel> loaded = loadModels(o.model);
   const std::vector<std::string> labels = modelLabels(o, loaded);
   for (const LoadedModel& m : loaded) {  // sizes checked before reading any data
@@ -195,10 +201,7 @@ void runEval(const EvalOptions& o) {
   files["results"] = "results.json";
   files["report"] = "report.html";
   nlohmann::json doc = resultsToJson(results, settingsJson(o, settings, samples, threads), files);
-  // The training curves of the (first) checkpoint's run, for the report.
-  if (const auto log = o.training_log.empty() ? trainingLogOf(o.model.checkpoints.front())
-                                              : std::optional<std::filesystem::path>(o.training_log))
-    doc["training"] = readTrainingLog(*log);
+  if (!training.is_null()) doc["training"] = std::move(training);
   writeFileAtomic(staged.path() / "results.json", doc.dump(1) + "\n");
   writeFileAtomic(staged.path() / "report.html", renderHtmlReport(doc));
   throwIfStopRequested(kept);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -335,6 +336,7 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
                                     test::shellQuote((f.dir / "metrics.jsonl").string()) + " --out " +
                                     test::shellQuote((f.dir / "curves").string()));
   EXPECT_EQ(broken.exit_code, 1) << broken.output;
+  EXPECT_EQ(std::count(broken.output.begin(), broken.output.end(), '\n'), 1) << broken.output;
   EXPECT_NE(broken.output.find((f.dir / "metrics.jsonl").string() + ":2: not JSON"), std::string::npos)
       << broken.output;
   // A line nested far deeper than a metrics line is (copying it would recurse once per level and
@@ -353,6 +355,8 @@ TEST(EvalCli, SeveralCheckpointsMakeTheAblationTable) {
     EXPECT_EQ(refused.exit_code, 1) << args << "\n" << refused.output;
     EXPECT_NE(refused.output.find(deep_log + ":2: JSON nested deeper than 32"), std::string::npos)
         << refused.output;
+    // One line: the log is read before anything is evaluated.
+    EXPECT_EQ(std::count(refused.output.begin(), refused.output.end(), '\n'), 1) << refused.output;
   }
 }
 
