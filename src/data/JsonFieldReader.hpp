@@ -17,8 +17,6 @@ class JsonFieldReader {
   /// `file` names the document in every error.
   explicit JsonFieldReader(std::string file) : file_(std::move(file)) {}
 
-  const std::string& file() const { return file_; }
-
   /// Throws lcpr::Error "<file>: <where>: <problem>" (without "<where>: " when where is empty).
   [[noreturn]] void fail(const std::string& where, const std::string& problem) const;
 

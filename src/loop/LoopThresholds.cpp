@@ -1,6 +1,5 @@
 #include "loop/LoopThresholds.hpp"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/Error.hpp"

@@ -72,8 +72,10 @@ nlohmann::json indexSettingsJson(const PlaceIndexSettings& s) {
           {"exact_blas_min_batch", s.exact_blas_min_batch}};
 }
 
-PlaceIndexSettings indexSettingsFrom(const nlohmann::json& j, const std::string& where) {
+/// The "index" object of the settings document `settings`.
+PlaceIndexSettings indexSettingsFrom(const nlohmann::json& settings, const std::string& where) {
   const JsonFieldReader r(where);
+  const nlohmann::json& j = r.object(settings, "index", "settings");
   const std::string w = "settings: index";
   const auto integer = [&](const char* key, int hi) { return static_cast<int>(r.integer(j, key, 1, hi, w)); };
   PlaceIndexSettings s;
@@ -332,8 +334,7 @@ PlaceDatabase PlaceDatabase::parse(const std::uint8_t* bytes, std::size_t size, 
       !settings["model"].is_object()) {
     throw Error::at(name, "settings JSON lacks format/index/model");
   }
-  const PlaceIndexSettings index_settings =
-      indexSettingsFrom(JsonFieldReader(name).object(settings, "index", "settings"), name);
+  const PlaceIndexSettings index_settings = indexSettingsFrom(settings, name);
   const std::uint8_t* state = in.getBytes(state_bytes, "index state");
   in.expectEnd("payload");
   PlaceIndex index = PlaceIndexState::decode(static_cast<int>(dim), index_settings, descriptors.data(),

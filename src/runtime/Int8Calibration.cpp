@@ -1,10 +1,8 @@
 #include "runtime/Int8Calibration.hpp"
 
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 
 #include "core/Error.hpp"
 #include "data/BoundedJson.hpp"
