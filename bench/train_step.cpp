@@ -6,8 +6,10 @@
 // step; bench/reference_vs_lcpr_training.sh runs both in one run (BENCHMARKS.md "Training step").
 //
 // A configuration is a '+'-joined set of: fp32 (the reference's step: NCHW maps, LibTorch's Adam),
-// channels-last (TrainingSpeedups::channels_last), bf16 (bfloat16 autocast), fused-adam, default
-// (what lcpr train takes on this CPU by default, float32) or auto (with --train-precision auto).
+// channels-last (TrainingSpeedups::channels_last), conv-attention (TrainingSpeedups::conv_attention;
+// torch-attention: without it), bf16 (bfloat16 autocast), fused-adam, default (what lcpr train
+// takes on this CPU by default, float32) or auto (with --train-precision auto). Parts apply in
+// order: "default+torch-attention" is the default without the attention's convolutions.
 #include <ATen/Parallel.h>
 #include <malloc.h>
 
@@ -58,13 +60,19 @@ lcpr::TrainingSpeedups parseConfig(const std::string& text) {
       s.bf16_autocast = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Bf16).bf16_autocast;
     else if (part == "fused-adam")
       s.fused_adam = true;
+    else if (part == "conv-attention")
+      s.conv_attention = true;
+    else if (part == "torch-attention")
+      s.conv_attention = false;
     else if (part == "default")
       s = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Fp32);
     else if (part == "auto")
       s = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Auto);
     else
       throw lcpr::Error::at(
-          "--configs", "unknown part '" + part + "' (fp32, channels-last, bf16, fused-adam, default, auto)");
+          "--configs",
+          "unknown part '" + part +
+              "' (fp32, channels-last, conv-attention, torch-attention, bf16, fused-adam, default, auto)");
   }
   return s;
 }

@@ -32,7 +32,8 @@ struct TrainArgs {
   double lr = 0, margin = 0;
   std::uint64_t seed = 0;
   bool circular = false, init_scheduler = false, resume = false, strict = false, no_validate = false,
-       validate_initial = false, channels_last = false, freeze_batchnorm = false, torch_adam = false;
+       validate_initial = false, channels_last = false, freeze_batchnorm = false, torch_adam = false,
+       torch_attention = false;
   std::map<std::string, CLI::Option*> given;  ///< option name -> option (count() > 0 when given)
 
   bool has(const std::string& name) const { return given.at(name)->count() > 0; }
@@ -138,6 +139,7 @@ ResolvedSettings settingsOf(const TrainArgs& a) {
   }
   if (a.has("--train-precision")) s.precision = parseTrainPrecision(a.train_precision);
   if (a.has("--torch-adam")) s.fused_adam = false;
+  if (a.has("--torch-attention")) s.conv_attention = false;
   if (a.has("--freeze-batchnorm")) s.freeze_batchnorm = true;
   if (a.has("--no-validate")) s.validate = false;
   if (a.has("--strict")) s.strict = true;
@@ -269,6 +271,9 @@ void addTrainCommand(CLI::App& app) {
       "auto (bf16 where the CPU has AVX512_BF16)");
   flag("--torch-adam", a->torch_adam,
        "LibTorch's Adam instead of the one-pass Adam (same state, rounding only)");
+  flag("--torch-attention", a->torch_attention,
+       "the attention's products as LibTorch matrix products (the reference's) where this CPU's choice runs "
+       "them as oneDNN convolutions (rounding only)");
   flag("--freeze-batchnorm", a->freeze_batchnorm,
        "BatchNorm in eval mode while training (running statistics fixed; the reference updates them)");
   flag("--no-validate", a->no_validate, "skip the validation after each epoch");

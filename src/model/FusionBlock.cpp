@@ -30,6 +30,8 @@ std::tuple<torch::Tensor, torch::Tensor> FusionBlockImpl::forward(const torch::T
   const bool reduced = joined.scalar_type() != torch::kFloat32;  // only the channel-major path has it
   if ((fast_attention_ || reduced) && !torch::GradMode::is_enabled()) {
     fused = atten->forwardChannelMajor(joined).add_(joined);
+  } else if (train_conv_attention_ && torch::GradMode::is_enabled() && !reduced) {
+    fused = atten->forwardChannelMajorTrainable(joined) + joined;
   } else {
     const torch::Tensor tokens = joined.transpose(1, 2);  // B x L x C
     fused = accumulate(atten->forward(tokens), tokens).transpose(1, 2);

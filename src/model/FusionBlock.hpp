@@ -22,6 +22,9 @@ struct FusionBlockImpl : torch::nn::Module {
 
   /// Inference only (no gradients): attention through MultiHeadAttention::forwardChannelMajor.
   void setFastAttention(bool on) { fast_attention_ = on; }
+  /// Training (with gradients, float32): attention through
+  /// MultiHeadAttention::forwardChannelMajorTrainable. Within float rounding of the reference's.
+  void setConvAttentionInTraining(bool on) { train_conv_attention_ = on; }
   /// Folds both VertConvs' BatchNorms (VertConv::foldBatchNorm) and keeps the attention's weights
   /// in `type` (MultiHeadAttention::setInferenceType). With a type other than float32 the inputs
   /// must be of that type, and the attention always runs channel-major.
@@ -33,6 +36,7 @@ struct FusionBlockImpl : torch::nn::Module {
  private:
   int64_t num_cameras_ = 6;
   bool fast_attention_ = false;
+  bool train_conv_attention_ = false;
 };
 TORCH_MODULE(FusionBlock);
 

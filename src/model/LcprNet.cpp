@@ -183,6 +183,11 @@ void LcprNetImpl::setFastAttention(bool on) {
   fast_attention_ = on;
 }
 
+void LcprNetImpl::setConvAttentionInTraining(bool on) {
+  for (const auto& m : modules(/*include_self=*/false))
+    if (auto* fusion = m->as<FusionBlock>()) fusion->setConvAttentionInTraining(on);
+}
+
 namespace {
 
 /// The precision `precision` resolves to on this CPU; throws lcpr::Error where it cannot run.

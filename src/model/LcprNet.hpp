@@ -59,6 +59,11 @@ struct LcprNetImpl : torch::nn::Module {
   void setFastAttention(bool on);
   bool fastAttention() const { return fast_attention_; }
 
+  /// Training (with gradients, float32): every fusion block's attention products as oneDNN 1x1
+  /// convolutions, forward and backward (MultiHeadAttention::forwardChannelMajorTrainable),
+  /// instead of LibTorch's matrix products. Within float rounding. Off by default.
+  void setConvAttentionInTraining(bool on);
+
   /// Inference precision. Bf16 runs the stems, the ResNet stages and the four fusion
   /// blocks in bfloat16 (oneDNN bf16 convolutions, float32 accumulation) and the heads
   /// (v_conv_i/l, NetVLADs, ECA, normalisation) in float32; it takes effect on the folded path

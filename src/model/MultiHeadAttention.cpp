@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <vector>
 
 namespace lcpr {
 
@@ -54,6 +55,37 @@ torch::Tensor MultiHeadAttentionImpl::forward(const torch::Tensor& x) {
   torch::Tensor out = torch::matmul(score, v);                            // B x heads x L x d_head
   out = out.transpose(1, 2).contiguous().view({batch, length, d_model});  // concat the heads
   return w_concat->forward(out);
+}
+
+torch::Tensor MultiHeadAttentionImpl::forwardChannelMajorTrainable(const torch::Tensor& x) {
+  const int64_t batch = x.size(0), d_model = x.size(1), length = x.size(2);
+  const int64_t d_head = d_model / num_heads_;
+  const auto projection = [&](const torch::nn::Linear& l, const torch::Tensor& in) {
+    return conv1x1(in, l->weight.view({d_model, d_model, 1, 1}), l->bias);
+  };
+  // Channels-last, so that each product writes its result token-major: the scores L_q x (heads
+  // L_k), the softmax's rows contiguous; the heads' outputs L x d_model.
+  const torch::Tensor x4 = x.view({batch, d_model, 1, length}).contiguous(at::MemoryFormat::ChannelsLast);
+  const torch::Tensor q = projection(w_q, x4), k = projection(w_k, x4), v = projection(w_v, x4);
+  const double scale = std::sqrt(static_cast<double>(d_head));
+  const std::optional<double> query_scale = exactQueryScale(d_head);
+  std::vector<torch::Tensor> heads;
+  heads.reserve(static_cast<size_t>(batch));
+  for (int64_t b = 0; b < batch; ++b) {
+    torch::Tensor q_map = q.narrow(0, b, 1);  // 1 x d_model x 1 x L_q, channels-last
+    if (query_scale) q_map = q_map * *query_scale;
+    // Keys as heads x L_k output channels of d_head inputs each (a grouped 1x1 convolution).
+    const torch::Tensor k_weight =
+        k[b].view({num_heads_, d_head, length}).transpose(1, 2).reshape({num_heads_ * length, d_head, 1, 1});
+    torch::Tensor score = at::mkldnn_convolution(q_map, k_weight, {}, {0, 0}, {1, 1}, {1, 1}, num_heads_);
+    score = score.permute({0, 2, 3, 1}).reshape({length, num_heads_, length});  // L_q x heads x L_k
+    score = torch::softmax(query_scale ? score : score / scale, -1);
+    // Values as heads x d_head output channels over each head's L_k probabilities.
+    const torch::Tensor p_map = score.view({1, 1, length, num_heads_ * length}).permute({0, 3, 1, 2});
+    const torch::Tensor v_weight = v[b].reshape({d_model, length, 1, 1});
+    heads.push_back(at::mkldnn_convolution(p_map, v_weight, {}, {0, 0}, {1, 1}, {1, 1}, num_heads_));
+  }
+  return projection(w_concat, torch::cat(heads, 0)).view({batch, d_model, length});
 }
 
 void MultiHeadAttentionImpl::setInferenceType(torch::ScalarType type) {

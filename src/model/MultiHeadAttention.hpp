@@ -22,6 +22,11 @@ struct MultiHeadAttentionImpl : torch::nn::Module {
   /// bfloat16 with float32 accumulation, the result is bfloat16).
   torch::Tensor forwardChannelMajor(const torch::Tensor& x);
 
+  /// The same as forwardChannelMajor for training (float32, gradients through every product):
+  /// the products run as oneDNN 1x1 convolutions, forward and backward, instead of LibTorch's
+  /// matrix products (OpenBLAS); within float rounding of forward, not the same bits.
+  torch::Tensor forwardChannelMajorTrainable(const torch::Tensor& x);
+
   /// Keeps copies of the four projections' weights in `type` for forwardChannelMajor on inputs of
   /// that type (float32: drops them). Call again after changing weights.
   void setInferenceType(torch::ScalarType type);

@@ -127,6 +127,7 @@ const std::map<std::string, Setter>& setters() {
          }
        }},
       {"fused_adam", [](const Key& k, S& s, const P&) { s.fused_adam = k.flag(); }},
+      {"conv_attention", [](const Key& k, S& s, const P&) { s.conv_attention = k.flag(); }},
       {"freeze_batchnorm", [](const Key& k, S& s, const P&) { s.freeze_batchnorm = k.flag(); }},
       {"shuffled_positives", [](const Key& k, S& s, const P&) { s.shuffled_positives = k.flag(); }},
       {"shuffled_places", [](const Key& k, S& s, const P&) { s.shuffled_places = k.flag(); }},

@@ -129,6 +129,10 @@ TrainingSpeedups TrainSettings::speedups() const {
     s.fused_adam = false;
     s.reason += "; LibTorch's Adam asked for";
   }
+  if (!conv_attention && s.conv_attention) {
+    s.conv_attention = false;
+    s.reason += "; LibTorch's attention products asked for";
+  }
   return s;
 }
 

@@ -62,7 +62,11 @@ struct TrainSettings {
   /// bf16 autocast of the training forward (TrainPrecision); fp32 is the reference's arithmetic.
   TrainPrecision precision = TrainPrecision::Fp32;
   bool fused_adam = true;  ///< FusedAdam (one pass over memory) instead of LibTorch's Adam; rounding only
-  /// The speed-ups these settings take on this CPU (channels_last, precision, fused_adam);
+  /// The attention's products as oneDNN convolutions where this CPU's choice takes them
+  /// (TrainingSpeedups::conv_attention); false: LibTorch's matrix products. Rounding only.
+  bool conv_attention = true;
+  /// The speed-ups these settings take on this CPU (channels_last, precision, fused_adam,
+  /// conv_attention);
   /// lcpr::Error where the precision cannot run here.
   TrainingSpeedups speedups() const;
   /// BatchNorm in training: false (the reference) normalises each step's batch (query, positive,

@@ -26,7 +26,7 @@ TrainPrecision parseTrainPrecision(const std::string& name) {
 }
 
 TrainingSpeedups TrainingSpeedups::none() {
-  return {false, false, false, "the reference's step"};
+  return {false, false, false, false, "the reference's step"};
 }
 
 TrainingSpeedups TrainingSpeedups::forCpu(bool has_avx512, bool has_avx512_bf16, TrainPrecision precision) {
@@ -37,9 +37,12 @@ TrainingSpeedups TrainingSpeedups::forCpu(bool has_avx512, bool has_avx512_bf16,
       precision == TrainPrecision::Bf16 || (precision == TrainPrecision::Auto && has_avx512_bf16);
   std::string reason = has_avx512 ? "AVX-512: channels-last convolutions are faster"
                                   : "no AVX-512: channels-last convolutions are slower";
+  // Under autocast the attention runs LibTorch's bfloat16 matrix products.
+  const bool conv_attention = has_avx512 && !bf16;
+  if (conv_attention) reason += ", and the attention's products as convolutions";
   if (bf16)
     reason += has_avx512_bf16 ? "; bfloat16 autocast (AVX512_BF16)" : "; bfloat16 autocast (emulated: slow)";
-  return {has_avx512, bf16, true, reason};
+  return {has_avx512, conv_attention, bf16, true, reason};
 }
 
 TrainingSpeedups TrainingSpeedups::forThisCpu(TrainPrecision precision) {
@@ -55,8 +58,8 @@ TrainingSpeedups TrainingSpeedups::forThisCpu(TrainPrecision precision) {
 std::string TrainingSpeedups::name() const {
   std::string s;
   for (const auto& [on, what] :
-       {std::pair{channels_last, "channels-last"}, std::pair{bf16_autocast, "bf16 autocast"},
-        std::pair{fused_adam, "fused Adam"}})
+       {std::pair{channels_last, "channels-last"}, std::pair{conv_attention, "oneDNN attention"},
+        std::pair{bf16_autocast, "bf16 autocast"}, std::pair{fused_adam, "fused Adam"}})
     if (on) s += (s.empty() ? "" : " + ") + std::string(what);
   return s.empty() ? "none" : s;
 }

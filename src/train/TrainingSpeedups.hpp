@@ -2,9 +2,10 @@
 // Which speed-ups of the training step to take (torch-free, so that the CLI and the settings can
 // carry the choice without compiling LibTorch). Measured per CPU in BENCHMARKS.md "Training step":
 // with AVX-512, oneDNN's channels-last convolutions (forward and backward) are faster than the
-// default layout and bfloat16 autocast, where the CPU has AVX512_BF16, is faster again; on an
-// AVX2-only CPU channels-last convolutions are slower and bfloat16 is emulated, so only the
-// one-pass Adam step (FusedAdam), which removes memory traffic on any CPU, is taken.
+// default layout, the float32 attention's products are faster as oneDNN convolutions than as
+// LibTorch's matrix products, and bfloat16 autocast, where the CPU has AVX512_BF16, is faster
+// again; on an AVX2-only CPU channels-last convolutions are slower and bfloat16 is emulated, so
+// only the one-pass Adam step (FusedAdam), which removes memory traffic on any CPU, is taken.
 #include <string>
 
 namespace lcpr {
@@ -28,6 +29,10 @@ TrainPrecision parseTrainPrecision(const std::string& name);
 struct TrainingSpeedups {
   /// 2-D feature maps and convolution weights channels-last (NHWC) in forward and backward.
   bool channels_last = false;
+  /// The fusion blocks' attention products (scores and weighted values, forward and backward) as
+  /// oneDNN convolutions instead of LibTorch's matrix products
+  /// (MultiHeadAttention::forwardChannelMajorTrainable); float32 steps only.
+  bool conv_attention = false;
   /// The forward pass under bfloat16 autocast (TrainPrecision::Bf16).
   bool bf16_autocast = false;
   /// FusedAdam instead of LibTorch's Adam (same state and checkpoints, one pass over memory).
@@ -41,7 +46,7 @@ struct TrainingSpeedups {
   static TrainingSpeedups forCpu(bool has_avx512, bool has_avx512_bf16, TrainPrecision precision);
   /// forCpu for this CPU.
   static TrainingSpeedups forThisCpu(TrainPrecision precision = TrainPrecision::Fp32);
-  /// "channels-last + bf16 autocast + fused Adam", ..., "none".
+  /// "channels-last + oneDNN attention + fused Adam", ..., "none".
   std::string name() const;
 };
 

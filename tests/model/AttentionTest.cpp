@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <vector>
 
 #include "model/MultiHeadAttention.hpp"
 
@@ -55,6 +56,39 @@ TEST(Attention, SameBitsAsTheReferenceOrderForwardAndBackward) {
       EXPECT_TRUE(torch::equal(grads[i], grads_ref[i]))
           << d_model << ", gradient " << i << ": max difference "
           << (grads[i] - grads_ref[i]).abs().max().item<float>();
+  }
+}
+
+// The training path through oneDNN convolutions (MultiHeadAttention::forwardChannelMajorTrainable)
+// on channel-major tokens: the forward and every gradient within float rounding of the reference's
+// order, at the four fusion blocks' widths (queries scaled and scores divided).
+TEST(Attention, ConvolutionTrainingPathFollowsTheReferenceForwardAndBackward) {
+  for (const int64_t d_model : {64, 128, 256, 512}) {
+    torch::manual_seed(d_model + 1);
+    MultiHeadAttention m(d_model, 4);
+    const torch::Tensor x0 = torch::randn({3, d_model, 70});  // B x C x L, as the fusion blocks join
+    const torch::Tensor x = x0.clone().requires_grad_(true), x_ref = x0.clone().requires_grad_(true);
+    const torch::Tensor y = m->forwardChannelMajorTrainable(x);  // B x C x L
+    const torch::Tensor grad_out = torch::randn_like(y);
+    const std::vector<torch::Tensor> params = m->parameters();
+    std::vector<torch::Tensor> inputs = params;
+    inputs.push_back(x);
+    const auto grads = torch::autograd::grad({y}, inputs, {grad_out});
+    const torch::Tensor y_ref = referenceAttention(*m, x_ref.transpose(1, 2), 4).transpose(1, 2);
+    inputs = params;
+    inputs.push_back(x_ref);
+    const auto grads_ref = torch::autograd::grad({y_ref}, inputs, {grad_out});
+    ASSERT_EQ(y.sizes(), y_ref.sizes());
+    EXPECT_LT((y - y_ref).abs().max().item<double>() / y_ref.abs().max().item<double>(), 1e-5) << d_model;
+    ASSERT_EQ(grads.size(), grads_ref.size());
+    for (std::size_t i = 0; i < grads.size(); ++i) {
+      // w_k's bias has a zero gradient in exact arithmetic (the softmax cancels it): rounding only.
+      // Measured against w_k's weight gradient there.
+      const bool key_bias = i < params.size() && params[i].is_same(m->w_k->bias);
+      const torch::Tensor& scale = key_bias ? grads_ref[i - 1] : grads_ref[i];
+      EXPECT_LT((grads[i] - grads_ref[i]).abs().max().item<double>() / scale.abs().max().item<double>(), 1e-4)
+          << d_model << ", gradient " << i;
+    }
   }
 }
 

@@ -107,6 +107,8 @@ TEST(TrainingSpeedups, ChoiceFollowsTheCpu) {
   EXPECT_EQ(zen5.name(), "channels-last + bf16 autocast + fused Adam");
   const TrainingSpeedups zen5_fp32 = TrainingSpeedups::forCpu(true, true, TrainPrecision::Fp32);
   EXPECT_FALSE(zen5_fp32.bf16_autocast);
+  EXPECT_EQ(zen5_fp32.name(), "channels-last + oneDNN attention + fused Adam");
+  EXPECT_FALSE(zen5.conv_attention) << "under autocast the attention runs LibTorch's bf16 products";
   const TrainingSpeedups zen3 = TrainingSpeedups::forCpu(false, false, TrainPrecision::Auto);
   EXPECT_EQ(zen3.name(), "fused Adam");
   EXPECT_NE(zen3.reason.find("no AVX-512"), std::string::npos) << zen3.reason;
@@ -121,6 +123,7 @@ TEST(TrainingSpeedups, ChoiceFollowsTheCpu) {
   TrainSettings s;
   s.channels_last = false;
   s.fused_adam = false;
+  s.conv_attention = false;
   EXPECT_EQ(s.speedups().name(), "none") << "what the settings ask for wins over the CPU's choice";
 }
 
@@ -134,8 +137,51 @@ std::pair<torch::Tensor, torch::Tensor> speedupBatch() {
 // rounding: PyTorch's own gradients in its two layouts differ by 1-2 % of their largest element
 // there. The layouts are compared in eval mode, where the gradient is well conditioned; train mode
 // is checked on its loss.
-TEST(TrainingSpeedups, ChannelsLastWeightsGiveTheSameStepAndStateDict) {
+/// The step's loss in train mode (within 1e-4) and its gradients in eval mode (each within 5e-3
+/// of the network's largest gradient element, the whole vector within 1e-3 in L2) of `other`
+/// against `plain` (same weights) on speedupBatch(); prints the differences under `label`.
+/// Returns the largest gradient difference (relative to the largest element).
+double expectTheSameStep(LcprNet& plain, LcprNet& other, const char* label) {
   const auto [images, lidar] = speedupBatch();
+  plain->train();
+  other->train();
+  EXPECT_NEAR(tripletLoss(plain->forward(images, lidar), 1.0).item<double>(),
+              tripletLoss(other->forward(images, lidar), 1.0).item<double>(), 1e-4);
+  plain->eval();
+  other->eval();
+  tripletLoss(plain->forward(images, lidar), 1.0).backward();
+  tripletLoss(other->forward(images, lidar), 1.0).backward();
+  const auto a = plain->named_parameters(), b = other->named_parameters();
+  // Per parameter against the largest gradient element of the network (some gradients are zero
+  // in exact arithmetic, e.g. the attention's key bias, which the softmax cancels: rounding noise
+  // there), and the whole gradient vector in L2.
+  double largest = 0.0, diff2 = 0.0, norm2 = 0.0, worst = 0.0;
+  for (const auto& p : a)
+    if (p.value().grad().defined()) largest = std::max(largest, p.value().grad().abs().max().item<double>());
+  int compared = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(torch::equal(a[i].value(), b[i].value())) << a[i].key() << ": the values are unchanged";
+    const torch::Tensor ga = a[i].value().grad(), gb = b[i].value().grad();
+    EXPECT_EQ(ga.defined(), gb.defined()) << a[i].key();
+    if (!ga.defined() || !gb.defined()) continue;  // netvlad_*.bn2: unused, as in the reference
+    ++compared;
+    const double d = (ga - gb).abs().max().item<double>() / largest;
+    EXPECT_LT(d, 5e-3) << a[i].key();
+    worst = std::max(worst, d);
+    diff2 += (ga - gb).pow(2).sum().item<double>();
+    norm2 += ga.pow(2).sum().item<double>();
+  }
+  EXPECT_GT(compared, 300);
+  const double relative = std::sqrt(diff2 / norm2);
+  std::printf(
+      "[%s training] %d gradients (eval mode): largest difference %.3g of the largest element, whole "
+      "gradient %.3g (L2, relative)\n",
+      label, compared, worst, relative);
+  EXPECT_LT(relative, 1e-3);
+  return worst;
+}
+
+TEST(TrainingSpeedups, ChannelsLastWeightsGiveTheSameStepAndStateDict) {
   torch::manual_seed(3);
   LcprNet plain;
   torch::manual_seed(3);
@@ -150,41 +196,26 @@ TEST(TrainingSpeedups, ChannelsLastWeightsGiveTheSameStepAndStateDict) {
       EXPECT_TRUE(p.is_contiguous(at::MemoryFormat::ChannelsLast));
     }
   EXPECT_GT(four_d, 40);
-  plain->train();
-  nhwc->train();
-  EXPECT_NEAR(tripletLoss(plain->forward(images, lidar), 1.0).item<double>(),
-              tripletLoss(nhwc->forward(images, lidar), 1.0).item<double>(), 1e-4);
-  plain->eval();
-  nhwc->eval();
-  tripletLoss(plain->forward(images, lidar), 1.0).backward();
-  tripletLoss(nhwc->forward(images, lidar), 1.0).backward();
-  const auto a = plain->named_parameters(), b = nhwc->named_parameters();
-  // Per parameter against the largest gradient element of the network (some gradients are zero
-  // in exact arithmetic, e.g. the attention's key bias, which the softmax cancels: rounding noise
-  // there), and the whole gradient vector in L2.
-  double largest = 0.0, diff2 = 0.0, norm2 = 0.0, worst = 0.0;
-  for (const auto& p : a)
-    if (p.value().grad().defined()) largest = std::max(largest, p.value().grad().abs().max().item<double>());
-  int compared = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_TRUE(torch::equal(a[i].value(), b[i].value())) << a[i].key() << ": the values are unchanged";
-    const torch::Tensor ga = a[i].value().grad(), gb = b[i].value().grad();
-    ASSERT_EQ(ga.defined(), gb.defined()) << a[i].key();
-    if (!ga.defined()) continue;  // netvlad_*.bn2: unused, as in the reference
-    ++compared;
-    const double d = (ga - gb).abs().max().item<double>() / largest;
-    EXPECT_LT(d, 5e-3) << a[i].key();
-    worst = std::max(worst, d);
-    diff2 += (ga - gb).pow(2).sum().item<double>();
-    norm2 += ga.pow(2).sum().item<double>();
+  expectTheSameStep(plain, nhwc, "channels-last");
+}
+
+// The attention's products as oneDNN convolutions, in both layouts of the maps.
+TEST(TrainingSpeedups, ConvolutionAttentionGivesTheSameStep) {
+  for (const bool channels_last : {false, true}) {
+    TrainingSpeedups layout = TrainingSpeedups::none();
+    layout.channels_last = channels_last;
+    TrainingSpeedups conv = layout;
+    conv.conv_attention = true;
+    torch::manual_seed(3);
+    LcprNet plain;
+    torch::manual_seed(3);
+    LcprNet other;
+    prepareForTraining(*plain, layout);
+    prepareForTraining(*other, conv);
+    const double worst = expectTheSameStep(
+        plain, other, channels_last ? "oneDNN attention, channels-last" : "oneDNN attention");
+    EXPECT_GT(worst, 0.0) << "the same bits: the attention did not run as convolutions";
   }
-  EXPECT_GT(compared, 300);
-  const double relative = std::sqrt(diff2 / norm2);
-  std::printf(
-      "[channels-last training] %d gradients (eval mode): largest difference %.3g of the largest "
-      "element, whole gradient %.3g (L2, relative)\n",
-      compared, worst, relative);
-  EXPECT_LT(relative, 1e-3);
 }
 
 TEST(TrainingSpeedups, Bf16AutocastStepStaysCloseToFloat32OrIsRefused) {
