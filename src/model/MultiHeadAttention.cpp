@@ -65,7 +65,7 @@ torch::Tensor MultiHeadAttentionImpl::forwardChannelMajorTrainable(const torch::
   };
   // Channels-last, so that each product writes its result token-major: the scores L_q x (heads
   // L_k), the softmax's rows contiguous; the heads' outputs L x d_model.
-  const torch::Tensor x4 = x.view({batch, d_model, 1, length}).contiguous(at::MemoryFormat::ChannelsLast);
+  const torch::Tensor x4 = x.reshape({batch, d_model, 1, length}).contiguous(at::MemoryFormat::ChannelsLast);
   const torch::Tensor q = projection(w_q, x4), k = projection(w_k, x4), v = projection(w_v, x4);
   const double scale = std::sqrt(static_cast<double>(d_head));
   const std::optional<double> query_scale = exactQueryScale(d_head);

@@ -39,7 +39,7 @@ TrainingSpeedups TrainingSpeedups::forCpu(bool has_avx512, bool has_avx512_bf16,
                                   : "no AVX-512: channels-last convolutions are slower";
   // Under autocast the attention runs LibTorch's bfloat16 matrix products.
   const bool conv_attention = has_avx512 && !bf16;
-  if (conv_attention) reason += ", and the attention's products as convolutions";
+  if (conv_attention) reason += ", as are the attention's products as convolutions";
   if (bf16)
     reason += has_avx512_bf16 ? "; bfloat16 autocast (AVX512_BF16)" : "; bfloat16 autocast (emulated: slow)";
   return {has_avx512, conv_attention, bf16, true, reason};
