@@ -86,7 +86,8 @@ TEST(TrainConfigFile, OwnKeysAndRelativePaths) {
   TrainSettings s;
   TrainConfigFile::applyText(
       "dataroot: world\nsplits: world/splits.json\nimage_size: [64, 192]\n"
-      "range_size: [8, 288]\nepochs: 3\nseed: 9\nthreads: 1\nmax_steps: 4\n",
+      "range_size: [8, 288]\nepochs: 3\nseed: 9\nthreads: 1\nmax_steps: 4\nfused_adam: false\n"
+      "conv_attention: false\n",
       "c.yaml", "/base", s);
   EXPECT_EQ(s.dataroot, "/base/world");
   EXPECT_EQ(s.splits, "/base/world/splits.json");
@@ -94,6 +95,9 @@ TEST(TrainConfigFile, OwnKeysAndRelativePaths) {
   EXPECT_EQ(s.epochs, 3);
   EXPECT_EQ(s.seed, 9u);
   EXPECT_EQ(s.max_steps, 4);
+  EXPECT_FALSE(s.fused_adam);
+  EXPECT_FALSE(s.conv_attention);
+  EXPECT_FALSE(s.speedups().conv_attention) << "the settings win over the CPU's choice";
 }
 
 std::string errorOf(const std::string& text) {
