@@ -66,8 +66,7 @@ struct TrainSettings {
   /// (TrainingSpeedups::conv_attention); false: LibTorch's matrix products. Rounding only.
   bool conv_attention = true;
   /// The speed-ups these settings take on this CPU (channels_last, precision, fused_adam,
-  /// conv_attention);
-  /// lcpr::Error where the precision cannot run here.
+  /// conv_attention); lcpr::Error where the precision cannot run here.
   TrainingSpeedups speedups() const;
   /// BatchNorm in training: false (the reference) normalises each step's batch (query, positive,
   /// negatives) with its own statistics and updates the running ones; true keeps every BatchNorm
