@@ -8,6 +8,8 @@
 #
 # Usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR
 # Environment: THREADS [2]  ROUNDS [2]  ITERATIONS [5]  SIZES ["64x192/8x288 256x704/32x1056"]
+#              CONFIGS [fp32,default,auto]: bench_train_step's --configs (e.g. add
+#              default+conv-attention on a CPU whose default leaves the attention to LibTorch)
 set -euo pipefail
 build=${1:?usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR}
 parity=${2:?usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR}
@@ -24,7 +26,7 @@ for size in ${SIZES:-64x192/8x288 256x704/32x1056}; do
     echo "== $image / $range, round $round, load average $(cut -d' ' -f1-3 /proc/loadavg)"
     /usr/bin/python3 "$root/bench/reference_train_step.py" --parity "$parity" --threads "$threads" \
       --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range"
-    "$build/bench/bench_train_step" --configs fp32,default,auto --threads "$threads" \
+    "$build/bench/bench_train_step" --configs "${CONFIGS:-fp32,default,auto}" --threads "$threads" \
       --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
   done
 done
