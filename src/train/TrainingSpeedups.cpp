@@ -58,7 +58,8 @@ TrainingSpeedups TrainingSpeedups::forThisCpu(TrainPrecision precision) {
 std::string TrainingSpeedups::name() const {
   std::string s;
   for (const auto& [on, what] :
-       {std::pair{channels_last, "channels-last"}, std::pair{conv_attention, "oneDNN attention"},
+       {std::pair{channels_last, "channels-last"},
+        std::pair{conv_attention && !bf16_autocast, "oneDNN attention"},
         std::pair{bf16_autocast, "bf16 autocast"}, std::pair{fused_adam, "fused Adam"}})
     if (on) s += (s.empty() ? "" : " + ") + std::string(what);
   return s.empty() ? "none" : s;

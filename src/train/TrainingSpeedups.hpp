@@ -31,7 +31,8 @@ struct TrainingSpeedups {
   bool channels_last = false;
   /// The fusion blocks' attention products (scores and weighted values, forward and backward) as
   /// oneDNN convolutions instead of LibTorch's matrix products
-  /// (MultiHeadAttention::forwardChannelMajorTrainable); float32 steps only.
+  /// (MultiHeadAttention::forwardChannelMajorTrainable); float32 steps only (under bf16 autocast
+  /// the attention runs LibTorch's bfloat16 products whatever this says, and name() omits it).
   bool conv_attention = false;
   /// The forward pass under bfloat16 autocast (TrainPrecision::Bf16).
   bool bf16_autocast = false;

@@ -109,6 +109,9 @@ TEST(TrainingSpeedups, ChoiceFollowsTheCpu) {
   EXPECT_FALSE(zen5_fp32.bf16_autocast);
   EXPECT_EQ(zen5_fp32.name(), "channels-last + oneDNN attention + fused Adam");
   EXPECT_FALSE(zen5.conv_attention) << "under autocast the attention runs LibTorch's bf16 products";
+  TrainingSpeedups both = TrainingSpeedups::none();
+  both.conv_attention = both.bf16_autocast = true;
+  EXPECT_EQ(both.name(), "bf16 autocast") << "the name says what runs";
   const TrainingSpeedups zen3 = TrainingSpeedups::forCpu(false, false, TrainPrecision::Auto);
   EXPECT_EQ(zen3.name(), "fused Adam");
   EXPECT_NE(zen3.reason.find("no AVX-512"), std::string::npos) << zen3.reason;
