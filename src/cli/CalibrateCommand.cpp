@@ -27,7 +27,7 @@ namespace {
 
 struct CalibrateOptions {
   ModelOptions model;
-  std::string dataroot, splits, role = "database", out;
+  std::string dataroot, splits, role = "database", out, ranges = "least-squares";
   int frames = 32, held_out = 16;
   bool quiet = false;
 };
@@ -92,6 +92,18 @@ void runCalibrate(const CalibrateOptions& o) {
   if (!o.quiet) std::cerr << "\n";
   for (const FrameFailure& f : cal_set.failures)
     std::cerr << "lcpr: skipped " << f.token << ": " << f.message << "\n";
+  if (o.ranges == "least-squares") {
+    // The second pass: the same frames again, into histograms over the ranges just recorded.
+    net->setRefiningRanges(true);
+    pipeline.describe(cal, {}, [&](const DescriptorProgress& p) {
+      if (!o.quiet)
+        std::cerr << "\rlcpr calibrate: " << p.done << "/" << p.total << " frames into the histograms"
+                  << std::flush;
+      throwIfStopRequested("stopped while calibrating; nothing was written");
+    });
+    net->setRefiningRanges(false);
+    if (!o.quiet) std::cerr << "\n";
+  }
   Int8Calibration c;
   for (std::size_t k = 0; k < cal.size(); ++k)
     if (cal_set.valid[k]) c.frame_tokens.push_back(cal[k]->token);
@@ -117,6 +129,7 @@ void runCalibrate(const CalibrateOptions& o) {
   c.range_size = o.model.range_size;
   c.frames = static_cast<int>(c.frame_tokens.size());
   c.ranges = net->activationRanges();  // recorded in the blocks, where int8 quantises with them
+  c.range_method = o.ranges;
   c.cpu = CpuFeatures::current().identity();
   // Each precision is timed in the layout --layout gives it (measured: per precision, as the
   // commands that run it will choose), so that --precision auto compares what they will run.
@@ -137,8 +150,8 @@ void runCalibrate(const CalibrateOptions& o) {
   c.min_cosine = cosine.min().item<double>();
   c.mean_cosine = cosine.mean().item<double>();
   writeFileAtomic(o.out, c.toJsonText());
-  std::cout << "lcpr calibrate: " << c.ranges.size() << " activation ranges from " << c.frames
-            << " frames of " << o.role << "; int8 against fp32 on " << held.size()
+  std::cout << "lcpr calibrate: " << c.ranges.size() << " activation ranges (" << c.range_method << ") from "
+            << c.frames << " frames of " << o.role << "; int8 against fp32 on " << held.size()
             << " other frames: cosine min " << c.min_cosine << ", mean " << c.mean_cosine
             << (c.min_cosine >= Int8Calibration::kAutoMinCosine
                     ? ""
@@ -170,6 +183,11 @@ void addCalibrateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--held-out", o->held_out, "other frames int8 is measured against fp32 on")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--ranges", o->ranges,
+                  "how the activation ranges are chosen: least-squares (the least expected squared "
+                  "quantisation error, a second pass over the frames) or min-max (the span the values took)")
+      ->check(CLI::IsMember({"least-squares", "min-max"}))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "calibration JSON to write")->required();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");

@@ -47,24 +47,49 @@ void BasicBlockImpl::foldBatchNorm(bool on, torch::ScalarType type, at::MemoryFo
 }
 
 torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) {
-  if (calibrating_) observe(ranges_["input"], x);
+  const bool observing = calibrating_ || refining_;
+  if (observing) record("input", x);
   torch::Tensor out = folded1_.forward(padded(x)).relu_();
-  if (calibrating_) observe(ranges_["conv1"], out);
+  if (observing) record("conv1", out);
   out = folded2_.forward(padded(out));
-  if (calibrating_) observe(ranges_["conv2"], out);
+  if (observing) record("conv2", out);
   const torch::Tensor identity = folded_down_.defined() ? folded_down_.forward(x) : x;
-  if (calibrating_ && folded_down_.defined()) observe(ranges_["downsample"], identity);
+  if (observing && folded_down_.defined()) record("downsample", identity);
   if (out.scalar_type() == torch::kFloat32)
     out = torch::_add_relu_(out, identity);  // one pass
   else
     out = out.add_(identity).relu_();  // LibTorch 1.13's _add_relu_ has no bfloat16 kernel
-  if (calibrating_) observe(ranges_["output"], out);
+  if (observing) record("output", out);
   return out;
+}
+
+void BasicBlockImpl::record(const char* point, const torch::Tensor& x) {
+  if (calibrating_) {
+    observe(ranges_[point], x);
+  } else if (refining_) {
+    const auto it = histograms_.find(point);
+    if (it != histograms_.end()) it->second.add(x);
+  }
 }
 
 void BasicBlockImpl::setCalibrating(bool on) {
   if (on) ranges_.clear();
   calibrating_ = on;
+  if (on) refining_ = false;
+}
+
+void BasicBlockImpl::setRefiningRanges(bool on) {
+  if (on) {
+    histograms_.clear();
+    for (const auto& [point, range] : ranges_) histograms_.emplace(point, ActivationHistogram(range));
+    calibrating_ = false;
+    refining_ = true;
+    return;
+  }
+  if (refining_)
+    for (const auto& [point, histogram] : histograms_) ranges_[point] = histogram.leastSquaredErrorRange();
+  histograms_.clear();
+  refining_ = false;
 }
 
 void BasicBlockImpl::quantize(bool on, const std::string& name) {

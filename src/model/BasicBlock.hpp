@@ -1,6 +1,10 @@
 #pragma once
 #include <torch/torch.h>
 
+#include <map>
+#include <string>
+
+#include "model/ActivationHistogram.hpp"
 #include "model/ActivationRange.hpp"
 #include "model/FoldedConv.hpp"
 #include "model/QuantizedConv.hpp"
@@ -32,6 +36,12 @@ struct BasicBlockImpl : torch::nn::Module {
   /// "conv2", "downsample" (with a downsample) and "output" (after the final ReLU). Turning it on
   /// clears the ranges.
   void setCalibrating(bool on);
+  /// The second calibration pass (after setCalibrating): while on, the folded float32 path adds
+  /// what each point computes to a histogram over its recorded range; turning it off replaces
+  /// each range by the one of least expected squared quantisation error
+  /// (ActivationHistogram::leastSquaredErrorRange). On needs a recorded range for every point
+  /// (else lcpr::Error).
+  void setRefiningRanges(bool on);
   /// The ranges by point name (those above), recorded or set.
   const ActivationRanges& ranges() const { return ranges_; }
   /// Ranges recorded elsewhere (a calibration file); used by the next quantize(true).
@@ -59,8 +69,11 @@ struct BasicBlockImpl : torch::nn::Module {
   /// quantised tensors is about 15x slower).
   torch::Tensor paddedInt8(const torch::Tensor& q) const;
   bool circular_width_ = false;
-  bool calibrating_ = false;
+  /// Records x at `point` in the calibration pass that is on (setCalibrating, setRefiningRanges).
+  void record(const char* point, const torch::Tensor& x);
+  bool calibrating_ = false, refining_ = false;
   ActivationRanges ranges_;
+  std::map<std::string, ActivationHistogram> histograms_;  ///< by point, while refining
   QuantParams input_params_, output_params_;
   QuantizedConv int8_1_, int8_2_, int8_down_;
   torch::nn::Conv2d down_conv_{nullptr};     ///< downsample[0]

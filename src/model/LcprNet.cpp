@@ -146,6 +146,18 @@ void LcprNetImpl::setCalibrating(bool on) {
     if (auto* block = m->as<BasicBlock>()) block->setCalibrating(on);
 }
 
+void LcprNetImpl::setRefiningRanges(bool on) {
+  if (on && (!folded_ || precision_ != Precision::Fp32))
+    throw Error::at("int8 calibration", "needs the folded float32 network (optimiseForInference at fp32)");
+  const auto blocks = named_modules(/*name_prefix=*/"", /*include_self=*/false);
+  for (const auto& item : blocks)
+    if (const auto* block = item.value()->as<BasicBlock>(); on && block && block->ranges().empty())
+      throw Error::at("int8 calibration of " + item.key(),
+                      "no recorded ranges to refine (setCalibrating first)");
+  for (const auto& item : blocks)
+    if (auto* block = item.value()->as<BasicBlock>()) block->setRefiningRanges(on);
+}
+
 ActivationRanges LcprNetImpl::activationRanges() const {
   ActivationRanges all;
   for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false))

@@ -85,6 +85,13 @@ struct LcprNetImpl : torch::nn::Module {
   /// at Fp32) widens the ranges of the quantised activations; on clears them. Needs that network
   /// (else lcpr::Error).
   void setCalibrating(bool on);
+  /// The second, optional calibration pass (after setCalibrating recorded the ranges): while on,
+  /// every forward of the folded float32 network adds the quantised activations to histograms
+  /// over those ranges; off replaces each range by the one of least expected squared
+  /// quantisation error (ActivationHistogram::leastSquaredErrorRange: clipping the rare largest
+  /// values for finer steps over the rest). Needs that network and recorded ranges (else
+  /// lcpr::Error).
+  void setRefiningRanges(bool on);
   /// The ranges recorded or set, named "<block>.<point>" (BasicBlock::setCalibrating).
   ActivationRanges activationRanges() const;
   /// Sets the ranges Int8 quantises with (re-quantising when it runs Int8). A name that is no

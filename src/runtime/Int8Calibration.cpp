@@ -38,6 +38,7 @@ std::string Int8Calibration::toJsonText() const {
       {"frame_tokens", frame_tokens},
       {"held_out_tokens", held_out_tokens},
       {"ranges", ranges_json},
+      {"range_method", range_method},
       {"accuracy", {{"frames", accuracy_frames}, {"min_cosine", min_cosine}, {"mean_cosine", mean_cosine}}},
       {"timing", {{"cpu", cpu}, {"ms_per_frame", ms_per_frame}}}};
   return j.dump(1) + "\n";
@@ -84,6 +85,11 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
     range.max = r.numberValue(v[1], what + "'s max");
     if (range.min > range.max) r.fail("", what + " has min > max");
     c.ranges[name] = range;
+  }
+  if (j.contains("range_method")) {
+    c.range_method = r.string(j, "range_method");
+    if (c.range_method != "min-max" && c.range_method != "least-squares")
+      r.fail("", "range_method \"" + c.range_method + "\" (min-max or least-squares expected)");
   }
   const nlohmann::json& accuracy = r.object(j, "accuracy");
   c.accuracy_frames = tokenCount(accuracy, "frames", "accuracy");

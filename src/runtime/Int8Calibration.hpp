@@ -19,6 +19,10 @@ struct Int8Calibration {
   int frames = 0;                                          ///< frames the ranges were recorded on
   std::vector<std::string> frame_tokens, held_out_tokens;  ///< their sample tokens, and the held-out ones
   ActivationRanges ranges;
+  /// How the ranges were chosen: "min-max" (the span the values took) or "least-squares" (refined
+  /// for the least expected squared quantisation error, LcprNet::setRefiningRanges). Files
+  /// without the field were written by min-max.
+  std::string range_method = "min-max";
   /// Descriptors of held-out frames, int8 against float32.
   int accuracy_frames = 0;
   double min_cosine = 0.0, mean_cosine = 0.0;

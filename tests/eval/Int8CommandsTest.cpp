@@ -54,6 +54,27 @@ TEST(Int8Commands, CalibrateThenDescribeInInt8WithinCosine0995OfFp32) {
     ASSERT_EQ(range.size(), 2u) << name;
     EXPECT_LE(range[0].get<double>(), range[1].get<double>()) << name;
   }
+  // The default refines the ranges (least expected squared error); each lies within the span the
+  // values took, which --ranges min-max writes.
+  EXPECT_EQ(c["range_method"], "least-squares");
+  EXPECT_NE(r.output.find("activation ranges (least-squares) from 6 frames"), std::string::npos) << r.output;
+  const auto spans = f.dir / "min-max.json";
+  r = test::runLcpr("calibrate" + f.model() + f.split() +
+                    " --role all --frames 6 --held-out 4 --ranges min-max" + " --quiet --out " +
+                    shellQuote(spans.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json m = test::readJson(spans);
+  EXPECT_EQ(m["range_method"], "min-max");
+  EXPECT_EQ(m["frame_tokens"], c["frame_tokens"]);
+  int narrower = 0;
+  for (const auto& [name, span] : m["ranges"].items()) {
+    const double lo = std::min(span[0].get<double>(), 0.0), hi = std::max(span[1].get<double>(), 0.0);
+    const json& refined = c["ranges"][name];
+    EXPECT_GE(refined[0].get<double>(), lo - 1e-9 * (hi - lo)) << name;
+    EXPECT_LE(refined[1].get<double>(), hi + 1e-9 * (hi - lo)) << name;
+    narrower += refined[1].get<double>() - refined[0].get<double>() < (hi - lo) * (1 - 1e-6) ? 1 : 0;
+  }
+  EXPECT_GT(narrower, 0);
   EXPECT_EQ(c["accuracy"]["frames"], 4);
   EXPECT_GE(c["accuracy"]["min_cosine"].get<double>(), 0.995);
   EXPECT_GT(c["timing"]["ms_per_frame"]["fp32"].get<double>(), 0.0);
@@ -118,6 +139,8 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
   one_missing["ranges"].erase("layer4_l.1.output");
   json unknown = good;
   unknown["ranges"]["layer7_i.0.conv1"] = {0.0, 1.0};
+  json method = good;
+  method["range_method"] = "percentile";
   json wrong_format = good;
   wrong_format["format"] = "something-else";
   json numeric_format = good;
@@ -144,6 +167,7 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
       {ck, "int8", write("minmax.json", min_above_max.dump()).string(), "layer2_i.0.conv1\" has min > max"},
       {ck, "int8", write("missing.json", one_missing.dump()).string(), "layer4_l.1.output"},
       {ck, "int8", write("unknown.json", unknown.dump()).string(), "layer7_i.0.conv1"},
+      {ck, "int8", write("method.json", method.dump()).string(), "range_method \"percentile\""},
       {ck, "int8", write("format.json", wrong_format.dump()).string(), "not an int8 calibration"},
       {ck, "int8", write("format32.json", numeric_format.dump()).string(), "not an int8 calibration"},
       {ck, "int8", write("version.json", numeric_version.dump()).string(),

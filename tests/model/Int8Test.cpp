@@ -4,6 +4,8 @@
 // and padding, and refused cleanly without a calibration.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "core/Error.hpp"
 #include "model/BasicBlock.hpp"
 #include "model/LcprNet.hpp"
@@ -67,6 +69,45 @@ TEST(Int8, WithinCosine0995OnEveryParityCase) {
     test::expectCosineToReference("int8", "case " + c.name, d, c.descriptor, kInt8MinCosine);
     EXPECT_GT(test::maxAbsDiff(d, c.descriptor), 1e-6f) << c.name << ": int8 changed nothing (not running?)";
   }
+}
+
+TEST(Int8, RefinedRangesLieWithinTheRecordedOnesAndStayWithinCosine0995) {
+  const auto cases = test::loadParityCases();
+  ASSERT_FALSE(cases.empty());
+  const auto& c = cases.front();
+  LcprNet net;
+  test::makeParityWeights(*net, c.weight_seed);
+  net->eval();
+  const auto in = test::makeParityInputs(c);
+  const auto [cal_images, cal_lidar] = otherFrame(in.images, in.lidar);
+  torch::InferenceMode guard;
+  net->optimiseForInference(Precision::Fp32);
+  test::expectError([&] { net->setRefiningRanges(true); }, {"no recorded ranges to refine"});
+  net->setCalibrating(true);
+  net->forward(cal_images, cal_lidar);
+  net->setCalibrating(false);
+  const ActivationRanges recorded = net->activationRanges();
+  net->setRefiningRanges(true);
+  net->forward(cal_images, cal_lidar);
+  net->setRefiningRanges(false);
+  const ActivationRanges refined = net->activationRanges();
+  ASSERT_EQ(refined.size(), recorded.size());
+  int narrower = 0;
+  for (const auto& [name, r] : recorded) {
+    const ActivationRange& f = refined.at(name);
+    // Within the recorded range widened to contain zero, and containing zero.
+    EXPECT_GE(f.min, std::min(r.min, 0.0)) << name;
+    EXPECT_LE(f.max, std::max(r.max, 0.0)) << name;
+    EXPECT_LE(f.min, 0.0) << name;
+    EXPECT_GE(f.max, 0.0) << name;
+    narrower += f.max - f.min < (std::max(r.max, 0.0) - std::min(r.min, 0.0)) * (1 - 1e-6) ? 1 : 0;
+  }
+  std::cout << narrower << " of " << recorded.size() << " ranges narrowed\n";
+  EXPECT_GT(narrower, 0);
+  net->optimiseForInference(Precision::Int8);
+  ASSERT_EQ(net->precision(), Precision::Int8);
+  test::expectCosineToReference("int8, refined ranges", "case " + c.name, net->forward(in.images, in.lidar),
+                                c.descriptor, kInt8MinCosine);
 }
 
 TEST(Int8, WithinCosine0995OnTheRealKeyframe) {
