@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <stdexcept>
 
 #include "core/Error.hpp"
 #include "model/BasicBlock.hpp"
@@ -34,6 +35,21 @@ void calibrateAndQuantise(LcprNet& net, const torch::Tensor& images, const torch
   net->forward(images, lidar);
   net->setCalibrating(false);
   net->optimiseForInference(Precision::Int8);
+}
+
+/// The first parity case, an eval-mode network with its weights, and its inputs.
+struct FirstCase {
+  test::ParityCase c;
+  LcprNet net;
+  test::ParityInputs in;
+};
+FirstCase firstCase() {
+  const auto cases = test::loadParityCases();
+  if (cases.empty()) throw std::runtime_error("no parity cases");
+  FirstCase f{cases.front(), LcprNet(), test::makeParityInputs(cases.front())};
+  test::makeParityWeights(*f.net, f.c.weight_seed);
+  f.net->eval();
+  return f;
 }
 
 int quantisedBlocks(LcprNet& net) {
@@ -72,13 +88,10 @@ TEST(Int8, WithinCosine0995OnEveryParityCase) {
 }
 
 TEST(Int8, RefinedRangesLieWithinTheRecordedOnesAndStayWithinCosine0995) {
-  const auto cases = test::loadParityCases();
-  ASSERT_FALSE(cases.empty());
-  const auto& c = cases.front();
-  LcprNet net;
-  test::makeParityWeights(*net, c.weight_seed);
-  net->eval();
-  const auto in = test::makeParityInputs(c);
+  FirstCase first = firstCase();
+  const test::ParityCase& c = first.c;
+  LcprNet& net = first.net;
+  const test::ParityInputs& in = first.in;
   const auto [cal_images, cal_lidar] = otherFrame(in.images, in.lidar);
   torch::InferenceMode guard;
   net->optimiseForInference(Precision::Fp32);
@@ -236,13 +249,10 @@ TEST(Int8, CircularPaddingKeepsYawInvarianceWithinInt8Rounding) {
 }
 
 TEST(Int8, RefusedWithoutACalibrationAndTheNetworkStaysAsItWas) {
-  const auto cases = test::loadParityCases();
-  ASSERT_FALSE(cases.empty());
-  const auto& c = cases.front();
-  LcprNet net;
-  test::makeParityWeights(*net, c.weight_seed);
-  net->eval();
-  const auto in = test::makeParityInputs(c);
+  FirstCase first = firstCase();
+  const test::ParityCase& c = first.c;
+  LcprNet& net = first.net;
+  const test::ParityInputs& in = first.in;
   torch::InferenceMode guard;
   net->optimiseForInference(Precision::Fp32);
   test::expectError([&] { net->optimiseForInference(Precision::Int8); },
