@@ -9,7 +9,6 @@
 # Usage: bench/int8_accuracy.sh BUILD_DIR DATAROOT SPLITS CHECKPOINT OUT_DIR
 # Environment: IMAGE_SIZE [32x96]  RANGE_SIZE [8x144]  THREADS [2]  FRAMES [64]  HELD_OUT [32]
 #   CALIBRATION_ROLE [train]  RANGES [least-squares] (lcpr calibrate --ranges: least-squares or min-max)
-#   EQUALISE [1] (0: lcpr calibrate --no-equalise)
 set -euo pipefail
 usage="usage: bench/int8_accuracy.sh BUILD_DIR DATAROOT SPLITS CHECKPOINT OUT_DIR"
 build=${1:?$usage}
@@ -21,12 +20,10 @@ lcpr="$(cd "$build" && pwd)/lcpr"
 sizes="--image-size ${IMAGE_SIZE:-32x96} --range-size ${RANGE_SIZE:-8x144} --threads ${THREADS:-2} --quiet"
 data="--dataroot $dataroot --splits $splits"
 mkdir -p "$out"
-equalise=()
-[ "${EQUALISE:-1}" = 0 ] && equalise=(--no-equalise)
 cal="$out/calibration.json"
 "$lcpr" calibrate --checkpoint "$checkpoint" $data --role "${CALIBRATION_ROLE:-train}" \
   --frames "${FRAMES:-64}" --held-out "${HELD_OUT:-32}" \
-  --ranges "${RANGES:-least-squares}" "${equalise[@]}" $sizes --out "$cal"
+  --ranges "${RANGES:-least-squares}" $sizes --out "$cal"
 for p in fp32 int8; do
   for role in database test; do
     "$lcpr" describe --checkpoint "$checkpoint" $data --role $role --precision $p --calibration "$cal" \
@@ -55,12 +52,10 @@ r = {"frames": int(cos.size), "min_cosine": float(cos.min()), "mean_cosine": flo
      "recall_at_1": {p: metrics(p)[0] for p in ("fp32", "int8")},
      "max_f1": {p: metrics(p)[1] for p in ("fp32", "int8")},
      "calibration": {"frames": c["frames"], "range_method": c.get("range_method", "min-max"),
-                     "equalised": bool(c.get("conv1_channel_max")),
                      "held_out_min_cosine": c["accuracy"]["min_cosine"],
                      "ms_per_frame": c["timing"]["ms_per_frame"], "cpu": c["timing"]["cpu"]}}
 json.dump(r, open(f"{out}/int8_accuracy.json", "w"), indent=1)
-eq = ", conv1 equalised" if r["calibration"]["equalised"] else ""
-print(f"int8 ({r['calibration']['range_method']} ranges{eq}) vs fp32 on {r['frames']} frames: cosine min {r['min_cosine']:.6f} mean {r['mean_cosine']:.6f}; "
+print(f"int8 ({r['calibration']['range_method']} ranges) vs fp32 on {r['frames']} frames: cosine min {r['min_cosine']:.6f} mean {r['mean_cosine']:.6f}; "
       f"top-1 agreement {100 * agree:.2f} % of {r['queries']} queries; R@1 fp32 {r['recall_at_1']['fp32']:.2f} "
       f"int8 {r['recall_at_1']['int8']:.2f}; max F1 fp32 {r['max_f1']['fp32']:.4f} int8 {r['max_f1']['int8']:.4f}")
 PY

@@ -29,7 +29,7 @@ struct CalibrateOptions {
   ModelOptions model;
   std::string dataroot, splits, role = "database", out, ranges = "least-squares";
   int frames = 32, held_out = 16;
-  bool quiet = false, no_equalise = false;
+  bool quiet = false;
 };
 
 /// `count` of `indices` (count <= indices.size()), spread evenly over them.
@@ -88,7 +88,7 @@ void runCalibrate(const CalibrateOptions& o) {
       std::cerr << "\rlcpr calibrate: " << p.done << "/" << p.total << " calibration frames" << std::flush;
     throwIfStopRequested("stopped while calibrating; nothing was written");
   });
-  net->setCalibrating(false, /*equalise=*/!o.no_equalise);
+  net->setCalibrating(false);
   if (!o.quiet) std::cerr << "\n";
   for (const FrameFailure& f : cal_set.failures)
     std::cerr << "lcpr: skipped " << f.token << ": " << f.message << "\n";
@@ -130,7 +130,6 @@ void runCalibrate(const CalibrateOptions& o) {
   c.frames = static_cast<int>(c.frame_tokens.size());
   c.ranges = net->activationRanges();  // recorded in the blocks, where int8 quantises with them
   c.range_method = o.ranges;
-  c.conv1_channel_max = net->conv1ChannelMaxima();
   c.cpu = CpuFeatures::current().identity();
   // Each precision is timed in the layout --layout gives it (measured: per precision, as the
   // commands that run it will choose), so that --precision auto compares what they will run.
@@ -190,8 +189,6 @@ void addCalibrateCommand(CLI::App& app) {
                   "quantisation error, a second pass over the frames) or min-max (the span the values took)")
       ->check(CLI::IsMember({"least-squares", "min-max"}))
       ->capture_default_str();
-  cmd->add_flag("--no-equalise", o->no_equalise,
-                "do not equalise the channels of each block's inner activation (conv1) for int8");
   cmd->add_option("--out", o->out, "calibration JSON to write")->required();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o] { runCalibrate(*o); });

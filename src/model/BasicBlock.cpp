@@ -1,18 +1,11 @@
 #include "model/BasicBlock.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "core/Error.hpp"
 #include "model/WidthPadding.hpp"
 
 namespace lcpr {
 
 namespace {
-
-/// The largest equalisation factor (BasicBlockImpl::setConv1ChannelMax): beyond it the channel is
-/// nearly dead, and a larger factor would only coarsen conv2's weights for it.
-constexpr double kMaxEqualisation = 16.0;
 
 torch::nn::Conv2d makeConv3x3(int64_t in, int64_t out, int64_t stride, bool circular_width) {
   // With circular padding the width is padded by padWidthCircular before the convolution.
@@ -71,59 +64,18 @@ torch::Tensor BasicBlockImpl::forwardFolded(const torch::Tensor& x) {
 }
 
 void BasicBlockImpl::record(const char* point, const torch::Tensor& x) {
-  const bool conv1 = point[0] == 'c' && std::string(point) == "conv1";
   if (calibrating_) {
     observe(ranges_[point], x);
-    if (conv1) {
-      const torch::Tensor m = x.amax({0, 2, 3}).to(torch::kFloat64);
-      recorded_channel_max_ = recorded_channel_max_.defined() ? torch::maximum(recorded_channel_max_, m) : m;
-    }
   } else if (refining_) {
     const auto it = histograms_.find(point);
-    if (it == histograms_.end()) return;
-    it->second.add(conv1 && equalisation_.defined() ? x * equalisation_.view({1, -1, 1, 1}) : x);
+    if (it != histograms_.end()) it->second.add(x);
   }
 }
 
-void BasicBlockImpl::setCalibrating(bool on, bool equalise) {
-  if (on) {
-    ranges_.clear();
-    recorded_channel_max_ = torch::Tensor();
-    setConv1ChannelMax({}, "");
-    refining_ = false;
-  } else if (calibrating_ && recorded_channel_max_.defined()) {
-    const torch::Tensor m = recorded_channel_max_.contiguous();
-    if (equalise) {
-      setConv1ChannelMax(std::vector<double>(m.data_ptr<double>(), m.data_ptr<double>() + m.numel()), "");
-      ranges_["conv1"] = ActivationRange{0.0, (m * equalisation_.to(torch::kFloat64)).max().item<double>()};
-    }
-    recorded_channel_max_ = torch::Tensor();
-  }
+void BasicBlockImpl::setCalibrating(bool on) {
+  if (on) ranges_.clear();
   calibrating_ = on;
-}
-
-void BasicBlockImpl::setConv1ChannelMax(const std::vector<double>& channel_max, const std::string& name) {
-  conv1_channel_max_.clear();
-  equalisation_ = torch::Tensor();
-  int8_1_ = int8_2_ = int8_down_ = QuantizedConv{};  // quantize() builds them with the new scales
-  if (channel_max.empty()) return;
-  const auto channels = static_cast<std::size_t>(conv1->options.out_channels());
-  if (channel_max.size() != channels)
-    throw Error::at("conv1 channel maxima of " + name, std::to_string(channel_max.size()) + " values for " +
-                                                           std::to_string(channels) + " channels");
-  double largest = 0.0;
-  for (const double m : channel_max) {
-    if (!std::isfinite(m) || m < 0)
-      throw Error::at("conv1 channel maxima of " + name, "a value that is not finite and >= 0");
-    largest = std::max(largest, m);
-  }
-  conv1_channel_max_ = channel_max;
-  std::vector<float> k(channels, 1.0f);
-  if (largest > 0)
-    for (std::size_t c = 0; c < channels; ++c)
-      if (channel_max[c] > 0)
-        k[c] = static_cast<float>(std::clamp(std::sqrt(largest / channel_max[c]), 1.0, kMaxEqualisation));
-  equalisation_ = torch::tensor(k);
+  if (on) refining_ = false;
 }
 
 void BasicBlockImpl::setRefiningRanges(bool on) {
@@ -151,14 +103,8 @@ void BasicBlockImpl::quantize(bool on, const std::string& name) {
   };
   input_params_ = params("input");
   output_params_ = params("output");
-  FoldedConv f1 = folded1_, f2 = folded2_;
-  if (equalisation_.defined()) {  // conv1's output channels scaled by k, conv2's inputs by 1 / k
-    f1.weight = folded1_.weight * equalisation_.view({-1, 1, 1, 1});
-    f1.bias = folded1_.bias * equalisation_;
-    f2.weight = folded2_.weight / equalisation_.view({1, -1, 1, 1});
-  }
-  QuantizedConv c1 = QuantizedConv::from(f1, params("conv1"), /*relu=*/true);
-  QuantizedConv c2 = QuantizedConv::from(f2, params("conv2"), /*relu=*/false);
+  QuantizedConv c1 = QuantizedConv::from(folded1_, params("conv1"), /*relu=*/true);
+  QuantizedConv c2 = QuantizedConv::from(folded2_, params("conv2"), /*relu=*/false);
   if (folded_down_.defined()) int8_down_ = QuantizedConv::from(folded_down_, params("downsample"), false);
   int8_1_ = std::move(c1);
   int8_2_ = std::move(c2);

@@ -33,21 +33,9 @@ struct BasicBlockImpl : torch::nn::Module {
 
   /// Int8 calibration: while on, the folded float32 path (foldBatchNorm at float32) widens the
   /// range of each quantised point by what it computes: "input", "conv1" (after its ReLU),
-  /// "conv2", "downsample" (with a downsample) and "output" (after the final ReLU), and records
-  /// the largest value of each channel of conv1. Turning it on clears the ranges; turning it off
-  /// with `equalise` equalises conv1 (setConv1ChannelMax) and scales its range to match, without
-  /// it drops the channel maxima.
-  void setCalibrating(bool on, bool equalise = true);
-  /// Equalisation of the activation between conv1 and conv2 in int8: conv1's output channel c is
-  /// scaled by k_c and conv2's input channel c by 1 / k_c (exact in real arithmetic: ReLU commutes
-  /// with positive scales), so that the channels use more of the one int8 scale their tensor
-  /// shares; k_c = sqrt(max_c' m_c' / m_c) within [1, 16], m_c the largest value channel c took
-  /// over the calibration frames. The "conv1" range is then that of the equalised activation.
-  /// `channel_max`: m_c for each of conv1's output channels (finite, >= 0), empty for none; a
-  /// wrong count is an lcpr::Error naming `name` (this block's module path).
-  void setConv1ChannelMax(const std::vector<double>& channel_max, const std::string& name);
-  /// The channel maxima set or recorded (empty: conv1 is not equalised).
-  const std::vector<double>& conv1ChannelMax() const { return conv1_channel_max_; }
+  /// "conv2", "downsample" (with a downsample) and "output" (after the final ReLU). Turning it on
+  /// clears the ranges.
+  void setCalibrating(bool on);
   /// The second calibration pass (after setCalibrating): while on, the folded float32 path adds
   /// what each point computes to a histogram over its recorded range; turning it off replaces
   /// each range by the one of least expected squared quantisation error
@@ -86,9 +74,6 @@ struct BasicBlockImpl : torch::nn::Module {
   bool calibrating_ = false, refining_ = false;
   ActivationRanges ranges_;
   std::map<std::string, ActivationHistogram> histograms_;  ///< by point, while refining
-  std::vector<double> conv1_channel_max_;
-  torch::Tensor recorded_channel_max_;  ///< float64, while calibrating
-  torch::Tensor equalisation_;          ///< k_c, float32 (undefined: none)
   QuantParams input_params_, output_params_;
   QuantizedConv int8_1_, int8_2_, int8_down_;
   torch::nn::Conv2d down_conv_{nullptr};     ///< downsample[0]

@@ -139,40 +139,11 @@ void LcprNetImpl::foldBatchNorm(bool on) {
   folded_ = on;
 }
 
-void LcprNetImpl::setCalibrating(bool on, bool equalise) {
+void LcprNetImpl::setCalibrating(bool on) {
   if (on && (!folded_ || precision_ != Precision::Fp32))
     throw Error::at("int8 calibration", "needs the folded float32 network (optimiseForInference at fp32)");
   for (const auto& m : modules(/*include_self=*/false))
-    if (auto* block = m->as<BasicBlock>()) block->setCalibrating(on, equalise);
-}
-
-std::map<std::string, std::vector<double>> LcprNetImpl::conv1ChannelMaxima() const {
-  std::map<std::string, std::vector<double>> all;
-  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false))
-    if (const auto* block = item.value()->as<BasicBlock>(); block && !block->conv1ChannelMax().empty())
-      all[item.key() + ".conv1"] = block->conv1ChannelMax();
-  return all;
-}
-
-void LcprNetImpl::setConv1ChannelMaxima(const std::map<std::string, std::vector<double>>& maxima) {
-  std::map<std::string, BasicBlockImpl*> blocks;
-  for (const auto& item : named_modules(/*name_prefix=*/"", /*include_self=*/false))
-    if (auto* block = item.value()->as<BasicBlock>()) blocks[item.key() + ".conv1"] = block;
-  for (const auto& [name, values] : maxima) {  // checked before any block changes
-    const auto block = blocks.find(name);
-    if (block == blocks.end())
-      throw Error::at("conv1 channel maxima " + name,
-                      "names no residual block's conv1 of this " + variantName(config_.variant) + " network");
-    const auto channels = static_cast<std::size_t>(block->second->conv1->options.out_channels());
-    if (values.size() != channels)
-      throw Error::at("conv1 channel maxima " + name, std::to_string(values.size()) + " values for " +
-                                                          std::to_string(channels) + " channels");
-  }
-  for (const auto& [name, block] : blocks) {
-    const auto it = maxima.find(name);
-    block->setConv1ChannelMax(it == maxima.end() ? std::vector<double>{} : it->second, name);
-  }
-  if (folded_ && precision_ == Precision::Int8) foldBatchNorm(true);  // requantised with them
+    if (auto* block = m->as<BasicBlock>()) block->setCalibrating(on);
 }
 
 void LcprNetImpl::setRefiningRanges(bool on) {

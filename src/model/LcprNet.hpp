@@ -1,10 +1,7 @@
 #pragma once
 #include <torch/torch.h>
 
-#include <map>
 #include <optional>
-#include <string>
-#include <vector>
 
 #include "model/ActivationRange.hpp"
 #include "model/EcaLayer.hpp"
@@ -85,10 +82,9 @@ struct LcprNetImpl : torch::nn::Module {
   Precision precision() const { return precision_; }
 
   /// Int8 calibration: while on, every forward of the folded float32 network (optimiseForInference
-  /// at Fp32) widens the ranges of the quantised activations; on clears them. Off with
-  /// `equalise` (the default) equalises each block's conv1 activation by the channel maxima
-  /// recorded (BasicBlock::setConv1ChannelMax). Needs that network (else lcpr::Error).
-  void setCalibrating(bool on, bool equalise = true);
+  /// at Fp32) widens the ranges of the quantised activations; on clears them. Needs that network
+  /// (else lcpr::Error).
+  void setCalibrating(bool on);
   /// The second, optional calibration pass (after setCalibrating recorded the ranges): while on,
   /// every forward of the folded float32 network adds the quantised activations to histograms
   /// over those ranges; off replaces each range by the one of least expected squared
@@ -101,13 +97,6 @@ struct LcprNetImpl : torch::nn::Module {
   /// Sets the ranges Int8 quantises with (re-quantising when it runs Int8). A name that is no
   /// block of this network is an lcpr::Error naming it; missing ones are reported by setPrecision.
   void setActivationRanges(const ActivationRanges& ranges);
-  /// Each block's conv1 channel maxima by "<block>.conv1" (blocks without them are left out):
-  /// what equalises that activation in int8 (BasicBlock::setConv1ChannelMax).
-  std::map<std::string, std::vector<double>> conv1ChannelMaxima() const;
-  /// Sets them (blocks left out get none: not equalised), re-quantising when it runs Int8; a
-  /// name that is no block's conv1, or a wrong count, is an lcpr::Error naming it. The ranges
-  /// must be those calibrated with the same maxima.
-  void setConv1ChannelMaxima(const std::map<std::string, std::vector<double>>& maxima);
 
   /// The inference speed-ups of inferenceLayout(), at precision().
   void optimiseForInference();

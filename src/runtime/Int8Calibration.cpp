@@ -20,8 +20,6 @@ constexpr std::size_t kMaxRanges = 1000;
 constexpr std::uintmax_t kMaxFileBytes = 1 << 20;
 /// The most frames `lcpr calibrate` takes (--frames, --held-out).
 constexpr std::size_t kMaxTokens = 100000;
-/// Far more channels than any convolution of the network has (512): a bound on hostile files.
-constexpr std::size_t kMaxChannels = 4096;
 
 }  // namespace
 
@@ -41,7 +39,6 @@ std::string Int8Calibration::toJsonText() const {
       {"held_out_tokens", held_out_tokens},
       {"ranges", ranges_json},
       {"range_method", range_method},
-      {"conv1_channel_max", conv1_channel_max},
       {"accuracy", {{"frames", accuracy_frames}, {"min_cosine", min_cosine}, {"mean_cosine", mean_cosine}}},
       {"timing", {{"cpu", cpu}, {"ms_per_frame", ms_per_frame}}}};
   return j.dump(1) + "\n";
@@ -93,22 +90,6 @@ Int8Calibration Int8Calibration::fromJsonText(const std::string& text, const std
     c.range_method = r.string(j, "range_method");
     if (c.range_method != "min-max" && c.range_method != "least-squares")
       r.fail("", "range_method \"" + c.range_method + "\" (min-max or least-squares expected)");
-  }
-  if (j.contains("conv1_channel_max")) {
-    const nlohmann::json& maxima = r.object(j, "conv1_channel_max");
-    if (maxima.size() > kMaxRanges)
-      r.fail("", std::to_string(maxima.size()) + " conv1 channel maxima (at most " +
-                     std::to_string(kMaxRanges) + ")");
-    for (const auto& [name, v] : maxima.items()) {
-      const std::string what = "conv1_channel_max \"" + name + "\"";
-      if (!v.is_array() || v.empty() || v.size() > kMaxChannels)
-        r.fail("", what + " is not a list of 1 to " + std::to_string(kMaxChannels) + " numbers");
-      std::vector<double>& values = c.conv1_channel_max[name];
-      for (const nlohmann::json& x : v) {
-        values.push_back(r.numberValue(x, what));
-        if (values.back() < 0) r.fail("", what + " holds a negative value");
-      }
-    }
   }
   const nlohmann::json& accuracy = r.object(j, "accuracy");
   c.accuracy_frames = tokenCount(accuracy, "frames", "accuracy");

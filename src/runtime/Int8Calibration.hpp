@@ -23,10 +23,6 @@ struct Int8Calibration {
   /// for the least expected squared quantisation error, LcprNet::setRefiningRanges). Files
   /// without the field were written by min-max.
   std::string range_method = "min-max";
-  /// The largest value of each channel of every block's conv1 activation, by "<block>.conv1":
-  /// what equalises those activations in int8 (BasicBlock::setConv1ChannelMax). Empty (files
-  /// without the field, or lcpr calibrate --no-equalise): none equalised.
-  std::map<std::string, std::vector<double>> conv1_channel_max;
   /// Descriptors of held-out frames, int8 against float32.
   int accuracy_frames = 0;
   double min_cosine = 0.0, mean_cosine = 0.0;

@@ -57,7 +57,6 @@ void applyCalibration(const Int8Calibration& c, LcprNet& net, const std::string&
     throw Error::at(source, "was made for other weights (digest " + c.weights_digest + ", the checkpoint's " +
                                 digest + "): run lcpr calibrate for this checkpoint");
   try {
-    net->setConv1ChannelMaxima(c.conv1_channel_max);  // before the ranges, which re-quantise
     net->setActivationRanges(c.ranges);
   } catch (const Error& e) {
     throw Error::at(source, e.what());

@@ -55,25 +55,19 @@ TEST(Int8Commands, CalibrateThenDescribeInInt8WithinCosine0995OfFp32) {
     EXPECT_LE(range[0].get<double>(), range[1].get<double>()) << name;
   }
   // The default refines the ranges (least expected squared error); each lies within the span the
-  // values took, which --ranges min-max writes (conv1's, equalised by default, apart: compared
-  // here with a calibration that does not equalise).
+  // values took, which --ranges min-max writes.
   EXPECT_EQ(c["range_method"], "least-squares");
-  // And equalises every block's conv1 by its channel maxima (64 channels in layer1_i).
-  ASSERT_EQ(c["conv1_channel_max"].size(), 14u);
-  EXPECT_EQ(c["conv1_channel_max"]["layer1_i.0.conv1"].size(), 64u);
   EXPECT_NE(r.output.find("activation ranges (least-squares) from 6 frames"), std::string::npos) << r.output;
   const auto spans = f.dir / "min-max.json";
   r = test::runLcpr("calibrate" + f.model() + f.split() +
-                    " --role all --frames 6 --held-out 4 --ranges min-max --no-equalise --quiet --out " +
+                    " --role all --frames 6 --held-out 4 --ranges min-max" + " --quiet --out " +
                     shellQuote(spans.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json m = test::readJson(spans);
   EXPECT_EQ(m["range_method"], "min-max");
   EXPECT_EQ(m["frame_tokens"], c["frame_tokens"]);
-  EXPECT_TRUE(m["conv1_channel_max"].empty());
   int narrower = 0;
   for (const auto& [name, span] : m["ranges"].items()) {
-    if (name.size() > 6 && name.compare(name.size() - 6, 6, ".conv1") == 0) continue;
     const double lo = std::min(span[0].get<double>(), 0.0), hi = std::max(span[1].get<double>(), 0.0);
     const json& refined = c["ranges"][name];
     EXPECT_GE(refined[0].get<double>(), lo - 1e-9 * (hi - lo)) << name;
@@ -147,10 +141,6 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
   unknown["ranges"]["layer7_i.0.conv1"] = {0.0, 1.0};
   json method = good;
   method["range_method"] = "percentile";
-  json negative = good;
-  negative["conv1_channel_max"]["layer2_i.1.conv1"][3] = -1.0;
-  json short_maxima = good;
-  short_maxima["conv1_channel_max"]["layer2_i.1.conv1"].erase(0);
   json wrong_format = good;
   wrong_format["format"] = "something-else";
   json numeric_format = good;
@@ -178,9 +168,6 @@ TEST(Int8Commands, MissingForeignOrCorruptCalibrationsAreOneLineErrors) {
       {ck, "int8", write("missing.json", one_missing.dump()).string(), "layer4_l.1.output"},
       {ck, "int8", write("unknown.json", unknown.dump()).string(), "layer7_i.0.conv1"},
       {ck, "int8", write("method.json", method.dump()).string(), "range_method \"percentile\""},
-      {ck, "int8", write("negative.json", negative.dump()).string(),
-       "conv1_channel_max \"layer2_i.1.conv1\" holds a negative value"},
-      {ck, "int8", write("short.json", short_maxima.dump()).string(), "127 values for 128 channels"},
       {ck, "int8", write("format.json", wrong_format.dump()).string(), "not an int8 calibration"},
       {ck, "int8", write("format32.json", numeric_format.dump()).string(), "not an int8 calibration"},
       {ck, "int8", write("version.json", numeric_version.dump()).string(),

@@ -123,66 +123,6 @@ TEST(Int8, RefinedRangesLieWithinTheRecordedOnesAndStayWithinCosine0995) {
                                 c.descriptor, kInt8MinCosine);
 }
 
-TEST(Int8, EqualisedCalibrationTransfersToAnotherNetworkExactly) {
-  const auto cases = test::loadParityCases();
-  ASSERT_FALSE(cases.empty());
-  const auto& c = cases.front();
-  const auto in = test::makeParityInputs(c);
-  const auto [cal_images, cal_lidar] = otherFrame(in.images, in.lidar);
-  const auto make = [&] {
-    LcprNet net;
-    test::makeParityWeights(*net, c.weight_seed);
-    net->eval();
-    return net;
-  };
-  torch::InferenceMode guard;
-  const auto calibrated = [&](bool equalise) {
-    LcprNet net = make();
-    net->optimiseForInference(Precision::Fp32);
-    net->setCalibrating(true);
-    net->forward(cal_images, cal_lidar);
-    net->setCalibrating(false, equalise);
-    net->setRefiningRanges(true);
-    net->forward(cal_images, cal_lidar);
-    net->setRefiningRanges(false);
-    net->optimiseForInference(Precision::Int8);
-    return net;
-  };
-  LcprNet equalised = calibrated(true), plain = calibrated(false);
-  const auto maxima = equalised->conv1ChannelMaxima();
-  EXPECT_EQ(maxima.size(), 14u);  // every block's conv1
-  EXPECT_EQ(maxima.at("layer1_i.0.conv1").size(), 64u);
-  EXPECT_TRUE(plain->conv1ChannelMaxima().empty());
-  // Equalising scales conv1's range: the equalised activation's largest value is at least the
-  // plain one's.
-  EXPECT_GE(equalised->activationRanges().at("layer3_i.1.conv1").max,
-            plain->activationRanges().at("layer3_i.1.conv1").max);
-  const torch::Tensor d = equalised->forward(in.images, in.lidar);
-  test::expectCosineToReference("int8, conv1 equalised", "case " + c.name, d, c.descriptor, kInt8MinCosine);
-  EXPECT_GT(test::maxAbsDiff(d, plain->forward(in.images, in.lidar)), 1e-7f) << "equalising changed nothing";
-
-  // The maxima and ranges set on another network of the same weights give the same int8 network.
-  LcprNet other = make();
-  other->optimiseForInference(Precision::Fp32);
-  other->setConv1ChannelMaxima(maxima);
-  other->setActivationRanges(equalised->activationRanges());
-  other->optimiseForInference(Precision::Int8);
-  EXPECT_TRUE(torch::equal(other->forward(in.images, in.lidar), d));
-
-  // Maxima naming no block's conv1, or of the wrong count, are refused before anything changes.
-  test::expectError(
-      [&] {
-        other->setConv1ChannelMaxima({{"layer1_i.0.conv2", std::vector<double>(64, 1.0)}});
-      },
-      {"layer1_i.0.conv2", "names no residual block's conv1"});
-  test::expectError(
-      [&] {
-        other->setConv1ChannelMaxima({{"layer1_i.0.conv1", std::vector<double>(63, 1.0)}});
-      },
-      {"layer1_i.0.conv1", "63 values for 64 channels"});
-  EXPECT_TRUE(torch::equal(other->forward(in.images, in.lidar), d));
-}
-
 TEST(Int8, WithinCosine0995OnTheRealKeyframe) {
   const auto s = test::loadParitySample();
   const InputBatch batch = test::paritySampleBatch(s);
