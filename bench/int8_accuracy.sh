@@ -8,7 +8,7 @@
 #
 # Usage: bench/int8_accuracy.sh BUILD_DIR DATAROOT SPLITS CHECKPOINT OUT_DIR
 # Environment: IMAGE_SIZE [32x96]  RANGE_SIZE [8x144]  THREADS [2]  FRAMES [64]  HELD_OUT [32]
-#   CALIBRATION_ROLE [train]  RANGES [least-squares] (lcpr calibrate --ranges: least-squares or min-max)
+#   CALIBRATION_ROLE [train]  RANGES [min-max] (lcpr calibrate --ranges: min-max or least-squares)
 set -euo pipefail
 usage="usage: bench/int8_accuracy.sh BUILD_DIR DATAROOT SPLITS CHECKPOINT OUT_DIR"
 build=${1:?$usage}
@@ -23,7 +23,7 @@ mkdir -p "$out"
 cal="$out/calibration.json"
 "$lcpr" calibrate --checkpoint "$checkpoint" $data --role "${CALIBRATION_ROLE:-train}" \
   --frames "${FRAMES:-64}" --held-out "${HELD_OUT:-32}" \
-  --ranges "${RANGES:-least-squares}" $sizes --out "$cal"
+  --ranges "${RANGES:-min-max}" $sizes --out "$cal"
 for p in fp32 int8; do
   for role in database test; do
     "$lcpr" describe --checkpoint "$checkpoint" $data --role $role --precision $p --calibration "$cal" \

@@ -27,7 +27,7 @@ namespace {
 
 struct CalibrateOptions {
   ModelOptions model;
-  std::string dataroot, splits, role = "database", out, ranges = "least-squares";
+  std::string dataroot, splits, role = "database", out, ranges = "min-max";
   int frames = 32, held_out = 16;
   bool quiet = false;
 };
@@ -184,10 +184,11 @@ void addCalibrateCommand(CLI::App& app) {
   cmd->add_option("--held-out", o->held_out, "other frames int8 is measured against fp32 on")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  cmd->add_option("--ranges", o->ranges,
-                  "how the activation ranges are chosen: least-squares (the least expected squared "
-                  "quantisation error, a second pass over the frames) or min-max (the span the values took)")
-      ->check(CLI::IsMember({"least-squares", "min-max"}))
+  cmd->add_option(
+         "--ranges", o->ranges,
+         "how the activation ranges are chosen: min-max (the span the values took) or "
+         "least-squares (the least expected squared quantisation error, a second pass over the frames)")
+      ->check(CLI::IsMember({"min-max", "least-squares"}))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "calibration JSON to write")->required();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");

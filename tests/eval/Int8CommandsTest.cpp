@@ -54,22 +54,24 @@ TEST(Int8Commands, CalibrateThenDescribeInInt8WithinCosine0995OfFp32) {
     ASSERT_EQ(range.size(), 2u) << name;
     EXPECT_LE(range[0].get<double>(), range[1].get<double>()) << name;
   }
-  // The default refines the ranges (least expected squared error); each lies within the span the
-  // values took, which --ranges min-max writes.
-  EXPECT_EQ(c["range_method"], "least-squares");
-  EXPECT_NE(r.output.find("activation ranges (least-squares) from 6 frames"), std::string::npos) << r.output;
-  const auto spans = f.dir / "min-max.json";
+  // The default is the span the values took; --ranges least-squares refines each within it
+  // (the least expected squared error).
+  EXPECT_EQ(c["range_method"], "min-max");
+  EXPECT_NE(r.output.find("activation ranges (min-max) from 6 frames"), std::string::npos) << r.output;
+  const auto refined_file = f.dir / "least-squares.json";
   r = test::runLcpr("calibrate" + f.model() + f.split() +
-                    " --role all --frames 6 --held-out 4 --ranges min-max" + " --quiet --out " +
-                    shellQuote(spans.string()));
+                    " --role all --frames 6 --held-out 4 --ranges least-squares --out " +
+                    shellQuote(refined_file.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const json m = test::readJson(spans);
-  EXPECT_EQ(m["range_method"], "min-max");
-  EXPECT_EQ(m["frame_tokens"], c["frame_tokens"]);
+  EXPECT_NE(r.output.find("activation ranges (least-squares) from 6 frames"), std::string::npos) << r.output;
+  const json ls = test::readJson(refined_file);
+  EXPECT_EQ(ls["range_method"], "least-squares");
+  EXPECT_EQ(ls["frame_tokens"], c["frame_tokens"]);
+  EXPECT_GE(ls["accuracy"]["min_cosine"].get<double>(), 0.995);
   int narrower = 0;
-  for (const auto& [name, span] : m["ranges"].items()) {
+  for (const auto& [name, span] : c["ranges"].items()) {
     const double lo = std::min(span[0].get<double>(), 0.0), hi = std::max(span[1].get<double>(), 0.0);
-    const json& refined = c["ranges"][name];
+    const json& refined = ls["ranges"][name];
     EXPECT_GE(refined[0].get<double>(), lo - 1e-9 * (hi - lo)) << name;
     EXPECT_LE(refined[1].get<double>(), hi + 1e-9 * (hi - lo)) << name;
     narrower += refined[1].get<double>() - refined[0].get<double>() < (hi - lo) * (1 - 1e-6) ? 1 : 0;
