@@ -39,8 +39,8 @@ struct BasicBlockImpl : torch::nn::Module {
   /// The second calibration pass (after setCalibrating): while on, the folded float32 path adds
   /// what each point computes to a histogram over its recorded range; turning it off replaces
   /// each range by the one of least expected squared quantisation error
-  /// (ActivationHistogram::leastSquaredErrorRange). On needs a recorded range for every point
-  /// (else lcpr::Error).
+  /// (ActivationHistogram::leastSquaredErrorRange). A recorded range that is not finite is an
+  /// lcpr::Error when turning it on; points without a recorded range are not refined.
   void setRefiningRanges(bool on);
   /// The ranges by point name (those above), recorded or set.
   const ActivationRanges& ranges() const { return ranges_; }
