@@ -2,7 +2,8 @@
 # int8 against float32 with trained weights on a synthetic evaluation: calibrates a checkpoint
 # (lcpr calibrate on its training role), describes the database and the test queries of a splits
 # file at both precisions and compares them: descriptor cosine (every frame), top-1 agreement
-# (each query's nearest database frame, squared L2 as lcpr eval ranks), and lcpr eval's Recall@1
+# (each query's nearest database frame, squared L2 as lcpr eval ranks; and the share of queries
+# whose int8 answer lies within 10 m of the fp32 answer), and lcpr eval's Recall@1
 # and max F1 at each precision. Writes OUT/int8_accuracy.json and prints one line.
 # BENCHMARKS.md "int8 inference" holds the results on the benchmark world (bench/learning.sh).
 #
@@ -43,12 +44,16 @@ def top1(p):
     dist = (q * q).sum(1)[:, None] - 2 * q @ db.T + (db * db).sum(1)[None, :]
     return dist.argmin(1)
 agree = float((top1("fp32") == top1("int8")).mean())
+# Where the answers differ, how far apart the two database frames are (metres, in the plane).
+pos = np.load(f"{out}/fp32-database.positions.npy")[:, :2]
+apart = np.linalg.norm(pos[top1("fp32")] - pos[top1("int8")], axis=1)
+within_10m = float((apart <= 10.0).mean())
 def metrics(p):
     m = json.load(open(f"{out}/eval-{p}/results.json"))["models"][0]["experiments"][0]["metrics"]
     return m["recall_at_n_percent"]["1"], m["max_f1_sweep"]
 c = json.load(open(cal))
 r = {"frames": int(cos.size), "min_cosine": float(cos.min()), "mean_cosine": float(cos.mean()),
-     "top1_agreement": agree, "queries": int(d["fp32"]["test"].shape[0]),
+     "top1_agreement": agree, "top1_within_10m": within_10m, "queries": int(d["fp32"]["test"].shape[0]),
      "recall_at_1": {p: metrics(p)[0] for p in ("fp32", "int8")},
      "max_f1": {p: metrics(p)[1] for p in ("fp32", "int8")},
      "calibration": {"frames": c["frames"], "range_method": c.get("range_method", "min-max"),
@@ -56,6 +61,6 @@ r = {"frames": int(cos.size), "min_cosine": float(cos.min()), "mean_cosine": flo
                      "ms_per_frame": c["timing"]["ms_per_frame"], "cpu": c["timing"]["cpu"]}}
 json.dump(r, open(f"{out}/int8_accuracy.json", "w"), indent=1)
 print(f"int8 ({r['calibration']['range_method']} ranges) vs fp32 on {r['frames']} frames: cosine min {r['min_cosine']:.6f} mean {r['mean_cosine']:.6f}; "
-      f"top-1 agreement {100 * agree:.2f} % of {r['queries']} queries; R@1 fp32 {r['recall_at_1']['fp32']:.2f} "
+      f"top-1 agreement {100 * agree:.2f} % of {r['queries']} queries ({100 * within_10m:.2f} % within 10 m); R@1 fp32 {r['recall_at_1']['fp32']:.2f} "
       f"int8 {r['recall_at_1']['int8']:.2f}; max F1 fp32 {r['max_f1']['fp32']:.4f} int8 {r['max_f1']['int8']:.4f}")
 PY
