@@ -4,7 +4,8 @@
 # file at both precisions and compares them: descriptor cosine (every frame), top-1 agreement
 # (each query's nearest database frame, squared L2 as lcpr eval ranks; and the share of queries
 # whose int8 answer lies within 10 m of the fp32 answer), and lcpr eval's Recall@1
-# and max F1 at each precision. Writes OUT/int8_accuracy.json and prints one line.
+# and max F1 at each precision; bf16's cosine and agreement too where the CPU runs bf16. Writes
+# OUT/int8_accuracy.json and prints a line for each.
 # BENCHMARKS.md "int8 inference" holds the results on the benchmark world (bench/learning.sh).
 #
 # Usage: bench/int8_accuracy.sh BUILD_DIR DATAROOT SPLITS CHECKPOINT OUT_DIR
@@ -33,6 +34,13 @@ for p in fp32 int8; do
   "$lcpr" eval --checkpoint "$checkpoint" $data --precision $p --calibration "$cal" $sizes \
     --experiments none --out "$out/eval-$p" > /dev/null
 done
+# bf16 for comparison where this CPU runs it (AVX512_BF16; refused elsewhere, one line).
+bf16=1
+for role in database test; do
+  "$lcpr" describe --checkpoint "$checkpoint" $data --role $role --precision bf16 $sizes \
+    --out "$out/bf16-$role.npy" > "$out/bf16-$role.log" 2>&1 || { bf16=0; break; }
+done
+[ $bf16 = 1 ] || { echo "bf16 not compared: $(tail -1 "$out/bf16-$role.log")"; rm -f "$out"/bf16-*.npy; }
 /usr/bin/python3 - "$out" "$cal" <<'PY'
 import json, sys
 import numpy as np
@@ -59,8 +67,18 @@ r = {"frames": int(cos.size), "min_cosine": float(cos.min()), "mean_cosine": flo
      "calibration": {"frames": c["frames"], "range_method": c.get("range_method", "min-max"),
                      "held_out_min_cosine": c["accuracy"]["min_cosine"],
                      "ms_per_frame": c["timing"]["ms_per_frame"], "cpu": c["timing"]["cpu"]}}
+import os
+if os.path.exists(f"{out}/bf16-test.npy"):
+    d["bf16"] = {r: np.load(f"{out}/bf16-{r}.npy").astype(np.float64) for r in ("database", "test")}
+    bcos = np.concatenate([(d["fp32"][r] * d["bf16"][r]).sum(1) for r in ("database", "test")])
+    r["bf16"] = {"min_cosine": float(bcos.min()), "mean_cosine": float(bcos.mean()),
+                 "top1_agreement": float((top1("fp32") == top1("bf16")).mean())}
 json.dump(r, open(f"{out}/int8_accuracy.json", "w"), indent=1)
 print(f"int8 ({r['calibration']['range_method']} ranges) vs fp32 on {r['frames']} frames: cosine min {r['min_cosine']:.6f} mean {r['mean_cosine']:.6f}; "
       f"top-1 agreement {100 * agree:.2f} % of {r['queries']} queries ({100 * within_10m:.2f} % within 10 m); R@1 fp32 {r['recall_at_1']['fp32']:.2f} "
       f"int8 {r['recall_at_1']['int8']:.2f}; max F1 fp32 {r['max_f1']['fp32']:.4f} int8 {r['max_f1']['int8']:.4f}")
+if "bf16" in r:
+    b = r["bf16"]
+    print(f"bf16 vs fp32 for comparison: cosine min {b['min_cosine']:.6f} mean {b['mean_cosine']:.6f}; "
+          f"top-1 agreement {100 * b['top1_agreement']:.2f} %")
 PY
