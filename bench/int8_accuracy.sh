@@ -51,10 +51,11 @@ def top1(p):
     db, q = d[p]["database"], d[p]["test"]
     dist = (q * q).sum(1)[:, None] - 2 * q @ db.T + (db * db).sum(1)[None, :]
     return dist.argmin(1)
-agree = float((top1("fp32") == top1("int8")).mean())
+answer = {p: top1(p) for p in ("fp32", "int8")}
+agree = float((answer["fp32"] == answer["int8"]).mean())
 # Where the answers differ, how far apart the two database frames are (metres, in the plane).
 pos = np.load(f"{out}/fp32-database.positions.npy")[:, :2]
-apart = np.linalg.norm(pos[top1("fp32")] - pos[top1("int8")], axis=1)
+apart = np.linalg.norm(pos[answer["fp32"]] - pos[answer["int8"]], axis=1)
 within_10m = float((apart <= 10.0).mean())
 def metrics(p):
     m = json.load(open(f"{out}/eval-{p}/results.json"))["models"][0]["experiments"][0]["metrics"]
@@ -72,7 +73,7 @@ if os.path.exists(f"{out}/bf16-test.npy"):
     d["bf16"] = {r: np.load(f"{out}/bf16-{r}.npy").astype(np.float64) for r in ("database", "test")}
     bcos = np.concatenate([(d["fp32"][r] * d["bf16"][r]).sum(1) for r in ("database", "test")])
     r["bf16"] = {"min_cosine": float(bcos.min()), "mean_cosine": float(bcos.mean()),
-                 "top1_agreement": float((top1("fp32") == top1("bf16")).mean())}
+                 "top1_agreement": float((answer["fp32"] == top1("bf16")).mean())}
 json.dump(r, open(f"{out}/int8_accuracy.json", "w"), indent=1)
 print(f"int8 ({r['calibration']['range_method']} ranges) vs fp32 on {r['frames']} frames: cosine min {r['min_cosine']:.6f} mean {r['mean_cosine']:.6f}; "
       f"top-1 agreement {100 * agree:.2f} % of {r['queries']} queries ({100 * within_10m:.2f} % within 10 m); R@1 fp32 {r['recall_at_1']['fp32']:.2f} "

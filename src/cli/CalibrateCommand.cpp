@@ -82,12 +82,16 @@ void runCalibrate(const CalibrateOptions& o) {
   DescriptorPipeline pipeline(m.net, pipelineSettings(o.model));
   LcprNet net = m.net;
   pipeline.prepareNetwork();  // the folded float32 network, which calibration observes
+  // Progress of a pass over the calibration frames, and the stop request's check.
+  const auto progress = [&](const char* what) {
+    return [&o, what](const DescriptorProgress& p) {
+      if (!o.quiet)
+        std::cerr << "\rlcpr calibrate: " << p.done << "/" << p.total << " " << what << std::flush;
+      throwIfStopRequested("stopped while calibrating; nothing was written");
+    };
+  };
   net->setCalibrating(true);
-  const DescriptorSet cal_set = pipeline.describe(cal, {}, [&](const DescriptorProgress& p) {
-    if (!o.quiet)
-      std::cerr << "\rlcpr calibrate: " << p.done << "/" << p.total << " calibration frames" << std::flush;
-    throwIfStopRequested("stopped while calibrating; nothing was written");
-  });
+  const DescriptorSet cal_set = pipeline.describe(cal, {}, progress("calibration frames"));
   net->setCalibrating(false);
   if (!o.quiet) std::cerr << "\n";
   for (const FrameFailure& f : cal_set.failures)
@@ -95,12 +99,7 @@ void runCalibrate(const CalibrateOptions& o) {
   if (o.ranges == "least-squares") {
     // The second pass: the same frames again, into histograms over the ranges just recorded.
     net->setRefiningRanges(true);
-    pipeline.describe(cal, {}, [&](const DescriptorProgress& p) {
-      if (!o.quiet)
-        std::cerr << "\rlcpr calibrate: " << p.done << "/" << p.total << " frames into the histograms"
-                  << std::flush;
-      throwIfStopRequested("stopped while calibrating; nothing was written");
-    });
+    pipeline.describe(cal, {}, progress("frames into the histograms"));
     net->setRefiningRanges(false);
     if (!o.quiet) std::cerr << "\n";
   }

@@ -27,9 +27,11 @@ std::vector<int> candidateEdges(int first, int last) {
 
 }  // namespace
 
-ActivationHistogram::ActivationHistogram(const ActivationRange& range) : counts_(kBins, 0.0) {
+ActivationHistogram::ActivationHistogram(const ActivationRange& range, const std::string& what)
+    : counts_(kBins, 0.0) {
   if (range.empty() || !std::isfinite(range.min) || !std::isfinite(range.max))
-    throw Error::at("activation histogram", "needs a finite range (the min/max calibration pass first)");
+    throw Error::at("activation range " + what,
+                    "missing or not finite: no histogram over it (the min/max calibration pass first)");
   lo_ = std::min(range.min, 0.0);
   hi_ = std::max(range.max, 0.0);
 }
@@ -45,19 +47,11 @@ void ActivationHistogram::add(const at::Tensor& x) {
   for (int i = 0; i < kBins; ++i) counts_[static_cast<std::size_t>(i)] += a[i];
 }
 
-void ActivationHistogram::addToBin(int bin, double count) {
-  if (bin < 0) {
-    zeros_ += count;
-    return;
-  }
-  counts_.at(static_cast<std::size_t>(bin)) += count;
-}
-
 double ActivationHistogram::expectedSquaredError(double a, double b) const {
-  const double width = (hi_ - lo_) / kBins, step = (b - a) / 255.0;
+  const double step = (b - a) / 255.0;
   double sum = 0, total = zeros_;
   for (int i = 0; i < kBins; ++i) {
-    const double n = counts_[static_cast<std::size_t>(i)], c = lo_ + (i + 0.5) * width;
+    const double n = counts_[static_cast<std::size_t>(i)], c = centre(i);
     total += n;
     if (c < a)
       sum += n * (a - c) * (a - c);
@@ -79,7 +73,7 @@ ActivationRange ActivationHistogram::leastSquaredErrorRange() const {
   const double width = (hi_ - lo_) / kBins;
   std::vector<double> p0(kBins + 1, 0.0), p1(kBins + 1, 0.0), p2(kBins + 1, 0.0);
   for (int i = 0; i < kBins; ++i) {
-    const double n = counts_[static_cast<std::size_t>(i)], c = lo_ + (i + 0.5) * width;
+    const double n = counts_[static_cast<std::size_t>(i)], c = centre(i);
     p0[i + 1] = p0[i] + n;
     p1[i + 1] = p1[i] + n * c;
     p2[i + 1] = p2[i] + n * c * c;

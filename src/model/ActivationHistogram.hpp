@@ -2,7 +2,7 @@
 // The distribution of an activation's values over calibration frames, on a fixed range: what
 // chooses the range int8 quantises an activation with (Precision::Int8) when that range should
 // not be the whole span the values took. Torch-free but for add().
-#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "model/ActivationRange.hpp"
@@ -20,14 +20,12 @@ class ActivationHistogram {
   static constexpr int kBins = 2048;
 
   /// `range`: the span the values take (the min/max calibration pass); an empty or non-finite
-  /// range is an lcpr::Error.
-  explicit ActivationHistogram(const ActivationRange& range);
+  /// range is an lcpr::Error naming `what` (the activation, e.g. "layer1_i.0.conv1").
+  ActivationHistogram(const ActivationRange& range, const std::string& what);
 
   /// Adds the values of x (float32, any shape and layout); values outside the range are counted
   /// in its first or last bin.
   void add(const at::Tensor& x);
-  /// Adds `count` values in bin `bin` (0 <= bin < kBins), or exact zeros with bin < 0.
-  void addToBin(int bin, double count);
 
   /// The range [a, b] (a <= 0 <= b, a bin edge each, within the histogram's range) whose affine
   /// uint8 quantisation (step (b - a) / 255) has the least expected squared error over the
@@ -45,6 +43,8 @@ class ActivationHistogram {
   const std::vector<double>& counts() const { return counts_; }
 
  private:
+  /// The centre of bin i.
+  double centre(int i) const { return lo_ + (i + 0.5) * (hi_ - lo_) / kBins; }
   double lo_ = 0, hi_ = 0;
   std::vector<double> counts_;
   double zeros_ = 0;

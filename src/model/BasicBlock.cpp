@@ -81,7 +81,7 @@ void BasicBlockImpl::setCalibrating(bool on) {
 void BasicBlockImpl::setRefiningRanges(bool on) {
   if (on) {
     histograms_.clear();
-    for (const auto& [point, range] : ranges_) histograms_.emplace(point, ActivationHistogram(range));
+    for (const auto& [point, range] : ranges_) histograms_.emplace(point, ActivationHistogram(range, point));
     calibrating_ = false;
     refining_ = true;
     return;

@@ -139,16 +139,19 @@ void LcprNetImpl::foldBatchNorm(bool on) {
   folded_ = on;
 }
 
-void LcprNetImpl::setCalibrating(bool on) {
-  if (on && (!folded_ || precision_ != Precision::Fp32))
+void LcprNetImpl::requireFoldedFp32ForCalibration() const {
+  if (!folded_ || precision_ != Precision::Fp32)
     throw Error::at("int8 calibration", "needs the folded float32 network (optimiseForInference at fp32)");
+}
+
+void LcprNetImpl::setCalibrating(bool on) {
+  if (on) requireFoldedFp32ForCalibration();
   for (const auto& m : modules(/*include_self=*/false))
     if (auto* block = m->as<BasicBlock>()) block->setCalibrating(on);
 }
 
 void LcprNetImpl::setRefiningRanges(bool on) {
-  if (on && (!folded_ || precision_ != Precision::Fp32))
-    throw Error::at("int8 calibration", "needs the folded float32 network (optimiseForInference at fp32)");
+  if (on) requireFoldedFp32ForCalibration();
   const auto blocks = named_modules(/*name_prefix=*/"", /*include_self=*/false);
   for (const auto& item : blocks)
     if (const auto* block = item.value()->as<BasicBlock>(); on && block && block->ranges().empty())

@@ -156,6 +156,8 @@ struct LcprNetImpl : torch::nn::Module {
   /// The dtype of the stems, stages and fusion blocks in this forward: bfloat16 on the folded
   /// inference path at Precision::Bf16, else float32.
   torch::ScalarType computeType() const;
+  /// Both calibration passes observe the folded float32 network: lcpr::Error otherwise.
+  void requireFoldedFp32ForCalibration() const;
   FoldedConv folded_stem_;  ///< conv1_i with bn1_i
 };
 TORCH_MODULE(LcprNet);

@@ -5,6 +5,7 @@
 
 #include "core/Error.hpp"
 #include "model/ActivationHistogram.hpp"
+#include "support/ErrorMatchers.hpp"
 
 namespace lcpr {
 namespace {
@@ -16,7 +17,7 @@ ActivationRange rangeOf(const torch::Tensor& x) {
 }
 
 ActivationHistogram histogramOf(const torch::Tensor& x) {
-  ActivationHistogram h(rangeOf(x));
+  ActivationHistogram h(rangeOf(x), "x");
   h.add(x);
   return h;
 }
@@ -92,7 +93,7 @@ TEST(ActivationHistogram, SignedValuesAreClippedOnBothSides) {
 TEST(ActivationHistogram, ZerosAloneAndEmptyHistogramsKeepTheRange) {
   ActivationRange span;
   span.include(-1.0, 3.0);
-  ActivationHistogram h(span);
+  ActivationHistogram h(span, "zeros");
   h.add(torch::zeros({1000}));
   EXPECT_EQ(h.zeros(), 1000.0);
   ActivationRange r = h.leastSquaredErrorRange();
@@ -101,7 +102,7 @@ TEST(ActivationHistogram, ZerosAloneAndEmptyHistogramsKeepTheRange) {
   // A range that does not contain zero is widened to contain it.
   ActivationRange positive;
   positive.include(2.0, 5.0);
-  const ActivationHistogram p(positive);
+  const ActivationHistogram p(positive, "positive");
   EXPECT_EQ(p.lo(), 0.0);
   r = p.leastSquaredErrorRange();
   EXPECT_EQ(r.min, 0.0);
@@ -111,7 +112,7 @@ TEST(ActivationHistogram, ZerosAloneAndEmptyHistogramsKeepTheRange) {
 TEST(ActivationHistogram, ValuesOutsideTheRangeCountAtItsEnds) {
   ActivationRange span;
   span.include(0.0, 1.0);
-  ActivationHistogram h(span);
+  ActivationHistogram h(span, "three");
   h.add(torch::tensor({-5.0f, 0.5f, 7.0f}));
   EXPECT_EQ(h.counts().front(), 1.0);
   EXPECT_EQ(h.counts().back(), 1.0);
@@ -119,10 +120,12 @@ TEST(ActivationHistogram, ValuesOutsideTheRangeCountAtItsEnds) {
 }
 
 TEST(ActivationHistogram, AnEmptyOrNonFiniteRangeIsAnError) {
-  EXPECT_THROW(ActivationHistogram(ActivationRange{}), Error);
+  test::expectError([] { ActivationHistogram(ActivationRange{}, "layer1_i.0.conv1"); },
+                    {"activation range layer1_i.0.conv1", "missing or not finite"});
   ActivationRange inf;
   inf.include(0.0, std::numeric_limits<double>::infinity());
-  EXPECT_THROW(ActivationHistogram{inf}, Error);
+  test::expectError([&] { ActivationHistogram(inf, "layer4_l.1.output"); },
+                    {"layer4_l.1.output", "not finite"});
 }
 
 }  // namespace
