@@ -24,6 +24,7 @@ struct FusionBlockImpl : torch::nn::Module {
   void setFastAttention(bool on) { fast_attention_ = on; }
   /// Training (with gradients, float32): attention through
   /// MultiHeadAttention::forwardChannelMajorTrainable. Within float rounding of the reference's.
+  /// Inputs of another type (bfloat16 under autocast) keep LibTorch's products whatever this says.
   void setConvAttentionInTraining(bool on) { train_conv_attention_ = on; }
   /// Folds both VertConvs' BatchNorms (VertConv::foldBatchNorm) and keeps the attention's weights
   /// in `type` (MultiHeadAttention::setInferenceType). With a type other than float32 the inputs

@@ -8,7 +8,7 @@ namespace lcpr {
 
 void prepareForTraining(LcprNetImpl& net, const TrainingSpeedups& speedups) {
   net.setChannelsLast(speedups.channels_last);
-  net.setConvAttentionInTraining(speedups.conv_attention);
+  net.setConvAttentionInTraining(speedups.convAttentionRuns());
   torch::NoGradGuard no_grad;
   const at::MemoryFormat format =
       speedups.channels_last ? at::MemoryFormat::ChannelsLast : at::MemoryFormat::Contiguous;

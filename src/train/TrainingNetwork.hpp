@@ -16,7 +16,7 @@ namespace lcpr {
 /// before the optimiser takes its first step (its moments take the parameters' layout). The
 /// values, the state dict and the checkpoints' contents are unchanged (checkpoints record the
 /// strides, which PyTorch and lcpr both read). The attention's products as oneDNN convolutions
-/// with TrainingSpeedups::conv_attention (LcprNetImpl::setConvAttentionInTraining).
+/// where TrainingSpeedups::convAttentionRuns() (LcprNetImpl::setConvAttentionInTraining).
 void prepareForTraining(LcprNetImpl& net, const TrainingSpeedups& speedups);
 
 /// FusedAdam with `speedups.fused_adam`, else LibTorch's Adam, over `params`.

@@ -59,7 +59,7 @@ std::string TrainingSpeedups::name() const {
   std::string s;
   for (const auto& [on, what] :
        {std::pair{channels_last, "channels-last"},
-        std::pair{conv_attention && !bf16_autocast, "oneDNN attention"},
+        std::pair{convAttentionRuns(), "oneDNN attention"},
         std::pair{bf16_autocast, "bf16 autocast"}, std::pair{fused_adam, "fused Adam"}})
     if (on) s += (s.empty() ? "" : " + ") + std::string(what);
   return s.empty() ? "none" : s;

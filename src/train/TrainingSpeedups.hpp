@@ -31,8 +31,7 @@ struct TrainingSpeedups {
   bool channels_last = false;
   /// The fusion blocks' attention products (scores and weighted values, forward and backward) as
   /// oneDNN convolutions instead of LibTorch's matrix products
-  /// (MultiHeadAttention::forwardChannelMajorTrainable); float32 steps only (under bf16 autocast
-  /// the attention runs LibTorch's bfloat16 products whatever this says, and name() omits it).
+  /// (MultiHeadAttention::forwardChannelMajorTrainable); float32 steps only: convAttentionRuns().
   bool conv_attention = false;
   /// The forward pass under bfloat16 autocast (TrainPrecision::Bf16).
   bool bf16_autocast = false;
@@ -47,6 +46,9 @@ struct TrainingSpeedups {
   static TrainingSpeedups forCpu(bool has_avx512, bool has_avx512_bf16, TrainPrecision precision);
   /// forCpu for this CPU.
   static TrainingSpeedups forThisCpu(TrainPrecision precision = TrainPrecision::Fp32);
+  /// Whether the attention's products run as oneDNN convolutions in this step: conv_attention,
+  /// but never under bf16 autocast, where the attention runs LibTorch's bfloat16 products.
+  bool convAttentionRuns() const { return conv_attention && !bf16_autocast; }
   /// "channels-last + oneDNN attention + fused Adam", ..., "none".
   std::string name() const;
 };

@@ -112,6 +112,8 @@ TEST(TrainingSpeedups, ChoiceFollowsTheCpu) {
   TrainingSpeedups both = TrainingSpeedups::none();
   both.conv_attention = both.bf16_autocast = true;
   EXPECT_EQ(both.name(), "bf16 autocast") << "the name says what runs";
+  EXPECT_FALSE(both.convAttentionRuns()) << "and so does the network's switch";
+  EXPECT_TRUE(zen5_fp32.convAttentionRuns());
   const TrainingSpeedups zen3 = TrainingSpeedups::forCpu(false, false, TrainPrecision::Auto);
   EXPECT_EQ(zen3.name(), "fused Adam");
   EXPECT_NE(zen3.reason.find("no AVX-512"), std::string::npos) << zen3.reason;
