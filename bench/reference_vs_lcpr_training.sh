@@ -10,13 +10,20 @@
 # Environment: THREADS [2]  ROUNDS [2]  ITERATIONS [5]  SIZES ["64x192/8x288 256x704/32x1056"]
 #              CONFIGS [fp32,default,auto]: bench_train_step's --configs (e.g. add
 #              default+conv-attention on a CPU whose default leaves the attention to LibTorch)
+#              SHARED: if set, all CONFIGS in one bench_train_step process, their steps alternated
+#              (each has its own network in memory, and the others' steps run in between: a
+#              step measured 3-10 % slower with four of them than alone); by default each
+#              configuration runs alone in its own process, as `lcpr train` runs one network,
+#              right after the reference's process.
 set -euo pipefail
 build=${1:?usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR}
 parity=${2:?usage: bench/reference_vs_lcpr_training.sh BUILD_DIR PARITY_DIR}
 root="$(cd "$(dirname "$0")/.." && pwd)"
 threads=${THREADS:-2}
 iterations=${ITERATIONS:-5}
-export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824
+configs=${CONFIGS:-fp32,default,auto}
+# lcpr's allocator settings (core/AllocatorTuning) for the reference too: no trimming.
+export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=18446744073709551615
 echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
   "$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512_bf16|avx512_vnni|avx_vnni)$' | tr '\n' ' ')"
 for size in ${SIZES:-64x192/8x288 256x704/32x1056}; do
@@ -26,7 +33,14 @@ for size in ${SIZES:-64x192/8x288 256x704/32x1056}; do
     echo "== $image / $range, round $round, load average $(cut -d' ' -f1-3 /proc/loadavg)"
     /usr/bin/python3 "$root/bench/reference_train_step.py" --parity "$parity" --threads "$threads" \
       --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range"
-    "$build/bench/bench_train_step" --configs "${CONFIGS:-fp32,default,auto}" --threads "$threads" \
-      --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
+    if [[ -n "${SHARED:-}" ]]; then
+      "$build/bench/bench_train_step" --configs "$configs" --threads "$threads" \
+        --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
+      continue
+    fi
+    for config in ${configs//,/ }; do
+      "$build/bench/bench_train_step" --configs "$config" --threads "$threads" \
+        --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
+    done
   done
 done
