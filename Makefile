@@ -3,7 +3,7 @@
 #   make test            installs what is missing, builds, runs every test
 # Reliability, in a second build folder with clang, ASan + UBSan and the fuzz targets:
 #   make test-sanitize   every test under AddressSanitizer + UndefinedBehaviorSanitizer (but the two
-#                        learning tests, SANITIZE_SKIP)
+#                        learning tests and the allocator's, SANITIZE_SKIP)
 #   make fuzz            every libFuzzer target for FUZZ_SECONDS (default 60) each
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
@@ -21,7 +21,8 @@ space := $(empty) $(empty)
 # The two learning tests (each trains a network, 10 and 5 minutes under ASan on 2 cores) run in
 # the Release stage only, to keep CI within its time: what they run is sanitized by the other
 # tests (TrainRun trains and resumes; the loop layer's own tests register, optimise and write edges).
-SANITIZE_SKIP ?= TrainLearns|LoopClosure
+# AllocatorTuning checks glibc's malloc settings, which AddressSanitizer's allocator replaces.
+SANITIZE_SKIP ?= TrainLearns|LoopClosure|AllocatorTuning
 ifneq ($(strip $(SANITIZE_LAYERS)),)
 SANITIZE_TARGETS = --target fuzzers $(addprefix test_,$(SANITIZE_LAYERS))
 # Without the lcpr executable: the tests that run it (GoogleTest suites named *Cli) are left out.

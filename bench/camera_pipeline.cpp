@@ -3,7 +3,6 @@
 // cameras): 60 ms on this machine. Run:
 //   build/bench/bench_camera_pipeline [--benchmark_repetitions=10]
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 #include <time.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "GoogleBenchmarkMain.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "core/ImageNormalization.hpp"
 #include "core/PilResize.hpp"
 #include "data/CameraPipeline.hpp"
@@ -128,7 +128,6 @@ BENCHMARK(BM_CameraPipeline)
 
 int main(int argc, char** argv) {
   // As the lcpr binary does (docs/PLATFORM.md "Allocator"): no mmap/munmap churn for large buffers.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
   return lcpr::bench::googleBenchmarkMain("bench_camera_pipeline", argc, argv);
 }

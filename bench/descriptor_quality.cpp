@@ -10,7 +10,6 @@
 // Weights: LcprNet's initialisation (torchvision's for the ResNet parts) from --seed; no trained
 // weights exist in this repository, so the recall figures compare the precisions, nothing more.
 #include <ATen/Parallel.h>
-#include <malloc.h>
 #include <torch/torch.h>
 
 #include <CLI/CLI.hpp>
@@ -24,6 +23,7 @@
 
 #include "GuardedMain.hpp"
 #include "LoadAverage.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "core/RecallAtN.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "model/InputBatch.hpp"
@@ -202,8 +202,7 @@ int keyframeRun(const fs::path& dir, int seed) {
 }
 
 int run(int argc, char** argv) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
   CLI::App app{"bench_descriptor_quality: bf16 vs fp32 and fast vs exact images, on the descriptor"};
   std::string dataroot, keyframe;
   int seed = 0, threads = 2;

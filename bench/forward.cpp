@@ -6,7 +6,6 @@
 // busy machine slows both alike. --profile N breaks N forwards of the chosen network down by
 // operator (LibTorch's profiler): where the time goes besides the convolutions.
 #include <ATen/Parallel.h>
-#include <malloc.h>
 #include <time.h>
 #include <torch/torch.h>
 
@@ -24,6 +23,7 @@
 #include "GuardedMain.hpp"
 #include "LoadAverage.hpp"
 #include "OpProfile.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "core/CpuFeatures.hpp"
 #include "model/LcprNet.hpp"
 
@@ -140,8 +140,7 @@ void report(const char* label, const Samples& s, const Options& o) {
 }
 
 int run(int argc, char** argv) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
 
   CLI::App app{"bench_forward: LCPR forward time at paper size"};
   Options o;

@@ -2,7 +2,6 @@
 // Reference (LCPR tools/gen_range.py, numpy): 17 ms on this machine. Run:
 //   build/bench/bench_range_projection [--benchmark_repetitions=10]
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cstring>
@@ -11,6 +10,7 @@
 #include <stdexcept>
 
 #include "GoogleBenchmarkMain.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "core/RangeProjection.hpp"
 #include "core/RotateYaw.hpp"
 
@@ -58,7 +58,6 @@ BENCHMARK(BM_RotateYaw)->ComputeStatistics("min", minOf)->Unit(benchmark::kMicro
 
 int main(int argc, char** argv) {
   // As the lcpr binary does (docs/PLATFORM.md "Allocator"): no mmap/munmap churn for large buffers.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
   return lcpr::bench::googleBenchmarkMain("bench_range_projection", argc, argv);
 }

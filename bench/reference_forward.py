@@ -7,8 +7,9 @@ the reference's arithmetic.
 
 Usage: reference_forward.py --parity PARITY_DIR [--threads 2] [--iterations 10] [--warmup 3]
 Prints the parity check, then one line: min and median wall-clock ms of the paper-size forward
-(batch 1, torch.inference_mode). Set MALLOC_MMAP_THRESHOLD_=MALLOC_TRIM_THRESHOLD_=1073741824 in
-the environment for the allocator settings lcpr's programs use (bench/reference_vs_lcpr.sh).
+(batch 1, torch.inference_mode). Set MALLOC_MMAP_THRESHOLD_=1073741824 and
+MALLOC_TRIM_THRESHOLD_=18446744073709551615 (no trimming) in the environment for the allocator
+settings lcpr's programs use (bench/reference_vs_lcpr.sh, docs/PLATFORM.md "Allocator").
 """
 import argparse
 import json

@@ -13,7 +13,8 @@ parity=${2:?usage: bench/reference_vs_lcpr.sh BUILD_DIR PARITY_DIR}
 root="$(cd "$(dirname "$0")/.." && pwd)"
 threads=${THREADS:-2}
 iterations=${ITERATIONS:-8}
-export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824
+# lcpr's allocator settings (core/AllocatorTuning) for the reference too: no trimming.
+export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=18446744073709551615
 echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
   "$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512_bf16|avx512_vnni|avx_vnni)$' | tr '\n' ' ')"
 precisions="fp32 int8"

@@ -6,7 +6,6 @@
 //
 //   bench_streaming --dataroot /tmp/synth --frames 12 --rounds 3 [--precision bf16] [--fast-images]
 #include <ATen/Parallel.h>
-#include <malloc.h>
 #include <torch/torch.h>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +18,7 @@
 
 #include "GuardedMain.hpp"
 #include "LoadAverage.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "data/NuScenesDataset.hpp"
 #include "model/InputBatch.hpp"
 #include "model/LcprNet.hpp"
@@ -47,8 +47,7 @@ struct Options {
 };
 
 int run(int argc, char** argv) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
 
   CLI::App app{"bench_streaming: raw files -> descriptors, streamed, against the network alone"};
   Options o;

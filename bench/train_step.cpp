@@ -11,7 +11,6 @@
 // takes on this CPU by default, float32) or auto (with --train-precision auto). Parts apply in
 // order: "default+torch-attention" is the default without the attention's convolutions.
 #include <ATen/Parallel.h>
-#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -26,6 +25,7 @@
 #include "LoadAverage.hpp"
 #include "OpProfile.hpp"
 #include "cli/ImageSizeOption.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "core/CpuFeatures.hpp"
 #include "core/Error.hpp"
 #include "model/InputResolution.hpp"
@@ -83,8 +83,7 @@ double median(std::vector<double> v) {
 }
 
 int run(int argc, char** argv) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
   CLI::App app{"bench_train_step: lcpr's training step, configurations alternated"};
   int threads = 2, iterations = 6, warmup = 2;
   std::string image_size = "64x192", range_size = "8x288", configs = "fp32,auto";

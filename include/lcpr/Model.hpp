@@ -69,9 +69,10 @@ class Model {
 /// LibTorch's default, one per core).
 void setThreads(int threads);
 
-/// Keeps large allocations mapped instead of returning them to the system after every frame, as
-/// the lcpr programs do (glibc's mallopt; 2-3.5x faster inference). Process-wide: call it once,
-/// early, if your application agrees.
+/// Keeps large allocations in the heap and the heap at its peak instead of returning memory to
+/// the system after every frame or training step, as the lcpr programs do (glibc's mallopt:
+/// 2-3.5x faster inference, training at paper size 1.2x faster). The process then keeps its peak
+/// memory until it exits. Process-wide: call it once, early, if your application agrees.
 void tuneAllocator();
 
 }  // namespace lcpr

@@ -1,6 +1,5 @@
 // lcpr: LiDAR-camera place recognition (LCPR, Zhou et al., RA-L 2024) in C++.
 #include <c10/util/Exception.h>
-#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -13,15 +12,15 @@
 #include "cli/OneLine.hpp"
 #include "cli/ParseErrorLine.hpp"
 #include "cli/SignalHandling.hpp"
+#include "core/AllocatorTuning.hpp"
 #include "core/Error.hpp"
 #include "core/StopRequest.hpp"
 #include "model/AsanTensorCache.hpp"
 
 int main(int argc, char** argv) {
-  // glibc returns every large tensor to the OS and maps it again: 2-3.5x slower (docs/PLATFORM.md "Allocator").
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  lcpr::useAsanTensorCache();  // the same for a sanitizer build, whose allocator ignores mallopt
+  // glibc would return large tensors to the OS and fault them in again (docs/PLATFORM.md "Allocator").
+  lcpr::tuneAllocatorForTensors();
+  lcpr::useAsanTensorCache();  // the same for a sanitizer build, whose allocator ignores glibc's settings
   lcpr::cli::installSignalHandlers();
 
   CLI::App app{"lcpr: multimodal (LiDAR + six cameras) place recognition, a C++ LCPR"};

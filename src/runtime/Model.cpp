@@ -3,7 +3,6 @@
 // descriptor.
 #include "lcpr/Model.hpp"
 
-#include <malloc.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "core/AllocatorTuning.hpp"
 #include "core/Error.hpp"
 #include "core/PilResize.hpp"
 #include "model/InputResolution.hpp"
@@ -141,8 +141,7 @@ void setThreads(int threads) {
 }
 
 void tuneAllocator() {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  tuneAllocatorForTensors();
 }
 
 }  // namespace lcpr

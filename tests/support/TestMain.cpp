@@ -2,16 +2,15 @@
 // needs (docs/PLATFORM.md "Allocator"), the CPU features the tests run with (a run capped by
 // ONEDNN_MAX_CPU_ISA says so), then GoogleTest.
 #include <gtest/gtest.h>
-#include <malloc.h>
 
 #include <cstring>
 #include <iostream>
 
+#include "core/AllocatorTuning.hpp"
 #include "core/CpuFeatures.hpp"
 
 int main(int argc, char** argv) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  lcpr::tuneAllocatorForTensors();
   ::testing::InitGoogleTest(&argc, argv);
   // Not into a test listing, which CTest parses.
   if (!::testing::GTEST_FLAG(list_tests))
