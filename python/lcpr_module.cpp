@@ -338,8 +338,9 @@ py::object readSplits(const std::filesystem::path& path) {
 
 PYBIND11_MODULE(lcpr, m) {
   m.doc() = "LCPR multimodal (six cameras + LiDAR) place recognition: the lcpr C++ library from Python";
-  // As every lcpr program (docs/PLATFORM.md "Allocator"): large tensors stay mapped instead of
-  // being returned to the system after every forward pass (2-3.5x faster).
+  // As every lcpr program (docs/PLATFORM.md "Allocator"): large tensors stay in the heap, which
+  // keeps its peak, instead of being returned to the system after every forward pass (2-3.5x
+  // faster).
   lcpr::tuneAllocator();
 
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
