@@ -7,9 +7,9 @@ namespace lcpr {
 /// heap's free top to the system (M_TRIM_THRESHOLD off). Without the first, glibc maps and unmaps
 /// each large tensor and the kernel zeroes its pages again on every frame (inference 3.5x slower);
 /// with a finite trim threshold, a training step that frees more than that threshold at once
-/// hands the memory back and faults it in again on the next step (at paper size 1 GiB let about
-/// 400,000 page faults a step through: 15.6 s a step against 12.8 s). The price: the process
-/// keeps its peak heap until it exits. Process-wide; call it first thing in main.
+/// hands the memory back and faults it in again on the next step (docs/PLATFORM.md "Allocator"
+/// has the measurements). The price: the process keeps its peak heap until it exits.
+/// Process-wide; call it first thing in main.
 void tuneAllocatorForTensors();
 
 }  // namespace lcpr

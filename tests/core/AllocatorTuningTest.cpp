@@ -23,12 +23,12 @@ TEST(AllocatorTuning, LargeBlocksComeFromTheHeapWhichKeepsItsFreeTop) {
   const struct mallinfo2 held = mallinfo2();
   EXPECT_EQ(held.hblkhd, before.hblkhd)
       << "a 700 MB block was mapped on its own instead of taken from the heap";
-  EXPECT_GE(held.arena, before.arena + 2 * block);
+  EXPECT_GE(held.uordblks, before.uordblks + 2 * block) << "the heap holds both blocks";
   std::free(b);
   std::free(a);
   const struct mallinfo2 after = mallinfo2();
-  EXPECT_GE(after.arena, before.arena + 2 * block) << "the heap's 1.4 GB free top was returned to the system";
-  EXPECT_GE(after.fordblks, 2 * block) << "and is free for the next step's tensors";
+  EXPECT_GE(after.arena, held.arena) << "the heap shrank: its 1.4 GB free top went back to the system";
+  EXPECT_GE(after.fordblks, 2 * block) << "the freed blocks stay free for the next step's tensors";
 }
 
 }  // namespace
