@@ -22,6 +22,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 threads=${THREADS:-2}
 iterations=${ITERATIONS:-5}
 configs=${CONFIGS:-fp32,default,auto}
+# One bench_train_step process per configuration, or one for all of them with SHARED.
+processes=${configs//,/ }
+[[ -n "${SHARED:-}" ]] && processes=$configs
 # lcpr's allocator settings (core/AllocatorTuning) for the reference too: no trimming.
 export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=18446744073709551615
 echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
@@ -33,13 +36,8 @@ for size in ${SIZES:-64x192/8x288 256x704/32x1056}; do
     echo "== $image / $range, round $round, load average $(cut -d' ' -f1-3 /proc/loadavg)"
     /usr/bin/python3 "$root/bench/reference_train_step.py" --parity "$parity" --threads "$threads" \
       --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range"
-    if [[ -n "${SHARED:-}" ]]; then
-      "$build/bench/bench_train_step" --configs "$configs" --threads "$threads" \
-        --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
-      continue
-    fi
-    for config in ${configs//,/ }; do
-      "$build/bench/bench_train_step" --configs "$config" --threads "$threads" \
+    for group in $processes; do
+      "$build/bench/bench_train_step" --configs "$group" --threads "$threads" \
         --iterations "$iterations" --warmup 1 --image-size "$image" --range-size "$range" | grep '^  lcpr'
     done
   done
