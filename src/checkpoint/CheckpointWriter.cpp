@@ -8,25 +8,32 @@
 
 #include "checkpoint/Pickler.hpp"
 #include "core/Error.hpp"
-#include "data/FileBytes.hpp"
 
 namespace lcpr {
+namespace {
 
-std::vector<std::uint8_t> CheckpointWriter::serialize(const PyValue& root) {
+/// The pickle of `root` and its storages, in torch.save's order: data.pkl, then the storages in
+/// sorted key order (as strings).
+Pickler::Output pickled(const PyValue& root) {
   Pickler::Output p = Pickler::pickle(root);
-  // torch.save writes data.pkl, then the storages in sorted key order (as strings).
   std::sort(p.storages.begin(), p.storages.end(),
             [](const Pickler::Storage& a, const Pickler::Storage& b) { return a.key < b.key; });
-  // Reserve the archive's size (records, 64-byte alignment padding, headers) so that the writer
-  // does not regrow and copy a 125 MB buffer as it appends.
-  std::size_t estimate = p.pickle.size() + 4096;
-  for (const Pickler::Storage& s : p.storages) estimate += s.data.nbytes() + 256;
-  std::vector<std::uint8_t> bytes;
-  bytes.reserve(estimate);
+  return p;
+}
+
+/// At least the archive's size: records, 64-byte alignment padding and headers.
+std::size_t archiveSizeBound(const Pickler::Output& p) {
+  std::size_t bound = p.pickle.size() + 4096;
+  for (const Pickler::Storage& s : p.storages) bound += s.data.nbytes() + 256;
+  return bound;
+}
+
+void writeArchive(const Pickler::Output& p, const ByteSink& sink) {
   try {
+    // The sink never reports a failure back (writeFilesAtomic's drops what follows a failed write
+    // and reports it afterwards): the writer's own error path ends in its destructor.
     caffe2::serialize::PyTorchStreamWriter zip([&](const void* data, std::size_t n) {
-      const auto* b = static_cast<const std::uint8_t*>(data);
-      bytes.insert(bytes.end(), b, b + n);
+      sink(data, n);
       return n;
     });
     zip.writeRecord("data.pkl", p.pickle.data(), p.pickle.size());
@@ -38,17 +45,45 @@ std::vector<std::uint8_t> CheckpointWriter::serialize(const PyValue& root) {
   } catch (const c10::Error& e) {
     throw Error(std::string("cannot write the checkpoint archive: ") + e.what_without_backtrace());
   }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> CheckpointWriter::serialize(const PyValue& root) {
+  const Pickler::Output p = pickled(root);
+  // Reserved up front so that appending does not regrow and copy a 125 MB buffer.
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(archiveSizeBound(p));
+  writeArchive(p, [&](const void* data, std::size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(data);
+    bytes.insert(bytes.end(), b, b + n);
+  });
   return bytes;
 }
 
+void CheckpointWriter::serializeTo(const PyValue& root, const ByteSink& sink) {
+  writeArchive(pickled(root), sink);
+}
+
 void CheckpointWriter::write(const std::filesystem::path& path, const PyValue& root) {
-  std::vector<std::uint8_t> bytes;
+  write(std::vector<std::filesystem::path>{path}, root);
+}
+
+void CheckpointWriter::write(const std::vector<std::filesystem::path>& paths, const PyValue& root) {
+  // Pickled before any file is opened: a value a checkpoint cannot hold leaves every file as it was.
+  Pickler::Output p;
   try {
-    bytes = serialize(root);
+    p = pickled(root);
   } catch (const Error& e) {
-    throw Error::at(path.string(), e.what());
+    throw Error::at(paths.empty() ? std::string() : paths.front().string(), e.what());
   }
-  writeFileAtomic(path, bytes.data(), bytes.size());
+  writeFilesAtomic(paths, [&](const ByteSink& sink) {
+    try {
+      writeArchive(p, sink);
+    } catch (const Error& e) {
+      throw Error::at(paths.front().string(), e.what());
+    }
+  });
 }
 
 }  // namespace lcpr

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "checkpoint/PyValue.hpp"
+#include "data/FileBytes.hpp"
 
 namespace lcpr {
 
@@ -17,9 +18,15 @@ class CheckpointWriter {
   /// The bytes torch.save(root, f) would write. Throws lcpr::Error for values a checkpoint cannot
   /// hold (see Pickler).
   static std::vector<std::uint8_t> serialize(const PyValue& root);
+  /// The same bytes, passed to `sink` piece by piece as the archive is written (each storage's
+  /// bytes straight from its tensor, no copy of the whole archive). Throws as serialize.
+  static void serializeTo(const PyValue& root, const ByteSink& sink);
   /// Writes `root` to `path` atomically (temporary file beside it, fsync, rename): a crash or a
   /// full disk leaves the previous file intact. Throws lcpr::Error naming the file.
   static void write(const std::filesystem::path& path, const PyValue& root);
+  /// The same checkpoint to each of `paths` in one pass (writeFilesAtomic): either all are
+  /// replaced or, on an error, none.
+  static void write(const std::vector<std::filesystem::path>& paths, const PyValue& root);
 };
 
 }  // namespace lcpr

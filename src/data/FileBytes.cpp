@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <system_error>
 
 #include "core/Error.hpp"
@@ -68,24 +69,6 @@ const char* specialKind(mode_t mode) {
   return "special file";
 }
 
-/// A device or FIFO: written in place (opened without O_CREAT / O_TRUNC), never replaced.
-void writeInPlace(const std::filesystem::path& path, mode_t mode, const void* data, std::size_t size) {
-  const bool fifo = S_ISFIFO(mode);
-  // A FIFO opened for writing blocks until a reader comes; O_NONBLOCK fails at once instead.
-  const int fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
-  if (fd < 0) {
-    if (fifo && errno == ENXIO) throw Error::at(path.string(), "FIFO has no reader; nothing written");
-    throw Error::at(path.string(), std::string("cannot open the ") + specialKind(mode) + ": " + errnoText());
-  }
-  if (fifo) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
-  if (!writeAll(fd, data, size)) {
-    const std::string why = errnoText();
-    ::close(fd);
-    throw Error::at(path.string(), std::string("write to the ") + specialKind(mode) + " failed (" + why + ")");
-  }
-  ::close(fd);
-}
-
 /// The file an atomic write replaces: `path` itself, or the target of a symbolic link to a
 /// regular file (the link stays). Returns false (and sets mode) for a device or a FIFO, which
 /// are written in place; throws for what can be neither.
@@ -111,12 +94,106 @@ bool atomicTarget(const std::filesystem::path& path, std::filesystem::path& targ
   return false;
 }
 
+/// One file of writeFilesAtomic: a temporary file beside the target, renamed into place by
+/// commit(), or a device or FIFO written in place. The destructor removes a temporary file that
+/// was not committed.
+class FileWrite {
+ public:
+  explicit FileWrite(const std::filesystem::path& path) : path_(path) {
+    if (!atomicTarget(path, target_, mode_)) {
+      openInPlace();
+      return;
+    }
+    removeStaleTemporaries(target_);
+    tmp_ = target_.string() + ".tmp." + std::to_string(::getpid());
+    pending_ = std::make_unique<PendingTempFile>(tmp_);
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error::at(path.string(), "cannot create " + tmp_.string() + ": " + errnoText());
+  }
+  ~FileWrite() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!tmp_.empty() && !committed_) ::unlink(tmp_.c_str());
+  }
+  FileWrite(const FileWrite&) = delete;
+  FileWrite& operator=(const FileWrite&) = delete;
+
+  /// Writes the next piece; after a failed write, drops it (finish() reports the failure).
+  void append(const void* data, std::size_t size) noexcept {
+    if (!failed_write_.empty()) return;
+    if (!writeAll(fd_, data, size)) failed_write_ = errnoText();
+  }
+
+  /// Reports a failed write, syncs and closes the file. Throws lcpr::Error naming the file.
+  void finish() {
+    if (tmp_.empty()) {  // in place
+      if (!failed_write_.empty())
+        throw Error::at(path_.string(), std::string("write to the ") + specialKind(mode_) + " failed (" +
+                                            failed_write_ + ")");
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    if (!failed_write_.empty()) throw fail("write failed", failed_write_);
+    if (::fsync(fd_) != 0) throw fail("fsync failed", errnoText());
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0)  // NFS and some FUSE file systems report a failed write only here
+      throw fail("close failed", errnoText());
+  }
+
+  /// Renames the temporary file over the target and makes the rename durable.
+  void commit() {
+    if (tmp_.empty()) return;
+    if (::rename(tmp_.c_str(), target_.c_str()) != 0) throw fail("rename failed", errnoText());
+    committed_ = true;
+    const std::filesystem::path dir = target_.has_parent_path() ? target_.parent_path() : ".";
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+      ::fsync(dfd);
+      ::close(dfd);
+    }
+  }
+
+ private:
+  /// A device or FIFO: opened without O_CREAT / O_TRUNC, never replaced.
+  void openInPlace() {
+    const bool fifo = S_ISFIFO(mode_);
+    // A FIFO opened for writing blocks until a reader comes; O_NONBLOCK fails at once instead.
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC | (fifo ? O_NONBLOCK : 0));
+    if (fd_ < 0) {
+      if (fifo && errno == ENXIO) throw Error::at(path_.string(), "FIFO has no reader; nothing written");
+      throw Error::at(path_.string(),
+                      std::string("cannot open the ") + specialKind(mode_) + ": " + errnoText());
+    }
+    if (fifo) ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) & ~O_NONBLOCK);
+  }
+
+  Error fail(const char* what, const std::string& why) const {
+    return Error::at(path_.string(),
+                     std::string(what) + " (" + why + "); the previous file, if any, is intact");
+  }
+
+  std::filesystem::path path_;
+  std::filesystem::path target_;
+  std::filesystem::path tmp_;  // empty: written in place
+  mode_t mode_ = 0;
+  std::unique_ptr<PendingTempFile> pending_;
+  int fd_ = -1;
+  std::string failed_write_;  // why the first failed write failed
+  bool committed_ = false;
+};
+
 }  // namespace
 
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error::at(path.string(), "cannot open: " + errnoText());
   std::vector<std::uint8_t> bytes;
+  // A regular file's size up front: reading a 374 MB checkpoint into a growing buffer would copy
+  // it again at every doubling. The loop still reads to the end, whatever the size was.
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0)
+    bytes.reserve(static_cast<std::size_t>(st.st_size) + 1);
   std::uint8_t buf[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
@@ -134,41 +211,19 @@ std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
 }
 
 void writeFileAtomic(const std::filesystem::path& path, const void* data, std::size_t size) {
-  std::filesystem::path target;
-  mode_t mode = 0;
-  if (!atomicTarget(path, target, mode)) {
-    writeInPlace(path, mode, data, size);
-    return;
-  }
-  removeStaleTemporaries(target);
-  const std::filesystem::path tmp = target.string() + ".tmp." + std::to_string(::getpid());
-  const PendingTempFile pending(tmp);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error::at(path.string(), "cannot create " + tmp.string() + ": " + errnoText());
-  const auto fail = [&](const char* what, const std::string& why) {
-    ::unlink(tmp.c_str());
-    return Error::at(path.string(), std::string(what) + " (" + why + "); the previous file, if any, is intact");
-  };
-  if (!writeAll(fd, data, size)) {
-    const std::string why = errnoText();
-    ::close(fd);
-    throw fail("write failed", why);
-  }
-  if (::fsync(fd) != 0) {
-    const std::string why = errnoText();
-    ::close(fd);
-    throw fail("fsync failed", why);
-  }
-  if (::close(fd) != 0)  // NFS and some FUSE file systems report a failed write only here
-    throw fail("close failed", errnoText());
-  if (::rename(tmp.c_str(), target.c_str()) != 0) throw fail("rename failed", errnoText());
-  // Make the rename itself durable.
-  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : ".";
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  writeFilesAtomic({path}, [&](const ByteSink& sink) { sink(data, size); });
+}
+
+void writeFilesAtomic(const std::vector<std::filesystem::path>& paths,
+                      const std::function<void(const ByteSink& sink)>& produce) {
+  std::vector<std::unique_ptr<FileWrite>> files;
+  files.reserve(paths.size());
+  for (const std::filesystem::path& p : paths) files.push_back(std::make_unique<FileWrite>(p));
+  produce([&](const void* data, std::size_t size) {
+    for (const auto& f : files) f->append(data, size);
+  });
+  for (const auto& f : files) f->finish();
+  for (const auto& f : files) f->commit();
 }
 
 void removeStaleTemporaries(const std::filesystem::path& target) noexcept {
@@ -180,7 +235,8 @@ void removeStaleTemporaries(const std::filesystem::path& target) noexcept {
     const std::string name = it->path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
     const std::string pid_text = name.substr(prefix.size());
-    if (pid_text.empty() || pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos)
+    if (pid_text.empty() || pid_text.size() > 9 ||
+        pid_text.find_first_not_of("0123456789") != std::string::npos)
       continue;
     const long pid = std::stol(pid_text);
     // Alive (or alive but not ours to signal): its write may be in progress.

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,18 @@ void writeFileAtomic(const std::filesystem::path& path, const void* data, std::s
 inline void writeFileAtomic(const std::filesystem::path& path, const std::string& text) {
   writeFileAtomic(path, text.data(), text.size());
 }
+
+/// Receives the bytes of a file piece by piece, in order (see writeFilesAtomic).
+using ByteSink = std::function<void(const void* data, std::size_t size)>;
+
+/// Writes the bytes `produce` passes to its sink to each of `paths` (the same bytes to every
+/// file), with writeFileAtomic's rules for each: the pieces go straight to the temporary files,
+/// so a large file (a 374 MB training checkpoint) needs no buffer of its own size. Every file is
+/// synced before any is renamed into place. A write that fails (a full disk) makes the sink drop
+/// what follows, and the function then throws naming that file; an exception from `produce`
+/// propagates. Either way every temporary file is removed and no target is replaced.
+void writeFilesAtomic(const std::vector<std::filesystem::path>& paths,
+                      const std::function<void(const ByteSink& sink)>& produce);
 
 /// Removes "<target>.tmp.<pid>" files and folders beside `target` whose process no longer runs on
 /// this machine: what a run killed outright (SIGKILL, power loss) left of an atomic write or a

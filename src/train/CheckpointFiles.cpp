@@ -17,15 +17,13 @@ std::filesystem::path CheckpointFiles::epochFile(std::int64_t epoch) const {
   return out_ / "checkpoints" / ("LCPR_epoch_" + std::to_string(epoch) + ".pth.tar");
 }
 
-void CheckpointFiles::writeEpoch(std::int64_t epoch, const std::vector<std::uint8_t>& bytes) {
-  const std::filesystem::path file = epochFile(epoch);
-  writeFileAtomic(file, bytes.data(), bytes.size());
-  writeFileAtomic(last(), bytes.data(), bytes.size());
+void CheckpointFiles::writeEpoch(std::int64_t epoch, const Producer& produce) {
+  writeFilesAtomic({epochFile(epoch), last()}, produce);
   prune(epoch);
 }
 
-void CheckpointFiles::writeLast(const std::vector<std::uint8_t>& bytes) {
-  writeFileAtomic(last(), bytes.data(), bytes.size());
+void CheckpointFiles::writeLast(const Producer& produce) {
+  writeFilesAtomic({last()}, produce);
 }
 
 void CheckpointFiles::prune(std::int64_t newest) {

@@ -2,8 +2,10 @@
 // Torch-free.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
-#include <vector>
+
+#include "data/FileBytes.hpp"
 
 namespace lcpr {
 
@@ -11,8 +13,10 @@ namespace lcpr {
 ///   checkpoints/LCPR_epoch_<e>.pth.tar   after every epoch (the reference's name and layout)
 ///   last.pth.tar                         the newest state, epoch end or mid-epoch: what --resume reads
 /// Every file is written atomically (temporary file, fsync, rename): a crash or a full disk leaves
-/// the previous file whole. At an epoch end the same bytes go to both files, each its own inode:
-/// damaging or editing one (an editor writing in place, a bad block) leaves the other intact.
+/// the previous file whole. At an epoch end the same bytes go to both files in one pass, each its
+/// own inode: damaging or editing one (an editor writing in place, a bad block) leaves the other
+/// intact. A checkpoint's bytes come from a producer (CheckpointWriter::serializeTo) and go
+/// straight to the files: no buffer of the checkpoint's size.
 class CheckpointFiles {
  public:
   /// `keep`: epoch files kept, the oldest removed first (0: all).
@@ -21,11 +25,14 @@ class CheckpointFiles {
   std::filesystem::path last() const { return out_ / "last.pth.tar"; }
   std::filesystem::path epochFile(std::int64_t epoch) const;
 
-  /// Writes the bytes of an epoch-end checkpoint (epoch file and last.pth.tar). Throws lcpr::Error
-  /// naming the file if it cannot, after which last.pth.tar is what it was.
-  void writeEpoch(std::int64_t epoch, const std::vector<std::uint8_t>& bytes);
+  /// What writes a checkpoint's bytes into the sink it is given.
+  using Producer = std::function<void(const ByteSink& sink)>;
+
+  /// Writes an epoch-end checkpoint (epoch file and last.pth.tar). Throws lcpr::Error naming the
+  /// file if it cannot, after which last.pth.tar is what it was.
+  void writeEpoch(std::int64_t epoch, const Producer& produce);
   /// Writes a mid-epoch checkpoint to last.pth.tar only. Throws lcpr::Error as writeEpoch.
-  void writeLast(const std::vector<std::uint8_t>& bytes);
+  void writeLast(const Producer& produce);
 
  private:
   void prune(std::int64_t newest);

@@ -605,11 +605,12 @@ void Trainer::writeCheckpoint(bool epoch_end) {
   const std::string what = "epoch " + std::to_string(state_.completed_epochs) +
                            (state_.steps_done ? " + " + std::to_string(state_.steps_done) + " steps" : "");
   try {
-    const std::vector<std::uint8_t> bytes = CheckpointWriter::serialize(ck.toValue());
+    const PyValue value = ck.toValue();
+    const auto produce = [&](const ByteSink& sink) { CheckpointWriter::serializeTo(value, sink); };
     if (epoch_end)
-      files_->writeEpoch(state_.completed_epochs, bytes);
+      files_->writeEpoch(state_.completed_epochs, produce);
     else
-      files_->writeLast(bytes);
+      files_->writeLast(produce);
     checkpoint_failed_ = false;
     last_written_ = what;
     logLine({{"kind", "checkpoint"},

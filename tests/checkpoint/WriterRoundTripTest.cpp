@@ -139,6 +139,25 @@ TEST(CheckpointWriter, AnyValueTreeRoundTripsThroughPyTorch) {
             "");
 }
 
+TEST(CheckpointWriter, StreamedFilesHoldTheSerializedBytes) {
+  test::TempDir dir;
+  const PyValue v = everything();
+  const std::vector<std::uint8_t> bytes = CheckpointWriter::serialize(v);
+  std::vector<std::uint8_t> streamed;
+  std::size_t pieces = 0;
+  CheckpointWriter::serializeTo(v, [&](const void* data, std::size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(data);
+    streamed.insert(streamed.end(), b, b + n);
+    ++pieces;
+  });
+  EXPECT_TRUE(streamed == bytes);
+  EXPECT_GT(pieces, 2u);  // headers and records as they come, not one buffer
+  const std::vector<std::filesystem::path> paths{dir / "epoch.pth", dir / "last.pth"};
+  CheckpointWriter::write(paths, v);
+  for (const auto& p : paths)
+    EXPECT_TRUE(test::readBytes(p) == std::vector<char>(bytes.begin(), bytes.end())) << p;
+}
+
 TEST(CheckpointWriter, WritesTheStateDictInPyTorchOrder) {
   const auto rows = test::lcprKeys();
   auto net = test::keyedModule(rows);

@@ -1,5 +1,6 @@
 // writeFileAtomic (temporary file beside the target, fsync, rename) under a full disk: the
-// previous file is intact, no temporary is left, and the error names the file and says so.
+// previous file is intact, no temporary is left, and the error names the file and says so. The
+// same for writeFilesAtomic's pieces into several files at once.
 // Devices and FIFOs are written in place, never replaced by a regular file; what cannot be
 // written is refused with one line.
 #include <fcntl.h>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/Error.hpp"
 #include "data/FileBytes.hpp"
@@ -44,6 +46,64 @@ TEST(WriteFileAtomic, AFullDiskKeepsThePreviousFile) {
   }
   writeFileAtomic(path, big);
   EXPECT_EQ(test::readText(path), big);
+}
+
+TEST(WriteFilesAtomic, ThePiecesGoToEveryFileEachItsOwn) {
+  test::TempDir dir;
+  fs::create_directory(dir / "sub");
+  const std::vector<fs::path> paths{dir / "sub" / "epoch.bin", dir / "last.bin"};
+  writeFileAtomic(paths[1], std::string("previous"));
+  const std::string a(70000, 'a'), b = "bc", c(1 << 20, 'c');
+  writeFilesAtomic(paths, [&](const ByteSink& sink) {
+    sink(a.data(), a.size());
+    sink(b.data(), 0);  // an empty piece is allowed
+    sink(b.data(), b.size());
+    sink(c.data(), c.size());
+  });
+  for (const fs::path& p : paths) {
+    EXPECT_EQ(test::readText(p), a + b + c) << p;
+    EXPECT_EQ(fs::hard_link_count(p), 1u) << p;
+  }
+  EXPECT_EQ(test::entriesIn(dir.path()), 2u);  // sub/ and last.bin, no temporary
+  EXPECT_EQ(test::entriesIn(dir / "sub"), 1u);
+}
+
+TEST(WriteFilesAtomic, AFullDiskReplacesNoneAndNamesTheFile) {
+  test::TempDir dir;
+  const std::vector<fs::path> paths{dir / "epoch.bin", dir / "last.bin"};
+  for (const fs::path& p : paths) writeFileAtomic(p, std::string("previous ") + p.filename().string());
+  const std::string piece(1 << 20, 'x');
+  int pieces_offered = 0;
+  {
+    const test::FileSizeLimit full(4096);
+    test::expectError(
+        [&] {
+          writeFilesAtomic(paths, [&](const ByteSink& sink) {
+            for (int i = 0; i < 3; ++i, ++pieces_offered) sink(piece.data(), piece.size());
+          });
+        },
+        {paths[0].string(), "write failed (File too large)", "the previous file, if any, is intact"});
+  }
+  EXPECT_EQ(pieces_offered, 3);  // the producer runs to its end; the sink dropped the rest
+  for (const fs::path& p : paths) EXPECT_EQ(test::readText(p), "previous " + p.filename().string());
+  EXPECT_EQ(test::entriesIn(dir.path()), 2u) << "a temporary file was left behind";
+}
+
+TEST(WriteFilesAtomic, AnErrorOfTheProducerPropagatesAndReplacesNone) {
+  test::TempDir dir;
+  const std::vector<fs::path> paths{dir / "a.bin", dir / "b.bin"};
+  writeFileAtomic(paths[0], std::string("previous"));
+  test::expectError(
+      [&] {
+        writeFilesAtomic(paths, [&](const ByteSink& sink) {
+          sink("partial", 7);
+          throw Error("the producer failed");
+        });
+      },
+      {"the producer failed"});
+  EXPECT_EQ(test::readText(paths[0]), "previous");
+  EXPECT_FALSE(fs::exists(paths[1]));
+  EXPECT_EQ(test::entriesIn(dir.path()), 1u) << "a temporary file was left behind";
 }
 
 TEST(WriteFileAtomic, AMissingFolderNamesTheFile) {
