@@ -30,8 +30,8 @@ std::size_t archiveSizeBound(const Pickler::Output& p) {
 
 void writeArchive(const Pickler::Output& p, const ByteSink& sink) {
   try {
-    // The sink never reports a failure back (writeFilesAtomic's drops what follows a failed write
-    // and reports it afterwards): the writer's own error path ends in its destructor.
+    // Every piece counts as taken: writeFilesAtomic's sink drops what follows a failed write and
+    // reports it, with the file's name and the system's reason, once the archive is done.
     caffe2::serialize::PyTorchStreamWriter zip([&](const void* data, std::size_t n) {
       sink(data, n);
       return n;
