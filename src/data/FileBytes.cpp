@@ -119,21 +119,22 @@ class FileWrite {
 
   /// Writes the next piece; after a failed write, drops it (finish() reports the failure).
   void append(const void* data, std::size_t size) noexcept {
-    if (!failed_write_.empty()) return;
-    if (!writeAll(fd_, data, size)) failed_write_ = errnoText();
+    if (failed_errno_ != 0) return;
+    if (!writeAll(fd_, data, size)) failed_errno_ = errno != 0 ? errno : EIO;
   }
 
   /// Reports a failed write, syncs and closes the file. Throws lcpr::Error naming the file.
   void finish() {
+    const std::string failed_write = failed_errno_ != 0 ? std::strerror(failed_errno_) : "";
     if (tmp_.empty()) {  // in place
-      if (!failed_write_.empty())
-        throw Error::at(path_.string(), std::string("write to the ") + specialKind(mode_) + " failed (" +
-                                            failed_write_ + ")");
+      if (!failed_write.empty())
+        throw Error::at(path_.string(),
+                        std::string("write to the ") + specialKind(mode_) + " failed (" + failed_write + ")");
       ::close(fd_);
       fd_ = -1;
       return;
     }
-    if (!failed_write_.empty()) throw fail("write failed", failed_write_);
+    if (!failed_write.empty()) throw fail("write failed", failed_write);
     if (::fsync(fd_) != 0) throw fail("fsync failed", errnoText());
     const int fd = fd_;
     fd_ = -1;
@@ -179,7 +180,7 @@ class FileWrite {
   mode_t mode_ = 0;
   std::unique_ptr<PendingTempFile> pending_;
   int fd_ = -1;
-  std::string failed_write_;  // why the first failed write failed
+  int failed_errno_ = 0;  // why the first failed write failed
   bool committed_ = false;
 };
 

@@ -27,12 +27,13 @@ inline void writeFileAtomic(const std::filesystem::path& path, const std::string
 /// Receives the bytes of a file piece by piece, in order (see writeFilesAtomic).
 using ByteSink = std::function<void(const void* data, std::size_t size)>;
 
-/// Writes the bytes `produce` passes to its sink to each of `paths` (the same bytes to every
-/// file), with writeFileAtomic's rules for each: the pieces go straight to the temporary files,
-/// so a large file (a 374 MB training checkpoint) needs no buffer of its own size. Every file is
-/// synced before any is renamed into place. A write that fails (a full disk) makes the sink drop
-/// what follows, and the function then throws naming that file; an exception from `produce`
-/// propagates. Either way every temporary file is removed and no target is replaced.
+/// Writes the bytes `produce` passes to its sink to each of `paths` (distinct files; the same
+/// bytes to every one), with writeFileAtomic's rules for each: the pieces go straight to the
+/// temporary files, so a large file (a 374 MB training checkpoint) needs no buffer of its own
+/// size. Every file is synced before any is renamed into place, in the order given. A write that
+/// fails (a full disk) makes the sink drop what follows, and the function then throws naming that
+/// file; an exception from `produce` propagates. Either way every temporary file is removed and
+/// no target is replaced.
 void writeFilesAtomic(const std::vector<std::filesystem::path>& paths,
                       const std::function<void(const ByteSink& sink)>& produce);
 

@@ -25,7 +25,7 @@ namespace lcpr {
 #ifdef LCPR_ASAN
 namespace {
 
-constexpr std::size_t kMinCachedBytes = std::size_t{256} << 10;
+constexpr std::size_t kMinCachedBytes = std::size_t{128} << 10;
 constexpr std::size_t kMaxCachedBytes = std::size_t{1} << 30;
 
 // Exact-size free lists in front of c10's own aligned allocation (alloc_cpu / free_cpu). A network
