@@ -70,18 +70,19 @@ void CheckpointWriter::write(const std::filesystem::path& path, const PyValue& r
 }
 
 void CheckpointWriter::write(const std::vector<std::filesystem::path>& paths, const PyValue& root) {
+  const std::string name = paths.empty() ? std::string() : paths.front().string();
   // Pickled before any file is opened: a value a checkpoint cannot hold leaves every file as it was.
   Pickler::Output p;
   try {
     p = pickled(root);
   } catch (const Error& e) {
-    throw Error::at(paths.empty() ? std::string() : paths.front().string(), e.what());
+    throw Error::at(name, e.what());
   }
   writeFilesAtomic(paths, [&](const ByteSink& sink) {
     try {
       writeArchive(p, sink);
     } catch (const Error& e) {
-      throw Error::at(paths.front().string(), e.what());
+      throw Error::at(name, e.what());
     }
   });
 }

@@ -24,8 +24,8 @@ class CheckpointWriter {
   /// Writes `root` to `path` atomically (temporary file beside it, fsync, rename): a crash or a
   /// full disk leaves the previous file intact. Throws lcpr::Error naming the file.
   static void write(const std::filesystem::path& path, const PyValue& root);
-  /// The same checkpoint to each of `paths` in one pass (writeFilesAtomic): either all are
-  /// replaced or, on an error, none.
+  /// The same checkpoint to each of `paths` in one pass (writeFilesAtomic): a value that cannot be
+  /// written or a failed write leaves every file as it was.
   static void write(const std::vector<std::filesystem::path>& paths, const PyValue& root);
 };
 
