@@ -1,11 +1,15 @@
 // Writing and reading an LCPR checkpoint in the reference layout (the 573 entries of
 // ../shared/parity/state_dict_keys.tsv, 124.7 MB): CheckpointWriter::serialize and
 // CheckpointReader::parse, in memory (no disk). Python's torch.save / torch.load of the same dict
-// to io.BytesIO is the comparison (command in BENCHMARKS.md).
+// to io.BytesIO is the comparison (command in BENCHMARKS.md). Then the same checkpoint written to a
+// file in the system's temporary folder (with its fsync), serialised into a buffer first or streamed
+// into the file (CheckpointWriter::write).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -14,6 +18,7 @@
 #include "checkpoint/CheckpointReader.hpp"
 #include "checkpoint/CheckpointWriter.hpp"
 #include "checkpoint/ReferenceCheckpoint.hpp"
+#include "data/FileBytes.hpp"
 
 namespace {
 
@@ -61,6 +66,32 @@ void BM_ReadReferenceCheckpoint(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * file.size()));
 }
 BENCHMARK(BM_ReadReferenceCheckpoint)->Unit(benchmark::kMillisecond);
+
+std::filesystem::path benchFile() {
+  return std::filesystem::temp_directory_path() /
+         ("lcpr_bench_checkpoint." + std::to_string(::getpid()) + ".pth");
+}
+
+void BM_WriteCheckpointFileBuffered(benchmark::State& state) {
+  const lcpr::PyValue ck = referenceCheckpoint();
+  const std::filesystem::path path = benchFile();
+  for (auto _ : state) {
+    const auto bytes = lcpr::CheckpointWriter::serialize(ck);
+    lcpr::writeFileAtomic(path, bytes.data(), bytes.size());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * std::filesystem::file_size(path)));
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_WriteCheckpointFileBuffered)->Unit(benchmark::kMillisecond);
+
+void BM_WriteCheckpointFileStreamed(benchmark::State& state) {
+  const lcpr::PyValue ck = referenceCheckpoint();
+  const std::filesystem::path path = benchFile();
+  for (auto _ : state) lcpr::CheckpointWriter::write(path, ck);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * std::filesystem::file_size(path)));
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_WriteCheckpointFileStreamed)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
