@@ -48,9 +48,9 @@ PyValue headerPickle(const std::uint8_t* data, std::size_t size, std::size_t& po
   return u.build([](const Unpickler::StorageRef&) -> at::Tensor { throw Error("unreachable"); });
 }
 
-// The whole file in one buffer of its exact size (readFileBytes grows its buffer as it reads,
-// which for a 125 MB checkpoint doubles the peak memory). A file that changes size while it is
-// read is an error.
+// The whole file read straight into one buffer of its exact size (readFileBytes, which reads any
+// stream, goes through a small bounce buffer and reads to the end whatever the size was). A file
+// that changes size while it is read is an error.
 std::vector<std::uint8_t> readWhole(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw Error::at(path.string(), std::string("cannot open: ") + std::strerror(errno));
