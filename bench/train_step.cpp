@@ -8,8 +8,10 @@
 // A configuration is a '+'-joined set of: fp32 (the reference's step: NCHW maps, LibTorch's Adam),
 // channels-last (TrainingSpeedups::channels_last), conv-attention (TrainingSpeedups::conv_attention;
 // torch-attention: without it), bf16 (bfloat16 autocast), fused-adam, default (what lcpr train
-// takes on this CPU by default, float32) or auto (with --train-precision auto). Parts apply in
-// order: "default+torch-attention" is the default without the attention's convolutions.
+// takes on this CPU by default, float32), auto (with --train-precision auto) or measured (what
+// lcpr train --layout measured takes: the layouts timed here, train/TrainingLayoutChoice, not
+// cached; its timings are printed). Parts apply in order: "default+torch-attention" is the default
+// without the attention's convolutions.
 #include <ATen/Parallel.h>
 
 #include <CLI/CLI.hpp>
@@ -32,6 +34,7 @@
 #include "model/LcprNet.hpp"
 #include "model/Precision.hpp"
 #include "train/Bf16Autocast.hpp"
+#include "train/TrainingLayoutChoice.hpp"
 #include "train/TrainingNetwork.hpp"
 #include "train/TrainingSpeedups.hpp"
 #include "train/TripletLoss.hpp"
@@ -48,7 +51,20 @@ struct Config {
   std::vector<double> seconds;
 };
 
-lcpr::TrainingSpeedups parseConfig(const std::string& text) {
+/// The measured layout at `res` (float32, 8 frames, the current thread count), its timings printed.
+lcpr::TrainingSpeedups measuredLayout(const lcpr::InputResolution& res) {
+  const auto t0 = Clock::now();
+  const lcpr::TrainingLayoutChoice c = lcpr::TrainingLayoutChoice::choose(
+      lcpr::ModelConfig{}, res, 8, lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Fp32), true, "");
+  std::printf("measured layout: %s (the measurement took %.1f s; a step:",
+              lcpr::TrainingLayoutChoice::layoutName(c.speedups).c_str(),
+              std::chrono::duration<double>(Clock::now() - t0).count());
+  for (const auto& [name, ms] : c.ms) std::printf(" %s %.1f ms,", name.c_str(), ms);
+  std::printf(")\n");
+  return c.speedups;
+}
+
+lcpr::TrainingSpeedups parseConfig(const std::string& text, const lcpr::InputResolution& res) {
   lcpr::TrainingSpeedups s = lcpr::TrainingSpeedups::none();
   std::stringstream in(text);
   std::string part;
@@ -68,11 +84,12 @@ lcpr::TrainingSpeedups parseConfig(const std::string& text) {
       s = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Fp32);
     else if (part == "auto")
       s = lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Auto);
+    else if (part == "measured")
+      s = measuredLayout(res);
     else
-      throw lcpr::Error::at(
-          "--configs",
-          "unknown part '" + part +
-              "' (fp32, channels-last, conv-attention, torch-attention, bf16, fused-adam, default, auto)");
+      throw lcpr::Error::at("--configs", "unknown part '" + part +
+                                             "' (fp32, channels-last, conv-attention, torch-attention, bf16, "
+                                             "fused-adam, default, auto, measured)");
   }
   return s;
 }
@@ -114,7 +131,7 @@ int run(int argc, char** argv) {
   while (std::getline(list, item, ',')) {
     Config c;
     c.name = item;
-    c.speedups = parseConfig(item);
+    c.speedups = parseConfig(item, res);
     torch::manual_seed(0);
     c.net = lcpr::LcprNet(lcpr::ModelConfig{});
     c.net->train();

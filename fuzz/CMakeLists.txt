@@ -46,11 +46,10 @@ target_sources(fuzz_train_config PRIVATE ${PROJECT_SOURCE_DIR}/src/train/TrainCo
 # --calibration's int8 calibration file: the torch-free reader of the runtime layer, compiled in.
 lcpr_add_fuzzer(int8_calibration lcpr_data lcpr_core)
 target_sources(fuzz_int8_calibration PRIVATE ${PROJECT_SOURCE_DIR}/src/runtime/Int8Calibration.cpp)
-# --layout measured's cache of timed inference layouts: torch-free, of the runtime layer, compiled in
-# with the layout names it checks against.
+# --layout measured's cache of timed layouts (data layer), with the inference layout names it checks
+# against (torch-free, of the model layer, compiled in).
 lcpr_add_fuzzer(layout_cache lcpr_data lcpr_core)
-target_sources(fuzz_layout_cache PRIVATE ${PROJECT_SOURCE_DIR}/src/runtime/LayoutCache.cpp
-                                         ${PROJECT_SOURCE_DIR}/src/model/InferenceLayout.cpp)
+target_sources(fuzz_layout_cache PRIVATE ${PROJECT_SOURCE_DIR}/src/model/InferenceLayout.cpp)
 # The whole `lcpr` command line (the CLI's objects, built once for the lcpr executable).
 lcpr_add_fuzzer(cli_options lcpr_cli)
 lcpr_add_fuzzer(run_comparison lcpr_data lcpr_core)

@@ -71,4 +71,4 @@ lcpr_add_capped_cpu_tests(test_core ISA AVX2 SUITES CpuFeatures PilResize RangeP
 lcpr_add_capped_cpu_tests(test_retrieval ISA AVX2 SUITES ExactScan)
 lcpr_add_capped_cpu_tests(test_model ISA AVX2 SUITES Parity ReducedPrecision Int8 TrainMode)
 lcpr_add_capped_cpu_tests(test_pipeline ISA AVX2 SUITES DescriptorPipeline)
-lcpr_add_capped_cpu_tests(test_train ISA AVX2 SUITES TrainingSpeedups)
+lcpr_add_capped_cpu_tests(test_train ISA AVX2 SUITES TrainingSpeedups TrainingLayoutChoice)

@@ -8,10 +8,10 @@
 #include "cli/ImageSizeOption.hpp"
 #include "core/Error.hpp"
 #include "core/MachineLimits.hpp"
+#include "data/LayoutCache.hpp"
 #include "model/MemoryEstimate.hpp"
 #include "model/Precision.hpp"
 #include "runtime/InferenceLayoutChoice.hpp"
-#include "runtime/LayoutCache.hpp"
 
 namespace lcpr::cli {
 namespace {
@@ -55,7 +55,7 @@ void applyLayout(LoadedModel& m, const ModelOptions& o, int forward_batch) {
     m.info["inference_layout"] = m.net->inferenceLayout().name();
     return;
   }
-  const std::filesystem::path cache = LayoutCache::defaultPath();
+  const std::filesystem::path cache = LayoutCache::defaultPath(InferenceLayoutChoice::cacheKind());
   const InferenceLayoutChoice c =
       InferenceLayoutChoice::choose(m.net, pipelineSettings(o).frames.resolution(),
                                     forward_batch > 0 ? forward_batch : o.batch_size, cache);

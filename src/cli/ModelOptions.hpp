@@ -24,7 +24,7 @@ struct ModelOptions {
   std::string precision = "fp32";  ///< --precision fp32|bf16|int8|auto of the network (model/Precision.hpp)
   std::string calibration;         ///< --calibration FILE: int8's activation ranges (lcpr calibrate)
   /// --layout cpu|measured: the inference layout by this CPU's features, or the fastest measured
-  /// here (runtime/InferenceLayoutChoice.hpp, cached in runtime/LayoutCache.hpp's file)
+  /// here (runtime/InferenceLayoutChoice.hpp, cached in data/LayoutCache.hpp's file)
   std::string layout = "cpu";
 };
 

@@ -131,11 +131,18 @@ ResolvedSettings settingsOf(const TrainArgs& a) {
   if (a.has("--max-steps")) s.max_steps = a.max_steps;
   if (a.has("--keep-checkpoints")) s.keep_checkpoints = a.keep;
   if (a.has("--accumulate")) s.accumulate = a.accumulate;
-  if (a.has("--channels-last")) s.channels_last = true;
+  if (a.has("--channels-last")) {
+    s.channels_last = true;
+    s.measure_layout = false;
+  }
   if (a.has("--layout")) {
-    if (a.layout != "auto" && a.layout != "nchw" && a.layout != "channels-last")
-      throw Error("--layout: expected auto, nchw or channels-last, got '" + a.layout.substr(0, 40) + "'");
-    s.channels_last = a.layout == "auto" ? std::nullopt : std::optional<bool>(a.layout == "channels-last");
+    if (a.layout != "auto" && a.layout != "nchw" && a.layout != "channels-last" && a.layout != "measured")
+      throw Error("--layout: expected auto, nchw, channels-last or measured, got '" + a.layout.substr(0, 40) +
+                  "'");
+    s.measure_layout = a.layout == "measured";
+    s.channels_last = a.layout == "auto" || a.layout == "measured"
+                          ? std::nullopt
+                          : std::optional<bool>(a.layout == "channels-last");
   }
   if (a.has("--train-precision")) s.precision = parseTrainPrecision(a.train_precision);
   if (a.has("--torch-adam")) s.fused_adam = false;
@@ -265,7 +272,8 @@ void addTrainCommand(CLI::App& app) {
   flag("--channels-last", a->channels_last, "the same as --layout channels-last");
   opt("--layout", a->layout,
       "maps and convolution weights in training: auto (this CPU's faster one: channels-last with AVX-512), "
-      "nchw or channels-last");
+      "nchw, channels-last, or measured (layout and attention products timed on this CPU before the first "
+      "step, the fastest taken; cached per machine)");
   opt("--train-precision", a->train_precision,
       "fp32 (the reference's arithmetic, default), bf16 (autocast; needs AVX-512, fast with AVX512_BF16) or "
       "auto (bf16 where the CPU has AVX512_BF16)");

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "core/CpuFeatures.hpp"
+#include "data/LayoutCache.hpp"
 #include "model/InputBatch.hpp"
 #include "model/ModelConfig.hpp"
 #include "model/Precision.hpp"
-#include "runtime/LayoutCache.hpp"
 
 namespace lcpr {
 namespace {
@@ -43,6 +43,13 @@ double timeForwards(LcprNet& net, const InputResolution& r, int64_t batch, int w
 
 }  // namespace
 
+const LayoutCacheKind& InferenceLayoutChoice::cacheKind() {
+  static const LayoutCacheKind kind{
+      "inference-layouts.json", "inference layout",
+      [](const std::string& name) { return InferenceLayout::candidateNamed(name) != nullptr; }};
+  return kind;
+}
+
 std::string InferenceLayoutChoice::keyOf(const LcprNet& net, const InputResolution& r, int64_t batch) {
   const ModelConfig& c = net->config();
   return CpuFeatures::current().identity() + " | " + variantName(c.variant) +
@@ -57,7 +64,8 @@ InferenceLayoutChoice InferenceLayoutChoice::choose(LcprNet& net, const InputRes
   InferenceLayoutChoice choice;
   choice.key = keyOf(net, resolution, batch);
   LayoutCache cache;
-  if (!cache_file.empty()) cache = LayoutCache::read(cache_file);  // a corrupt file fails before any timing
+  if (!cache_file.empty())
+    cache = LayoutCache::read(cache_file, cacheKind());  // a corrupt file fails before any timing
   if (const auto it = cache.entries.find(choice.key); it != cache.entries.end()) {
     choice.layout = *InferenceLayout::candidateNamed(it->second.layout);  // the reader checked the name
     choice.ms = it->second.ms;

@@ -1,7 +1,7 @@
 #pragma once
 // A measured choice of the inference layout: the candidates of InferenceLayout timed on this CPU
 // for one network and input size, the fastest applied, the timings kept in the layout cache
-// (runtime/LayoutCache.hpp) so that the next start reads them instead of measuring.
+// (data/LayoutCache.hpp) so that the next start reads them instead of measuring.
 //
 // The default choice (InferenceLayout::forThisCpu()) follows the CPU's vector extensions, from
 // measurements on the CPU kinds in BENCHMARKS.md; which layout wins depends on the
@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "data/LayoutCache.hpp"
 #include "model/InferenceLayout.hpp"
 #include "model/InputResolution.hpp"
 #include "model/LcprNet.hpp"
@@ -37,6 +38,9 @@ struct InferenceLayoutChoice {
   static InferenceLayoutChoice choose(LcprNet& net, const InputResolution& resolution, int64_t batch,
                                       const std::filesystem::path& cache_file, int warmup = 1,
                                       int forwards = 3);
+
+  /// The cache file's kind: inference-layouts.json, the names of InferenceLayout::candidates().
+  static const LayoutCacheKind& cacheKind();
 
   /// The cache key of `net` (variant, padding, precision) at this input on this CPU and thread count.
   static std::string keyOf(const LcprNet& net, const InputResolution& resolution, int64_t batch);

@@ -14,10 +14,10 @@
 #include "core/AllocatorTuning.hpp"
 #include "core/Error.hpp"
 #include "core/PilResize.hpp"
+#include "data/LayoutCache.hpp"
 #include "model/InputResolution.hpp"
 #include "pipeline/DescriptorPipeline.hpp"
 #include "runtime/InferenceLayoutChoice.hpp"
-#include "runtime/LayoutCache.hpp"
 #include "runtime/ModelLoader.hpp"
 #include "runtime/SensorViews.hpp"
 
@@ -87,8 +87,8 @@ Model::Model(const std::string& checkpoint, const ModelOptions& options) : impl_
   s.frames.range.width = r.range_width;
   if (options.layout == "measured") {
     torchGuarded("layout", [&] {
-      const InferenceLayoutChoice c =
-          InferenceLayoutChoice::choose(impl_->loaded.net, r, 1, LayoutCache::defaultPath());
+      const InferenceLayoutChoice c = InferenceLayoutChoice::choose(
+          impl_->loaded.net, r, 1, LayoutCache::defaultPath(InferenceLayoutChoice::cacheKind()));
       impl_->loaded.info["inference_layout_ms"] = c.ms;
       return 0;
     });

@@ -118,6 +118,7 @@ const std::map<std::string, Setter>& setters() {
       {"cache_batch", [](const Key& k, S& s, const P&) { s.cache_batch = k.integer(); }},
       {"optimise_cache", [](const Key& k, S& s, const P&) { s.optimise_cache = k.flag(); }},
       {"channels_last", [](const Key& k, S& s, const P&) { s.channels_last = k.flag(); }},
+      {"measure_layout", [](const Key& k, S& s, const P&) { s.measure_layout = k.flag(); }},
       {"train_precision",
        [](const Key& k, S& s, const P&) {
          try {

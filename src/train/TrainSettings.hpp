@@ -59,6 +59,10 @@ struct TrainSettings {
   /// Channels-last maps and convolution weights in the training forward/backward; unset: this
   /// CPU's choice (TrainingSpeedups::forCpu). Changes rounding only.
   std::optional<bool> channels_last;
+  /// The layout and the attention's products timed on this CPU at the run's sizes before the first
+  /// step (train/TrainingLayoutChoice.hpp; cached per machine), the fastest taken: instead of
+  /// channels_last and of this CPU's choice. Rounding only.
+  bool measure_layout = false;
   /// bf16 autocast of the training forward (TrainPrecision); fp32 is the reference's arithmetic.
   TrainPrecision precision = TrainPrecision::Fp32;
   bool fused_adam = true;  ///< FusedAdam (one pass over memory) instead of LibTorch's Adam; rounding only

@@ -22,12 +22,14 @@
 #include "core/StopRequest.hpp"
 #include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
+#include "data/LayoutCache.hpp"
 #include "retrieval/PlaceIndex.hpp"
 #include "train/AdamStateDict.hpp"
 #include "train/Bf16Autocast.hpp"
 #include "train/EpochPlan.hpp"
 #include "train/FrameFailureText.hpp"
 #include "train/ProgressBar.hpp"
+#include "train/TrainingLayoutChoice.hpp"
 #include "train/TrainingNetwork.hpp"
 #include "train/TripletLoss.hpp"
 
@@ -124,6 +126,7 @@ Trainer::Trainer(const TrainSettings& settings, DistributedContext& dist, std::o
   state_.negative_cache.assign(data_.train.size(), {});
   state_.fingerprint = fingerprint();
   state_.splits_digest = data_.digest;
+  if (settings_.measure_layout) measureLayout();  // before the network: one of them in memory at a time
   buildNetwork();
 
   DescriptorPipelineSettings ps;
@@ -166,6 +169,32 @@ Trainer::~Trainer() = default;
 
 std::string Trainer::fingerprint() const {
   return protocolOf(settings_, speedups_, dist_.worldSize()).dump();
+}
+
+void Trainer::measureLayout() {
+  std::vector<std::uint8_t> chosen(2, 0);
+  if (dist_.isMain()) {
+    const std::filesystem::path cache = LayoutCache::defaultPath(TrainingLayoutChoice::cacheKind());
+    const TrainingLayoutChoice c = TrainingLayoutChoice::choose(settings_.model, settings_.resolution,
+                                                                2 + settings_.mining.max_negatives, speedups_,
+                                                                settings_.conv_attention, cache);
+    chosen = {c.speedups.channels_last, c.speedups.conv_attention};
+    layout_ms_ = c.ms;
+    std::string timings;
+    for (const auto& [name, ms] : c.ms)
+      timings +=
+          (timings.empty() ? "" : ", ") + name + " " + std::to_string(static_cast<long long>(ms)) + " ms";
+    out_ << "training layout " << (c.from_cache ? "measured earlier on this CPU" : "measured on this CPU")
+         << ": " << TrainingLayoutChoice::layoutName(c.speedups) << " (a step: " << timings << ")"
+         << (cache.empty() ? std::string("; not cached: no LCPR_CACHE_DIR, XDG_CACHE_HOME or HOME")
+                           : (c.from_cache ? "; from " : "; cached in ") + cache.string())
+         << "\n";
+    speedups_.reason = "the fastest layout measured on this CPU (" + timings + ")" +
+                       (speedups_.bf16_autocast ? "; bfloat16 autocast" : "");
+  }
+  if (dist_.enabled()) chosen = dist_.broadcastBytes(chosen);
+  speedups_.channels_last = chosen.at(0) != 0;
+  speedups_.conv_attention = chosen.at(1) != 0;
 }
 
 void Trainer::buildNetwork() {
@@ -637,6 +666,7 @@ TrainResult Trainer::run(bool validate_initial) {
              {"threads", at::get_num_threads()},
              {"speedups", speedups_.name()},
              {"speedups_reason", speedups_.reason},
+             {"training_layout_ms", layout_ms_},
              {"protocol", nlohmann::json::parse(state_.fingerprint)},
              {"epochs", settings_.epochs},
              {"lr", settings_.lr},

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -72,6 +73,9 @@ class Trainer {
 
  private:
   void buildNetwork();
+  /// TrainSettings::measure_layout: rank 0 times the layouts (TrainingLayoutChoice, cached), every
+  /// rank takes its choice into speedups_.
+  void measureLayout();
   void restore();
   std::string fingerprint() const;
   void beginEpoch(std::int64_t epoch);
@@ -97,6 +101,7 @@ class Trainer {
   std::vector<torch::Tensor> params_;
   std::unique_ptr<torch::optim::Adam> optimizer_;  ///< FusedAdam or LibTorch's (speedups_)
   TrainingSpeedups speedups_;                      ///< of the training step, on this CPU
+  std::map<std::string, double> layout_ms_;        ///< measureLayout's timings (rank 0), ms a step
   std::unique_ptr<StepLrSchedule> schedule_;
   std::unique_ptr<DescriptorPipeline> pipeline_;
   std::unique_ptr<ShardedDescriber> describer_;

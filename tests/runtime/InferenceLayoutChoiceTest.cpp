@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "data/LayoutCache.hpp"
 #include "model/InputBatch.hpp"
 #include "pipeline/DescriptorPipeline.hpp"
 #include "runtime/InferenceLayoutChoice.hpp"
-#include "runtime/LayoutCache.hpp"
 #include "support/ErrorMatchers.hpp"
 #include "support/TestEnv.hpp"
 
@@ -68,7 +68,7 @@ TEST(InferenceLayoutChoice, TimesEveryCandidateAppliesTheFastestAndCachesIt) {
   EXPECT_LT((describe(net, frames) - plain).abs().max().item<double>(), 1e-4);
 
   // In the file under its key; the next choice reads it instead of timing.
-  const LayoutCache file = LayoutCache::read(cache);
+  const LayoutCache file = LayoutCache::read(cache, InferenceLayoutChoice::cacheKind());
   ASSERT_EQ(file.entries.count(c.key), 1u);
   EXPECT_EQ(file.entries.at(c.key).layout, c.layout.name());
   LcprNet again = randomNet();
@@ -110,7 +110,7 @@ TEST(InferenceLayoutChoice, ACachedEntryDecidesWithoutTimingAndThePipelineKeepsI
   const InferenceLayoutChoice other = InferenceLayoutChoice::choose(net, smallInput(), 2, cache, 0, 1);
   EXPECT_FALSE(other.from_cache);
   EXPECT_NE(other.key, c.key);
-  EXPECT_EQ(LayoutCache::read(cache).entries.size(), 2u);
+  EXPECT_EQ(LayoutCache::read(cache, InferenceLayoutChoice::cacheKind()).entries.size(), 2u);
 }
 
 TEST(InferenceLayoutChoice, AtInt8OnlyTheFoldedCandidatesAreTimed) {

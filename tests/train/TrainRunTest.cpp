@@ -17,9 +17,11 @@
 #include <vector>
 
 #include "checkpoint/CheckpointReader.hpp"
+#include "data/LayoutCache.hpp"
 #include "eval/EvalSamples.hpp"
 #include "support/TestEnv.hpp"
 #include "train/TrainTestWorld.hpp"
+#include "train/TrainingLayoutChoice.hpp"
 
 namespace lcpr::test {
 namespace {
@@ -222,6 +224,71 @@ TEST(TrainRun, TwoProcessesEqualOneAccumulatingTheSameTwoQueries) {
     EXPECT_EQ(countOf(text, "\"kind\":\"step\""), 1u) << text;
     EXPECT_NE(text.find("\"queries\":2.0"), std::string::npos) << text;
   }
+}
+
+/// The "run" line of a metrics log.
+nlohmann::json runLineOf(const fs::path& metrics) {
+  std::istringstream lines(readText(metrics));
+  for (std::string line; std::getline(lines, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j.value("kind", "") == "run") return j;
+  }
+  ADD_FAILURE() << "no run line in " << metrics;
+  return {};
+}
+
+TEST(TrainRun, AMeasuredLayoutIsReportedCachedAndReadBack) {
+  const TrainWorld w = smallWorld();
+  TempDir dir;
+  const std::string env = "LCPR_CACHE_DIR=" + shellQuote((dir / "cache").string()) + " ";
+  const fs::path cache = dir / "cache" / "training-layouts.json";
+  const std::string common = "--epochs 1 --no-validate --max-steps 1 --seed 4 --layout measured";
+  // Two ranks: rank 0 times the candidates and sends its choice to rank 1.
+  const CommandResult measured =
+      run(env + shellQuote(lcprBinary().string()) + " " + trainArgs(w, dir / "two", common + " --nproc 2"));
+  ASSERT_EQ(measured.exit_code, 0) << measured.output;
+  EXPECT_NE(measured.output.find("training layout measured on this CPU: "), std::string::npos)
+      << measured.output;
+  EXPECT_NE(measured.output.find("; cached in " + cache.string()), std::string::npos) << measured.output;
+  const nlohmann::json line = runLineOf(dir / "two" / "metrics.jsonl");
+  ASSERT_TRUE(line.contains("training_layout_ms")) << line.dump();
+  EXPECT_EQ(line["training_layout_ms"].size(), 4u) << line.dump();
+  EXPECT_EQ(line["speedups_reason"].get<std::string>().rfind("the fastest layout measured on this CPU (", 0),
+            0u)
+      << line.dump();
+  const LayoutCache file = LayoutCache::read(cache, TrainingLayoutChoice::cacheKind());
+  ASSERT_EQ(file.entries.size(), 1u);
+  const std::string key = file.entries.begin()->first;
+  std::printf("%s -> %s\n", key.c_str(), file.entries.begin()->second.layout.c_str());
+  const std::string chosen = file.entries.begin()->second.layout;
+  EXPECT_EQ(line["speedups"].get<std::string>().find("channels-last") == 0,
+            chosen.rfind("channels-last", 0) == 0)
+      << line.dump();
+
+  // A cache entry decides without timing: here one saying that the plain layout is the fastest
+  // (the same key: one process at the ranks' thread count).
+  LayoutCache forced;
+  forced.entries[key] = {"nchw", {{"nchw", 1.0}, {"channels-last", 2.0}}};
+  forced.write(cache);
+  const CommandResult cached =
+      run(env + shellQuote(lcprBinary().string()) + " " + trainArgs(w, dir / "one", common));
+  ASSERT_EQ(cached.exit_code, 0) << cached.output;
+  EXPECT_NE(
+      cached.output.find("training layout measured earlier on this CPU: nchw (a step: channels-last 2 ms, "
+                         "nchw 1 ms); from " +
+                         cache.string()),
+      std::string::npos)
+      << cached.output;
+  EXPECT_EQ(runLineOf(dir / "one" / "metrics.jsonl")["speedups"], "fused Adam");
+  EXPECT_NE(cached.output.find("training step: fused Adam (the fastest layout measured on this CPU"),
+            std::string::npos)
+      << cached.output;
+  // A corrupt cache is one line naming it, before any training.
+  writeText(cache, "{\"format\": \"lcpr-layout-cache\", \"version\": 7}");
+  const CommandResult corrupt =
+      run(env + shellQuote(lcprBinary().string()) + " " + trainArgs(w, dir / "three", common));
+  expectOneLineError(corrupt, cache.string() + ": layout cache version 7");
+  EXPECT_FALSE(fs::exists(dir / "three" / "last.pth.tar"));
 }
 
 TEST(TrainRun, ResNetInitAndTheCheckpointLoadsInPyTorch) {

@@ -1,4 +1,4 @@
-#include "runtime/LayoutCache.hpp"
+#include "data/LayoutCache.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -10,7 +10,6 @@
 #include "core/Error.hpp"
 #include "data/BoundedJson.hpp"
 #include "data/FileBytes.hpp"
-#include "model/InferenceLayout.hpp"
 
 namespace lcpr {
 namespace {
@@ -18,7 +17,6 @@ namespace {
 constexpr const char* kLayoutCacheFormat = "lcpr-layout-cache";
 constexpr int kLayoutCacheVersion = 1;
 constexpr std::uintmax_t kLayoutCacheMaxBytes = 1 << 20;
-constexpr const char* kLayoutCacheFile = "inference-layouts.json";
 
 std::filesystem::path fromEnv(const char* name) {
   const char* v = std::getenv(name);
@@ -27,14 +25,15 @@ std::filesystem::path fromEnv(const char* name) {
 
 }  // namespace
 
-std::filesystem::path LayoutCache::defaultPath() {
-  if (const auto dir = fromEnv("LCPR_CACHE_DIR"); !dir.empty()) return dir / kLayoutCacheFile;
-  if (const auto dir = fromEnv("XDG_CACHE_HOME"); !dir.empty()) return dir / "lcpr" / kLayoutCacheFile;
-  if (const auto home = fromEnv("HOME"); !home.empty()) return home / ".cache" / "lcpr" / kLayoutCacheFile;
+std::filesystem::path LayoutCache::defaultPath(const LayoutCacheKind& kind) {
+  if (const auto dir = fromEnv("LCPR_CACHE_DIR"); !dir.empty()) return dir / kind.file_name;
+  if (const auto dir = fromEnv("XDG_CACHE_HOME"); !dir.empty()) return dir / "lcpr" / kind.file_name;
+  if (const auto home = fromEnv("HOME"); !home.empty()) return home / ".cache" / "lcpr" / kind.file_name;
   return {};
 }
 
-LayoutCache LayoutCache::fromJsonText(const std::string& text, const std::string& source) {
+LayoutCache LayoutCache::fromJsonText(const std::string& text, const std::string& source,
+                                      const LayoutCacheKind& kind) {
   const nlohmann::json j = parseBoundedJson(text.data(), text.size(), source);
   // Types are checked before every read: nlohmann's get() throws its own exception otherwise.
   if (!j.is_object() || !j.contains("format") || j["format"] != kLayoutCacheFormat)
@@ -57,11 +56,11 @@ LayoutCache LayoutCache::fromJsonText(const std::string& text, const std::string
       throw Error::at(source, what + " is not {\"layout\": name, \"ms\": {name: time}}");
     Entry entry;
     entry.layout = e["layout"].get<std::string>();
-    if (!InferenceLayout::candidateNamed(entry.layout))
-      throw Error::at(source, what + " names no inference layout (\"" + entry.layout + "\")");
+    if (!kind.is_candidate(entry.layout))
+      throw Error::at(source, what + " names no " + kind.what + " (\"" + entry.layout + "\")");
     for (const auto& [name, ms] : e["ms"].items()) {
-      if (!InferenceLayout::candidateNamed(name))
-        throw Error::at(source, what + " times no inference layout (\"" + name + "\")");
+      if (!kind.is_candidate(name))
+        throw Error::at(source, what + " times no " + kind.what + " (\"" + name + "\")");
       if (!ms.is_number() || !std::isfinite(ms.get<double>()) || ms.get<double>() <= 0.0)
         throw Error::at(source, what + "'s time of \"" + name + "\" is not a positive number");
       entry.ms[name] = ms.get<double>();
@@ -80,7 +79,7 @@ std::string LayoutCache::toJsonText() const {
          "\n";
 }
 
-LayoutCache LayoutCache::read(const std::filesystem::path& path) {
+LayoutCache LayoutCache::read(const std::filesystem::path& path, const LayoutCacheKind& kind) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return {};
   const std::string hint = " (remove it to measure the layouts again)";
@@ -90,7 +89,7 @@ LayoutCache LayoutCache::read(const std::filesystem::path& path) {
     throw Error::at(path.string(), std::to_string(size) + " bytes: larger than any layout cache" + hint);
   const std::vector<std::uint8_t> bytes = readFileBytes(path);
   try {
-    return fromJsonText(std::string(bytes.begin(), bytes.end()), path.string());
+    return fromJsonText(std::string(bytes.begin(), bytes.end()), path.string(), kind);
   } catch (const Error& e) {
     throw Error(e.what() + hint);
   }

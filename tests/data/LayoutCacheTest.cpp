@@ -1,4 +1,5 @@
-// The inference-layout cache file (--layout measured): where it lives, what it reads and refuses.
+// The layout cache file (--layout measured): where it lives, what it reads and refuses. The kind
+// here stands for the inference layouts (its candidates are three of their names).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -6,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "runtime/LayoutCache.hpp"
+#include "data/LayoutCache.hpp"
 #include "support/ErrorMatchers.hpp"
 #include "support/TestEnv.hpp"
 
@@ -37,6 +38,11 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
+bool isTestCandidate(const std::string& name) {
+  return name == "none" || name == "BN folded" || name == "BN folded + channels-last";
+}
+const LayoutCacheKind kKind{"inference-layouts.json", "inference layout", isTestCandidate};
+
 nlohmann::json goodCache() {
   return {{"format", "lcpr-layout-cache"},
           {"version", 1},
@@ -48,30 +54,30 @@ nlohmann::json goodCache() {
 TEST(LayoutCache, LivesInLcprCacheDirElseXdgCacheHomeElseHome) {
   {
     ScopedEnv a("LCPR_CACHE_DIR", "/tmp/a"), b("XDG_CACHE_HOME", "/tmp/b"), c("HOME", "/tmp/c");
-    EXPECT_EQ(LayoutCache::defaultPath(), "/tmp/a/inference-layouts.json");
+    EXPECT_EQ(LayoutCache::defaultPath(kKind), "/tmp/a/inference-layouts.json");
   }
   {
     ScopedEnv a("LCPR_CACHE_DIR", ""), b("XDG_CACHE_HOME", "/tmp/b"), c("HOME", "/tmp/c");
-    EXPECT_EQ(LayoutCache::defaultPath(), "/tmp/b/lcpr/inference-layouts.json");
+    EXPECT_EQ(LayoutCache::defaultPath(kKind), "/tmp/b/lcpr/inference-layouts.json");
   }
   {
     ScopedEnv a("LCPR_CACHE_DIR", std::nullopt), b("XDG_CACHE_HOME", std::nullopt), c("HOME", "/tmp/c");
-    EXPECT_EQ(LayoutCache::defaultPath(), "/tmp/c/.cache/lcpr/inference-layouts.json");
+    EXPECT_EQ(LayoutCache::defaultPath(kKind), "/tmp/c/.cache/lcpr/inference-layouts.json");
   }
   {
     ScopedEnv a("LCPR_CACHE_DIR", std::nullopt), b("XDG_CACHE_HOME", std::nullopt), c("HOME", std::nullopt);
-    EXPECT_TRUE(LayoutCache::defaultPath().empty());
+    EXPECT_TRUE(LayoutCache::defaultPath(kKind).empty());
   }
 }
 
 TEST(LayoutCache, WritesAndReadsBackAndAMissingFileIsEmpty) {
   test::TempDir dir;
   const auto path = dir / "sub" / "inference-layouts.json";
-  EXPECT_TRUE(LayoutCache::read(path).entries.empty());
-  const LayoutCache c = LayoutCache::fromJsonText(goodCache().dump(), "good");
+  EXPECT_TRUE(LayoutCache::read(path, kKind).entries.empty());
+  const LayoutCache c = LayoutCache::fromJsonText(goodCache().dump(), "good", kKind);
   ASSERT_EQ(c.entries.size(), 1u);
   c.write(path);  // creates the folder
-  const LayoutCache back = LayoutCache::read(path);
+  const LayoutCache back = LayoutCache::read(path, kKind);
   EXPECT_EQ(back.toJsonText(), c.toJsonText());
   const LayoutCache::Entry& e = back.entries.begin()->second;
   EXPECT_EQ(e.layout, "BN folded");
@@ -110,15 +116,16 @@ TEST(LayoutCache, RefusesACorruptFileNamingItAndHowToRecover) {
   for (const Case& c : cases) {
     const auto path = dir / "cache.json";
     test::writeText(path, c.text);
-    test::expectError([&] { LayoutCache::read(path); }, {path.string(), c.expect, "remove it to measure"});
+    test::expectError([&] { LayoutCache::read(path, kKind); },
+                      {path.string(), c.expect, "remove it to measure"});
   }
   nlohmann::json many = goodCache();
   for (int i = 0; i < 1001; ++i) many["entries"]["k" + std::to_string(i)] = many["entries"][key];
-  test::expectError([&] { LayoutCache::fromJsonText(many.dump(), "many.json"); },
+  test::expectError([&] { LayoutCache::fromJsonText(many.dump(), "many.json", kKind); },
                     {"many.json", "1002 entries (at most 1000)"});
   const auto big = dir / "big.json";
   test::writeText(big, std::string((1 << 20) + 1, ' '));
-  test::expectError([&] { LayoutCache::read(big); }, {big.string(), "larger than any layout cache"});
+  test::expectError([&] { LayoutCache::read(big, kKind); }, {big.string(), "larger than any layout cache"});
 }
 
 }  // namespace
