@@ -56,11 +56,15 @@ lcpr::TrainingSpeedups measuredLayout(const lcpr::InputResolution& res) {
   const auto t0 = Clock::now();
   const lcpr::TrainingLayoutChoice c = lcpr::TrainingLayoutChoice::choose(
       lcpr::ModelConfig{}, res, 8, lcpr::TrainingSpeedups::forThisCpu(lcpr::TrainPrecision::Fp32), true, "");
-  std::printf("measured layout: %s (the measurement took %.1f s; a step:",
+  std::string timings;
+  for (const auto& [name, ms] : c.ms) {
+    char text[32];
+    std::snprintf(text, sizeof text, " %.1f ms", ms);
+    timings += (timings.empty() ? "" : ", ") + name + text;
+  }
+  std::printf("measured layout: %s (the measurement took %.1f s; a step: %s)\n",
               lcpr::TrainingLayoutChoice::layoutName(c.speedups).c_str(),
-              std::chrono::duration<double>(Clock::now() - t0).count());
-  for (const auto& [name, ms] : c.ms) std::printf(" %s %.1f ms,", name.c_str(), ms);
-  std::printf(")\n");
+              std::chrono::duration<double>(Clock::now() - t0).count(), timings.c_str());
   return c.speedups;
 }
 
