@@ -56,6 +56,13 @@ double timeSteps(LcprNet& net, const TrainingSpeedups& s, const InputResolution&
   return best;
 }
 
+/// Whether the candidates include the attention's convolutions: asked for, and the network has
+/// attention (the fusion blocks of the full LCPR; LCPR-I and LCPR-L have none, so the two would
+/// time the same step).
+bool withAttention(const ModelConfig& config, bool conv_attention) {
+  return conv_attention && config.variant == Variant::Lcpr;
+}
+
 }  // namespace
 
 std::vector<TrainingSpeedups> TrainingLayoutChoice::candidates(const TrainingSpeedups& base,
@@ -91,9 +98,10 @@ std::string TrainingLayoutChoice::keyOf(const ModelConfig& c, const InputResolut
                                         const TrainingSpeedups& base, bool conv_attention) {
   return CpuFeatures::current().identity() + " | " + variantName(c.variant) +
          (c.circular_padding ? " circular" : "") + (base.bf16_autocast ? " bf16" : " fp32") +
-         (conv_attention ? "" : " torch-attention") + " | image " + sizeText(r.image_height, r.image_width) +
-         " range " + sizeText(r.range_height, r.range_width) + " | frames " + std::to_string(frames) +
-         " | threads " + std::to_string(at::get_num_threads());
+         (withAttention(c, conv_attention) || c.variant != Variant::Lcpr ? "" : " torch-attention") +
+         " | image " + sizeText(r.image_height, r.image_width) + " range " +
+         sizeText(r.range_height, r.range_width) + " | frames " + std::to_string(frames) + " | threads " +
+         std::to_string(at::get_num_threads());
 }
 
 TrainingLayoutChoice TrainingLayoutChoice::choose(const ModelConfig& config,
@@ -103,7 +111,7 @@ TrainingLayoutChoice TrainingLayoutChoice::choose(const ModelConfig& config,
                                                   int steps) {
   TrainingLayoutChoice choice;
   choice.key = keyOf(config, resolution, frames, base, conv_attention);
-  const std::vector<TrainingSpeedups> all = candidates(base, conv_attention);
+  const std::vector<TrainingSpeedups> all = candidates(base, withAttention(config, conv_attention));
   LayoutCache cache;
   if (!cache_file.empty()) cache = LayoutCache::read(cache_file, cacheKind());  // fails before any timing
   if (const auto it = cache.entries.find(choice.key); it != cache.entries.end()) {

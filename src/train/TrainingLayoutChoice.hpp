@@ -39,14 +39,15 @@ struct TrainingLayoutChoice {
   /// The cache file's kind: training-layouts.json, the names layoutName gives.
   static const LayoutCacheKind& cacheKind();
 
-  /// Times every candidate's step on a network of `config` built for the purpose (random weights,
-  /// train mode) and a batch of `frames` random frames of `resolution`, the trainer's step without
-  /// Adam's update (the same for every candidate): forward (under bfloat16 autocast where the base
-  /// has it), triplet loss, backward. Per candidate `warmup` untimed and `steps` timed steps, the
-  /// fastest counted, at LibTorch's current thread count. With a non-empty `cache_file`, an entry
-  /// of the same key there is used without measuring, and a new measurement is added to the file.
-  /// LibTorch's default generator is left as it was. Throws lcpr::Error naming the cache file if
-  /// it is corrupt or cannot be written.
+  /// Times every candidate's step (candidates(base, conv_attention), without the attention's
+  /// convolutions for LCPR-I and LCPR-L, which have no attention) on a network of `config` built for the
+  /// purpose (random weights, train mode) and a batch of `frames` random frames of `resolution`, the
+  /// trainer's step without Adam's update (the same for every candidate): forward (under bfloat16 autocast
+  /// where the base has it), triplet loss, backward. Per candidate `warmup` untimed and `steps` timed steps,
+  /// the fastest counted, at LibTorch's current thread count. With a non-empty `cache_file`, an entry of the
+  /// same key there is used without measuring, and a new measurement is added to the file. LibTorch's default
+  /// generator is left as it was. Throws lcpr::Error naming the cache file if it is corrupt or cannot be
+  /// written.
   static TrainingLayoutChoice choose(const ModelConfig& config, const InputResolution& resolution,
                                      int64_t frames, const TrainingSpeedups& base, bool conv_attention,
                                      const std::filesystem::path& cache_file, int warmup = 1, int steps = 2);

@@ -119,6 +119,18 @@ TEST(TrainingLayoutChoice, ACachedEntryDecidesWithoutTimingAndAnotherKeyIsMeasur
   EXPECT_EQ(LayoutCache::read(cache, TrainingLayoutChoice::cacheKind()).entries.size(), 2u);
 }
 
+TEST(TrainingLayoutChoice, WithoutFusionBlocksOnlyTheLayoutsAreTimed) {
+  // LCPR-I (and LCPR-L) have no attention: its convolutions would time the same step twice.
+  ModelConfig image_only;
+  image_only.variant = Variant::LcprI;
+  const TrainingLayoutChoice c =
+      TrainingLayoutChoice::choose(image_only, smallInput(), 3, fp32Base(), true, "", 0, 1);
+  EXPECT_EQ(c.ms.size(), 2u);
+  EXPECT_TRUE(c.ms.count("nchw") && c.ms.count("channels-last"));
+  EXPECT_FALSE(c.speedups.convAttentionRuns());
+  EXPECT_NE(c.key.find(" | lcpr-i fp32 | "), std::string::npos) << c.key;
+}
+
 TEST(TrainingLayoutChoice, ACorruptCacheFailsBeforeAnyTiming) {
   test::TempDir dir;
   const auto cache = dir / "training-layouts.json";
