@@ -183,7 +183,7 @@ void Trainer::measureLayout() {
     std::string timings;
     for (const auto& [name, ms] : c.ms)
       timings +=
-          (timings.empty() ? "" : ", ") + name + " " + std::to_string(static_cast<long long>(ms)) + " ms";
+          (timings.empty() ? "" : ", ") + name + " " + std::to_string(std::llround(ms)) + " ms";
     out_ << "training layout " << (c.from_cache ? "measured earlier on this CPU" : "measured on this CPU")
          << ": " << TrainingLayoutChoice::layoutName(c.speedups) << " (a step: " << timings << ")"
          << (cache.empty() ? std::string("; not cached: no LCPR_CACHE_DIR, XDG_CACHE_HOME or HOME")
