@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/CpuFeatures.hpp"
+#include "core/StopRequest.hpp"
 #include "model/InputBatch.hpp"
 #include "model/LcprNet.hpp"
 #include "train/Bf16Autocast.hpp"
@@ -40,6 +41,10 @@ double timeSteps(LcprNet& net, const TrainingSpeedups& s, const InputResolution&
   input.lidar.uniform_(0.0, 50.0);
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < warmup + steps; ++i) {
+    // A signal stops the measurement (minutes at paper size) between steps; nothing is written yet.
+    throwIfStopRequested(
+        "training stopped while timing the layouts, before its first step: nothing was "
+        "trained or written");
     const auto start = std::chrono::steady_clock::now();
     net->zero_grad(/*set_to_none=*/true);
     torch::Tensor d;

@@ -2,6 +2,7 @@
 // by precision, every candidate timed and the fastest taken and cached, a cached entry used
 // without timing, a corrupt cache refused before any timing, LibTorch's generator left as it was.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/StopRequest.hpp"
 #include "data/LayoutCache.hpp"
 #include "support/ErrorMatchers.hpp"
 #include "support/TestEnv.hpp"
@@ -129,6 +131,21 @@ TEST(TrainingLayoutChoice, WithoutFusionBlocksOnlyTheLayoutsAreTimed) {
   EXPECT_TRUE(c.ms.count("nchw") && c.ms.count("channels-last"));
   EXPECT_FALSE(c.speedups.convAttentionRuns());
   EXPECT_NE(c.key.find(" | lcpr-i fp32 | "), std::string::npos) << c.key;
+}
+
+TEST(TrainingLayoutChoice, ASignalStopsTheMeasurementAndNothingIsCached) {
+  test::TempDir dir;
+  const auto cache = dir / "training-layouts.json";
+  requestStop(SIGTERM);
+  try {
+    TrainingLayoutChoice::choose(ModelConfig{}, smallInput(), 3, fp32Base(), true, cache, 0, 1);
+    ADD_FAILURE() << "no Interrupted";
+  } catch (const Interrupted& e) {
+    EXPECT_EQ(e.signal(), SIGTERM);
+    EXPECT_NE(std::string(e.what()).find("while timing the layouts"), std::string::npos) << e.what();
+  }
+  clearStopRequest();
+  EXPECT_FALSE(std::filesystem::exists(cache));
 }
 
 TEST(TrainingLayoutChoice, ACorruptCacheFailsBeforeAnyTiming) {
