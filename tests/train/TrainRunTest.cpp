@@ -1,7 +1,8 @@
 // `lcpr train` end to end on a small synthetic world at reduced resolution: a killed run resumes
 // to the weights of one that never stopped; two data-parallel processes equal one process
 // accumulating the same two queries; our checkpoint loads in PyTorch; an unreadable frame is
-// reported, counted and skipped unless --strict; bad inputs are one line.
+// reported, counted and skipped unless --strict; a measured layout is reported, cached and read
+// back; bad inputs are one line.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
