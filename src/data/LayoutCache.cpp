@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "core/Error.hpp"
@@ -69,6 +70,11 @@ LayoutCache LayoutCache::fromJsonText(const std::string& text, const std::string
     cache.entries[key] = std::move(entry);
   }
   return cache;
+}
+
+void LayoutCache::add(const std::string& key, Entry entry) {
+  if (entries.size() >= kMaxEntries && !entries.count(key)) entries.erase(entries.begin());
+  entries[key] = std::move(entry);
 }
 
 std::string LayoutCache::toJsonText() const {

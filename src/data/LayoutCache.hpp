@@ -27,9 +27,11 @@ struct LayoutCache {
   /// By key: the CPU (CpuFeatures::identity()), the network and the input.
   std::map<std::string, Entry> entries;
 
-  /// The most entries a file may hold (a bound on hostile files; a machine needs a handful). A
-  /// new measurement in a full file replaces its first entry (in key order).
+  /// The most entries a file may hold (a bound on hostile files; a machine needs a handful).
   static constexpr std::size_t kMaxEntries = 1000;
+
+  /// Sets the entry of `key`. A new key in a full cache replaces its first entry (in key order).
+  void add(const std::string& key, Entry entry);
 
   /// The file of `kind`: $LCPR_CACHE_DIR/<file_name>, else $XDG_CACHE_HOME/lcpr/..., else
   /// $HOME/.cache/lcpr/...; "" if none of the three is set.

@@ -84,8 +84,7 @@ InferenceLayoutChoice InferenceLayoutChoice::choose(LcprNet& net, const InputRes
       }
     }
     if (!cache_file.empty()) {
-      if (cache.entries.size() >= LayoutCache::kMaxEntries) cache.entries.erase(cache.entries.begin());
-      cache.entries[choice.key] = {choice.layout.name(), choice.ms};
+      cache.add(choice.key, {choice.layout.name(), choice.ms});
       cache.write(cache_file);
     }
   }

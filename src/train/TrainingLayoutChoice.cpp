@@ -143,9 +143,7 @@ TrainingLayoutChoice TrainingLayoutChoice::choose(const ModelConfig& config,
       }
     }
     if (!cache_file.empty()) {
-      if (cache.entries.size() >= LayoutCache::kMaxEntries && !cache.entries.count(choice.key))
-        cache.entries.erase(cache.entries.begin());
-      cache.entries[choice.key] = {layoutName(choice.speedups), choice.ms};
+      cache.add(choice.key, {layoutName(choice.speedups), choice.ms});
       cache.write(cache_file);
     }
   }

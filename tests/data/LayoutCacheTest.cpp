@@ -85,6 +85,22 @@ TEST(LayoutCache, WritesAndReadsBackAndAMissingFileIsEmpty) {
   EXPECT_DOUBLE_EQ(e.ms.at("BN folded"), 11.0);
 }
 
+TEST(LayoutCache, AFullCacheGivesUpItsFirstEntryForANewKeyOnly) {
+  LayoutCache c;
+  for (std::size_t i = 0; i < LayoutCache::kMaxEntries; ++i)
+    c.add("k" + std::to_string(1000 + i), {"none", {{"none", 1.0}}});
+  ASSERT_EQ(c.entries.size(), LayoutCache::kMaxEntries);
+  c.add("k1500", {"BN folded", {{"BN folded", 2.0}}});  // a key it holds: replaced in place
+  EXPECT_EQ(c.entries.size(), LayoutCache::kMaxEntries);
+  EXPECT_TRUE(c.entries.count("k1000"));
+  EXPECT_EQ(c.entries.at("k1500").layout, "BN folded");
+  c.add("new", {"none", {{"none", 3.0}}});  // a new key: the first in key order goes
+  EXPECT_EQ(c.entries.size(), LayoutCache::kMaxEntries);
+  EXPECT_FALSE(c.entries.count("k1000"));
+  EXPECT_TRUE(c.entries.count("k1001"));
+  EXPECT_DOUBLE_EQ(c.entries.at("new").ms.at("none"), 3.0);
+}
+
 TEST(LayoutCache, RefusesACorruptFileNamingItAndHowToRecover) {
   test::TempDir dir;
   const std::string key = goodCache()["entries"].begin().key();
