@@ -103,10 +103,9 @@ std::string TrainingLayoutChoice::keyOf(const ModelConfig& c, const InputResolut
                                         const TrainingSpeedups& base, bool conv_attention) {
   return CpuFeatures::current().identity() + " | " + variantName(c.variant) +
          (c.circular_padding ? " circular" : "") + (base.bf16_autocast ? " bf16" : " fp32") +
-         (withAttention(c, conv_attention) || c.variant != Variant::Lcpr ? "" : " torch-attention") +
-         " | image " + sizeText(r.image_height, r.image_width) + " range " +
-         sizeText(r.range_height, r.range_width) + " | frames " + std::to_string(frames) + " | threads " +
-         std::to_string(at::get_num_threads());
+         (c.variant == Variant::Lcpr && !conv_attention ? " torch-attention" : "") + " | image " +
+         sizeText(r.image_height, r.image_width) + " range " + sizeText(r.range_height, r.range_width) +
+         " | frames " + std::to_string(frames) + " | threads " + std::to_string(at::get_num_threads());
 }
 
 TrainingLayoutChoice TrainingLayoutChoice::choose(const ModelConfig& config,
