@@ -215,8 +215,7 @@ void writeFileAtomic(const std::filesystem::path& path, const void* data, std::s
   writeFilesAtomic({path}, [&](const ByteSink& sink) { sink(data, size); });
 }
 
-void writeFilesAtomic(const std::vector<std::filesystem::path>& paths,
-                      const std::function<void(const ByteSink& sink)>& produce) {
+void writeFilesAtomic(const std::vector<std::filesystem::path>& paths, const ByteProducer& produce) {
   std::vector<std::unique_ptr<FileWrite>> files;
   files.reserve(paths.size());
   for (const std::filesystem::path& p : paths) files.push_back(std::make_unique<FileWrite>(p));

@@ -26,6 +26,8 @@ inline void writeFileAtomic(const std::filesystem::path& path, const std::string
 
 /// Receives the bytes of a file piece by piece, in order (see writeFilesAtomic).
 using ByteSink = std::function<void(const void* data, std::size_t size)>;
+/// Writes a file's bytes into the sink it is given.
+using ByteProducer = std::function<void(const ByteSink& sink)>;
 
 /// Writes the bytes `produce` passes to its sink to each of `paths` (distinct files; the same
 /// bytes to every one), with writeFileAtomic's rules for each: the pieces go straight to the
@@ -34,8 +36,7 @@ using ByteSink = std::function<void(const void* data, std::size_t size)>;
 /// fails (a full disk) makes the sink drop what follows, and the function then throws naming that
 /// file; an exception from `produce` propagates. Either way every temporary file is removed and
 /// no target is replaced.
-void writeFilesAtomic(const std::vector<std::filesystem::path>& paths,
-                      const std::function<void(const ByteSink& sink)>& produce);
+void writeFilesAtomic(const std::vector<std::filesystem::path>& paths, const ByteProducer& produce);
 
 /// Removes "<target>.tmp.<pid>" files and folders beside `target` whose process no longer runs on
 /// this machine: what a run killed outright (SIGKILL, power loss) left of an atomic write or a

@@ -17,12 +17,12 @@ std::filesystem::path CheckpointFiles::epochFile(std::int64_t epoch) const {
   return out_ / "checkpoints" / ("LCPR_epoch_" + std::to_string(epoch) + ".pth.tar");
 }
 
-void CheckpointFiles::writeEpoch(std::int64_t epoch, const Producer& produce) {
+void CheckpointFiles::writeEpoch(std::int64_t epoch, const ByteProducer& produce) {
   writeFilesAtomic({epochFile(epoch), last()}, produce);
   prune(epoch);
 }
 
-void CheckpointFiles::writeLast(const Producer& produce) {
+void CheckpointFiles::writeLast(const ByteProducer& produce) {
   writeFilesAtomic({last()}, produce);
 }
 

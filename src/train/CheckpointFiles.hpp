@@ -2,7 +2,6 @@
 // Torch-free.
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <string>
 
 #include "data/FileBytes.hpp"
@@ -25,14 +24,11 @@ class CheckpointFiles {
   std::filesystem::path last() const { return out_ / "last.pth.tar"; }
   std::filesystem::path epochFile(std::int64_t epoch) const;
 
-  /// What writes a checkpoint's bytes into the sink it is given.
-  using Producer = std::function<void(const ByteSink& sink)>;
-
   /// Writes an epoch-end checkpoint (epoch file and last.pth.tar). Throws lcpr::Error naming the
   /// file if it cannot, after which last.pth.tar is what it was.
-  void writeEpoch(std::int64_t epoch, const Producer& produce);
+  void writeEpoch(std::int64_t epoch, const ByteProducer& produce);
   /// Writes a mid-epoch checkpoint to last.pth.tar only. Throws lcpr::Error as writeEpoch.
-  void writeLast(const Producer& produce);
+  void writeLast(const ByteProducer& produce);
 
  private:
   void prune(std::int64_t newest);
