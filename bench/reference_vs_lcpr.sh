@@ -15,16 +15,23 @@ threads=${THREADS:-2}
 iterations=${ITERATIONS:-8}
 # lcpr's allocator settings (core/AllocatorTuning) for the reference too: no trimming.
 export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=18446744073709551615
-echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
-  "$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512_bf16|avx512_vnni|avx_vnni)$' | tr '\n' ' ')"
-precisions="fp32 int8"
-if grep -qw avx512_bf16 /proc/cpuinfo; then precisions="fp32 int8 bf16"; fi
+"$root/bench/cpu_line.sh"
 for round in $(seq "${ROUNDS:-2}"); do
   echo "== round $round, load average $(cut -d' ' -f1-3 /proc/loadavg)"
   /usr/bin/python3 "$root/bench/reference_forward.py" --parity "$parity" --threads "$threads" \
     --iterations "$iterations" --warmup 2 | tail -1
-  for p in $precisions; do
-    "$build/bench/bench_forward" --cpu-layout --precision "$p" --threads "$threads" \
-      --iterations "$iterations" --warmup 2 | grep -E '^\s+\S.*\[' | sed "s/^ */lcpr $p: /"
+  for p in fp32 int8 bf16; do
+    # bf16 where lcpr runs it: a CPU without AVX512_BF16 (or capped below it) refuses it in one
+    # line, which is printed in its place; any other failure stops the script.
+    if ! out=$("$build/bench/bench_forward" --cpu-layout --precision "$p" --threads "$threads" \
+      --iterations "$iterations" --warmup 2 2>&1); then
+      if [[ $p == bf16 && $out == *"lacks"* ]]; then
+        echo "lcpr bf16: not run: ${out##*error: }"
+        continue
+      fi
+      echo "$out" >&2
+      exit 1
+    fi
+    grep -E '^\s+\S.*\[' <<<"$out" | sed "s/^ */lcpr $p: /"
   done
 done

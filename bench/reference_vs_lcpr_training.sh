@@ -27,8 +27,7 @@ processes=${configs//,/ }
 [[ -n "${SHARED:-}" ]] && processes=$configs
 # lcpr's allocator settings (core/AllocatorTuning) for the reference too: no trimming.
 export MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=18446744073709551615
-echo "CPU: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), flags:" \
-  "$(grep -m1 '^flags' /proc/cpuinfo | tr ' ' '\n' | grep -E '^(avx2|fma|avx512f|avx512_bf16|avx512_vnni|avx_vnni)$' | tr '\n' ' ')"
+"$root/bench/cpu_line.sh"
 for size in ${SIZES:-64x192/8x288 256x704/32x1056}; do
   image=${size%/*}
   range=${size#*/}
